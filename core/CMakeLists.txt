@@ -1,0 +1,16 @@
+# Pure math and simulation: Eigen, yaml-cpp (scenario files) and fmt (messages) only.
+add_library(sightline_core STATIC
+  command.cpp
+  csv.cpp
+  integrator.cpp
+  laws.cpp
+  metrics.cpp
+  runner.cpp
+  sample_ring.cpp
+  scenario.cpp
+  simulation.cpp
+)
+target_include_directories(sightline_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sightline_core
+  PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
+  PRIVATE yaml-cpp sightline_warnings)

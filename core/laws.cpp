@@ -1,0 +1,66 @@
+#include "core/laws.hpp"
+
+#include "core/pointing_task.hpp"
+#include "core/vc_solver.hpp"
+
+namespace sightline {
+
+std::optional<LawKind> parse_law(std::string_view name) {
+  if (name == "vnhc") return LawKind::Vnhc;
+  if (name == "vnhc-generic") return LawKind::VnhcGeneric;
+  return std::nullopt;
+}
+
+std::string_view law_name(LawKind law) {
+  return law == LawKind::Vnhc ? "vnhc" : "vnhc-generic";
+}
+
+// Derivation (v_i = b_i'v, s_i = e3'b_i, rho = |p - p*|, rho' = p_hat'v, b_i' = (R Omega) x b_i):
+//   v2' = Omega1 v3 - Omega3 v1 - g s2
+//   v3' = Omega2 v1 - Omega1 v2 + f/m - g s3
+//   J2 Omega2' = tau2 - (J1 - J3) Omega1 Omega3,  J3 Omega3' = tau3 - (J2 - J1) Omega1 Omega2
+//   mu_z'     = f s3 / m - g
+//   mu_yaw'   = Omega3' + v2'/rho - v2 rho'/rho^2
+//   mu_pitch' = Omega2' - v3'/rho + v3 rho'/rho^2
+// Setting each to -k mu and solving for (f, tau2, tau3) gives the law below. The paper's
+// printed torques have the opposite sign on every 1/rho term (they hold b1 = +p_hat).
+Inputs vnhc_closed_form(const KinematicState<double>& x, const LawContext& c) {
+  const VehicleParams& vp = c.vehicle;
+  const double m = vp.mass, g = vp.gravity;
+  const double J1 = vp.inertia.x(), J2 = vp.inertia.y(), J3 = vp.inertia.z();
+  const Vec3 d = x.p - c.task.target;
+  const double rho = d.norm();
+  const double rho_dot = d.dot(x.v) / rho;
+  const double v1 = x.R.col(0).dot(x.v), v2 = x.R.col(1).dot(x.v), v3 = x.R.col(2).dot(x.v);
+  const double s2 = x.R(2, 1), s3 = x.R(2, 2);
+  const double w1 = x.omega.x(), w2 = x.omega.y(), w3 = x.omega.z();
+
+  const double mu_z = x.v.z();
+  const double mu_yaw = w3 + v2 / rho;
+  const double mu_pitch = w2 - v3 / rho;
+
+  Inputs u;
+  u.f = m * (g - c.gains.k_z * mu_z) / s3;
+  u.tau.x() = 0.0;
+  u.tau.y() = (J1 - J3) * w1 * w3 +
+              J2 * (-c.gains.k_pitch * mu_pitch + (w2 * v1 - w1 * v2 + u.f / m - g * s3) / rho -
+                    v3 * rho_dot / (rho * rho));
+  u.tau.z() = (J2 - J1) * w1 * w2 +
+              J3 * (-c.gains.k_yaw * mu_yaw - (w1 * v3 - w3 * v1 - g * s2) / rho +
+                    v2 * rho_dot / (rho * rho));
+  return u;
+}
+
+Inputs vnhc_generic(const KinematicState<double>& x, const LawContext& c, double* cond) {
+  const PointingAltitudeTask task{c.task};
+  const auto s = solve_virtual_constraint(task, x, c.vehicle,
+                                          Vec3(c.gains.k_z, c.gains.k_yaw, c.gains.k_pitch));
+  if (cond) *cond = s.cond;
+  return s.u;
+}
+
+Inputs compute_inputs(LawKind law, const KinematicState<double>& x, const LawContext& c) {
+  return law == LawKind::Vnhc ? vnhc_closed_form(x, c) : vnhc_generic(x, c);
+}
+
+}  // namespace sightline

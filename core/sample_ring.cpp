@@ -1,0 +1,78 @@
+#include "core/sample_ring.hpp"
+
+#include <algorithm>
+
+namespace sightline {
+
+SampleRing::SampleRing(std::size_t capacity, std::size_t staging)
+    : slots_(std::max<std::size_t>(capacity, 1)),
+      valid_(slots_.size(), 0),
+      staging_(std::max<std::size_t>(staging, 1)) {}
+
+void SampleRing::push(const Sample& s) {
+  if (staged_ == staging_.size()) {  // readers held the lock for a whole staging area
+    staged_first_ = (staged_first_ + 1) % staging_.size();
+    --staged_;
+    ++gap_;  // it still takes a ring position (a hole), so every reader counts it as lost
+    staging_dropped_.fetch_add(1, std::memory_order_relaxed);
+  }
+  staging_[(staged_first_ + staged_) % staging_.size()] = s;
+  ++staged_;
+  std::unique_lock lock(mutex_, std::try_to_lock);
+  if (lock) move_staged_in();
+}
+
+void SampleRing::flush() {
+  std::lock_guard lock(mutex_);
+  move_staged_in();
+}
+
+void SampleRing::move_staged_in() {
+  const std::size_t cap = slots_.size();
+  if (gap_ > 0) {  // the dropped samples are older than everything still staged
+    const std::uint64_t holes = std::min<std::uint64_t>(gap_, cap);
+    head_ += gap_ - holes;
+    for (std::uint64_t i = 0; i < holes; ++i) valid_[head_++ % cap] = 0;
+    gap_ = 0;
+  }
+  const std::size_t n = staging_.size();
+  for (; staged_ > 0; --staged_) {
+    valid_[head_ % cap] = 1;
+    slots_[head_ % cap] = staging_[staged_first_];
+    staged_first_ = (staged_first_ + 1) % n;
+    ++head_;
+  }
+  staged_first_ = 0;
+  written_.store(head_, std::memory_order_release);
+}
+
+SampleRing::Cursor SampleRing::cursor(bool latest) const {
+  std::lock_guard lock(mutex_);
+  Cursor c;
+  const std::uint64_t oldest = head_ > slots_.size() ? head_ - slots_.size() : 0;
+  c.next = latest ? head_ : oldest;
+  return c;
+}
+
+std::size_t SampleRing::read(Cursor& c, std::vector<Sample>& out, std::size_t max) const {
+  std::lock_guard lock(mutex_);
+  const std::uint64_t oldest = head_ > slots_.size() ? head_ - slots_.size() : 0;
+  if (c.next < oldest) {
+    c.lost += oldest - c.next;
+    c.next = oldest;
+  }
+  std::size_t n = 0;
+  for (; c.next < head_ && n < max; ++c.next) {
+    const std::size_t i = c.next % slots_.size();
+    if (!valid_[i]) {
+      ++c.lost;
+      continue;
+    }
+    out.push_back(slots_[i]);
+    ++n;
+  }
+  c.read += n;
+  return n;
+}
+
+}  // namespace sightline

@@ -1,0 +1,56 @@
+// SampleRing: the bounded hand-off of samples from the sim thread to its consumers (plots,
+// DDS publisher, CSV writer). The writer never blocks: it tries the ring's lock and, if a
+// reader holds it, keeps the sample in a small staging area that is moved in on the next
+// successful try. Each consumer owns a Cursor; a consumer that falls behind the ring's
+// capacity loses the oldest samples and the Cursor counts them.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <vector>
+
+#include "core/simulation.hpp"
+
+namespace sightline {
+
+class SampleRing {
+ public:
+  explicit SampleRing(std::size_t capacity, std::size_t staging = 1024);
+
+  // Writer (the sim thread only). Never blocks; if the staging area overflows while
+  // readers hold the lock, the oldest staged sample is dropped (every reader sees the gap).
+  void push(const Sample& s);
+  // Writer: moves staged samples in, waiting for the lock (call once the sim has stopped).
+  void flush();
+
+  struct Cursor {
+    std::uint64_t next = 0;  // ring position of the next sample to read
+    std::uint64_t lost = 0;  // samples this reader missed
+    std::uint64_t read = 0;  // samples this reader received
+  };
+  // A cursor that starts at the oldest sample still held (or at the newest, if `latest`).
+  Cursor cursor(bool latest = false) const;
+
+  // Copies up to `max` unread samples into out (appending); returns how many.
+  std::size_t read(Cursor& c, std::vector<Sample>& out, std::size_t max = SIZE_MAX) const;
+
+  std::uint64_t written() const { return written_.load(std::memory_order_acquire); }
+  std::uint64_t dropped_in_staging() const { return staging_dropped_.load(std::memory_order_relaxed); }
+  std::size_t capacity() const { return slots_.size(); }
+
+ private:
+  void move_staged_in();  // lock held
+
+  mutable std::mutex mutex_;
+  std::vector<Sample> slots_;        // guarded by mutex_
+  std::vector<char> valid_;          // guarded: false marks a hole left by a staging drop
+  std::uint64_t head_ = 0;           // guarded: positions [head_ - capacity, head_) are held
+  std::vector<Sample> staging_;      // writer-owned
+  std::size_t staged_ = 0, staged_first_ = 0;
+  std::uint64_t gap_ = 0;            // writer-owned: staged samples dropped, not yet marked
+  std::atomic<std::uint64_t> written_{0};
+  std::atomic<std::uint64_t> staging_dropped_{0};
+};
+
+}  // namespace sightline

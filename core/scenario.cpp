@@ -1,0 +1,291 @@
+#include "core/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <set>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+namespace sightline {
+
+double orbit_speed(const VehicleParams& vp, const Task& task) {
+  const double height = task.altitude - task.target.z();
+  if (!(height > 0))
+    throw ConfigError(fmt::format(
+        "task.altitude: an orbit needs the altitude above the target (altitude {} <= target z {}): "
+        "the thrust must lean toward the target",
+        task.altitude, task.target.z()));
+  return std::sqrt(vp.gravity * height);
+}
+
+State orbit_state(const VehicleParams& vp, const Task& task, const OrbitPlacement& o) {
+  const double speed = orbit_speed(vp, task);
+  const double th = o.angle_deg * std::numbers::pi / 180.0;
+  const double h = task.altitude - task.target.z();
+  const Vec3 e_r(std::cos(th), std::sin(th), 0.0), e_th(-std::sin(th), std::cos(th), 0.0);
+  const Vec3 rel = o.radius * e_r + h * Vec3::UnitZ();
+  const double rho = rel.norm();
+  Mat3 R;
+  R.col(0) = -rel / rho;                                  // b1 on the target
+  R.col(2) = (-h * e_r + o.radius * Vec3::UnitZ()) / rho;  // thrust leans toward the axis
+  R.col(1) = R.col(2).cross(R.col(0));                     // = -e_theta, horizontal
+  State x;
+  x.p = task.target + rel;
+  x.v = o.speed_scale * speed * e_th + o.vertical_speed * Vec3::UnitZ();
+  x.q = Quat(R);
+  x.q.normalize();
+  // Omega: the frame turns with the orbit about e3 (Omega1 = b1' omega e3); Omega2, Omega3
+  // cancel mu_pitch and mu_yaw for the chosen velocity.
+  const double omega_orbit = o.speed_scale * speed / o.radius;
+  x.omega = Vec3(R.col(0).z() * omega_orbit, R.col(2).dot(x.v) / rho, -R.col(1).dot(x.v) / rho);
+  return x;
+}
+
+State initial_state(const Scenario& s) {
+  if (const auto* o = std::get_if<OrbitPlacement>(&s.initial))
+    return orbit_state(s.vehicle, s.task, *o);
+  return std::get<State>(s.initial);
+}
+
+Scenario builtin_scenario(const std::string& name) {
+  Scenario s;
+  s.name = name;
+  if (name == "orbit") return s;
+  if (name == "vertical-kick") {
+    s.initial = OrbitPlacement{.vertical_speed = 0.2};
+    return s;
+  }
+  throw ConfigError(fmt::format(
+      "scenario: unknown scenario '{}' (built-ins: orbit, vertical-kick; or a path to a .yaml file)",
+      name));
+}
+
+namespace {
+
+// Walks a YAML document, turning every mistake into a ConfigError naming the key path.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw ConfigError(fmt::format("{}: {}: {}", source_, path, what));
+  }
+
+  void require_map(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsMap()) fail(path, "expected a mapping of keys");
+  }
+
+  void only_keys(const YAML::Node& n, const std::string& path,
+                 std::initializer_list<const char*> allowed) const {
+    require_map(n, path);
+    std::set<std::string> ok(allowed.begin(), allowed.end());
+    for (const auto& kv : n) {
+      const std::string key = kv.first.as<std::string>();
+      if (!ok.count(key)) {
+        std::string list;
+        for (const auto* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(join(path, key), fmt::format("unknown key (allowed here: {})", list));
+      }
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  double number(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(path, "expected a number");
+    double v;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(path, fmt::format("expected a number, got '{}'", n.Scalar()));
+    }
+    if (!std::isfinite(v)) fail(path, fmt::format("expected a finite number, got '{}'", n.Scalar()));
+    return v;
+  }
+
+  void read(const YAML::Node& parent, const std::string& path, const char* key, double& out) const {
+    if (const YAML::Node n = parent[key]) out = number(n, join(path, key));
+  }
+
+  Vec3 vec3(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsSequence() || n.size() != 3) fail(path, "expected a list of 3 numbers");
+    Vec3 v;
+    for (int i = 0; i < 3; ++i) v(i) = number(n[i], fmt::format("{}[{}]", path, i));
+    return v;
+  }
+
+  void read(const YAML::Node& parent, const std::string& path, const char* key, Vec3& out) const {
+    if (const YAML::Node n = parent[key]) out = vec3(n, join(path, key));
+  }
+
+ private:
+  std::string source_;
+};
+
+void positive(const Reader& r, const std::string& path, double v) {
+  if (!(v > 0)) r.fail(path, fmt::format("must be positive, got {}", v));
+}
+
+}  // namespace
+
+Scenario parse_scenario_yaml(const std::string& text, const std::string& source_name) {
+  const Reader r(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}: not valid YAML: {}", source_name, e.what()));
+  }
+  Scenario s;
+  s.name = std::filesystem::path(source_name).stem().string();
+  if (root.IsNull()) return s;
+  r.only_keys(root, "", {"vehicle", "task", "initial", "gains", "sim", "regularity"});
+
+  if (const YAML::Node n = root["vehicle"]) {
+    r.only_keys(n, "vehicle", {"mass", "gravity", "inertia"});
+    r.read(n, "vehicle", "mass", s.vehicle.mass);
+    r.read(n, "vehicle", "gravity", s.vehicle.gravity);
+    r.read(n, "vehicle", "inertia", s.vehicle.inertia);
+    positive(r, "vehicle.mass", s.vehicle.mass);
+    positive(r, "vehicle.gravity", s.vehicle.gravity);
+    for (int i = 0; i < 3; ++i) positive(r, fmt::format("vehicle.inertia[{}]", i), s.vehicle.inertia(i));
+  }
+  if (const YAML::Node n = root["task"]) {
+    r.only_keys(n, "task", {"target", "altitude"});
+    r.read(n, "task", "target", s.task.target);
+    r.read(n, "task", "altitude", s.task.altitude);
+  }
+  if (const YAML::Node n = root["initial"]) {
+    r.only_keys(n, "initial", {"orbit", "position", "velocity", "quaternion", "omega"});
+    const bool explicit_state = n["position"] || n["velocity"] || n["quaternion"] || n["omega"];
+    if (n["orbit"] && explicit_state)
+      r.fail("initial", "give either 'orbit' or an explicit state (position, velocity, quaternion, omega), not both");
+    if (const YAML::Node o = n["orbit"]) {
+      r.only_keys(o, "initial.orbit", {"radius", "angle_deg", "speed_scale", "vertical_speed"});
+      OrbitPlacement op;
+      r.read(o, "initial.orbit", "radius", op.radius);
+      r.read(o, "initial.orbit", "angle_deg", op.angle_deg);
+      r.read(o, "initial.orbit", "speed_scale", op.speed_scale);
+      r.read(o, "initial.orbit", "vertical_speed", op.vertical_speed);
+      positive(r, "initial.orbit.radius", op.radius);
+      s.initial = op;
+    } else if (explicit_state) {
+      State x;
+      r.read(n, "initial", "position", x.p);
+      r.read(n, "initial", "velocity", x.v);
+      r.read(n, "initial", "omega", x.omega);
+      if (const YAML::Node q = n["quaternion"]) {
+        if (!q.IsSequence() || q.size() != 4) r.fail("initial.quaternion", "expected [w, x, y, z]");
+        double c[4];
+        for (int i = 0; i < 4; ++i) c[i] = r.number(q[i], fmt::format("initial.quaternion[{}]", i));
+        x.q = Quat(c[0], c[1], c[2], c[3]);
+        const double norm = x.q.norm();
+        if (std::abs(norm - 1.0) > 1e-3)
+          r.fail("initial.quaternion", fmt::format("must be a unit quaternion, its norm is {}", norm));
+        x.q.normalize();
+      }
+      s.initial = x;
+    }
+  }
+  if (const YAML::Node n = root["gains"]) {
+    r.only_keys(n, "gains", {"k_z", "k_yaw", "k_pitch"});
+    r.read(n, "gains", "k_z", s.gains.k_z);
+    r.read(n, "gains", "k_yaw", s.gains.k_yaw);
+    r.read(n, "gains", "k_pitch", s.gains.k_pitch);
+  }
+  if (const YAML::Node n = root["sim"]) {
+    r.only_keys(n, "sim", {"dt", "duration", "law", "control_period"});
+    r.read(n, "sim", "dt", s.sim.dt);
+    r.read(n, "sim", "duration", s.sim.duration);
+    r.read(n, "sim", "control_period", s.sim.control_period);
+    if (const YAML::Node l = n["law"]) {
+      if (!l.IsScalar()) r.fail("sim.law", "expected a law name (vnhc, vnhc-generic)");
+      const auto law = parse_law(l.Scalar());
+      if (!law) r.fail("sim.law", fmt::format("unknown law '{}' (vnhc, vnhc-generic)", l.Scalar()));
+      s.sim.law = *law;
+    }
+  }
+  if (const YAML::Node n = root["regularity"]) {
+    r.only_keys(n, "regularity", {"min_abs_s3", "min_rho", "max_cond"});
+    r.read(n, "regularity", "min_abs_s3", s.limits.min_abs_s3);
+    r.read(n, "regularity", "min_rho", s.limits.min_rho);
+    r.read(n, "regularity", "max_cond", s.limits.max_cond);
+  }
+  try {
+    validate(s);
+  } catch (const ConfigError& e) {
+    throw ConfigError(fmt::format("{}: {}", source_name, e.what()));
+  }
+  return s;
+}
+
+Scenario load_scenario(const std::string& name_or_path) {
+  if (name_or_path == "orbit" || name_or_path == "vertical-kick") return builtin_scenario(name_or_path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(name_or_path, ec)) {
+    if (name_or_path.ends_with(".yaml") || name_or_path.ends_with(".yml"))
+      throw ConfigError(fmt::format("scenario: cannot read file '{}'", name_or_path));
+    return builtin_scenario(name_or_path);  // throws with the list of built-ins
+  }
+  std::string text;
+  {
+    std::FILE* f = std::fopen(name_or_path.c_str(), "rb");
+    if (!f) throw ConfigError(fmt::format("scenario: cannot open file '{}'", name_or_path));
+    char buf[4096];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+    std::fclose(f);
+  }
+  return parse_scenario_yaml(text, name_or_path);
+}
+
+std::optional<std::string> gains_problem(const Gains& g, double dt) {
+  const std::pair<const char*, double> ks[] = {{"k_z", g.k_z}, {"k_yaw", g.k_yaw}, {"k_pitch", g.k_pitch}};
+  for (const auto& [name, k] : ks) {
+    if (!std::isfinite(k)) return fmt::format("gains.{} must be a finite number, got {}", name, k);
+    if (k < 0) return fmt::format("gains.{} must be >= 0 (a negative gain makes the residual grow), got {}", name, k);
+    if (k * dt > kMaxGainTimesDt)
+      return fmt::format("gains.{} = {} is too stiff for dt = {}: k*dt must be <= {} (k <= {})", name,
+                         k, dt, kMaxGainTimesDt, kMaxGainTimesDt / dt);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> task_problem(const Task& t) {
+  if (!t.target.allFinite())
+    return fmt::format("task.target must be finite, got [{}, {}, {}]", t.target.x(), t.target.y(), t.target.z());
+  if (!std::isfinite(t.altitude)) return fmt::format("task.altitude must be finite, got {}", t.altitude);
+  return std::nullopt;
+}
+
+void validate(const Scenario& s) {
+  const auto bad = [](const std::string& m) { throw ConfigError(m); };
+  if (!(s.vehicle.mass > 0) || !std::isfinite(s.vehicle.mass)) bad(fmt::format("vehicle.mass: must be positive, got {}", s.vehicle.mass));
+  if (!(s.vehicle.gravity > 0) || !std::isfinite(s.vehicle.gravity)) bad(fmt::format("vehicle.gravity: must be positive, got {}", s.vehicle.gravity));
+  for (int i = 0; i < 3; ++i)
+    if (!(s.vehicle.inertia(i) > 0) || !std::isfinite(s.vehicle.inertia(i)))
+      bad(fmt::format("vehicle.inertia[{}]: must be positive, got {}", i, s.vehicle.inertia(i)));
+  if (!(s.sim.dt > 0) || !std::isfinite(s.sim.dt)) bad(fmt::format("sim.dt: must be positive, got {}", s.sim.dt));
+  if (s.sim.dt > 0.1) bad(fmt::format("sim.dt: {} s is too coarse for this model (at most 0.1)", s.sim.dt));
+  if (!(s.sim.duration >= 0) || !std::isfinite(s.sim.duration)) bad(fmt::format("sim.duration: must be >= 0, got {}", s.sim.duration));
+  if (s.sim.duration / s.sim.dt > 1e10) bad(fmt::format("sim.duration: {} s at dt = {} is more than 1e10 steps", s.sim.duration, s.sim.dt));
+  if (!(s.sim.control_period >= 0) || !std::isfinite(s.sim.control_period))
+    bad(fmt::format("sim.control_period: must be >= 0 (0: law at every RK stage), got {}", s.sim.control_period));
+  if (s.sim.control_period > 0 && s.sim.control_period < s.sim.dt)
+    bad(fmt::format("sim.control_period: {} is shorter than dt = {}", s.sim.control_period, s.sim.dt));
+  if (auto p = gains_problem(s.gains, s.sim.dt)) bad(*p);
+  if (auto p = task_problem(s.task)) bad(*p);
+  if (!(s.limits.min_abs_s3 >= 0 && s.limits.min_abs_s3 < 1)) bad(fmt::format("regularity.min_abs_s3: must be in [0, 1), got {}", s.limits.min_abs_s3));
+  if (!(s.limits.min_rho >= 0) || !std::isfinite(s.limits.min_rho)) bad(fmt::format("regularity.min_rho: must be >= 0, got {}", s.limits.min_rho));
+  if (!(s.limits.max_cond >= 1)) bad(fmt::format("regularity.max_cond: must be >= 1, got {}", s.limits.max_cond));
+  if (const auto* o = std::get_if<OrbitPlacement>(&s.initial)) {
+    if (!(o->radius > 0)) bad(fmt::format("initial.orbit.radius: must be positive, got {}", o->radius));
+    orbit_speed(s.vehicle, s.task);  // throws if the altitude is not above the target
+  }
+}
+
+}  // namespace sightline

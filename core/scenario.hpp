@@ -1,0 +1,68 @@
+// Scenarios: vehicle, task, initial state, gains and run settings. Built-ins `orbit` and
+// `vertical-kick`, or a YAML file with the schema of DESIGN.md Sec. 3 (every key optional,
+// defaults are the paper's; anything unknown, mistyped or out of range is an error).
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+#include "core/laws.hpp"
+#include "core/metrics.hpp"
+
+namespace sightline {
+
+// Thrown for a bad scenario or setting; the message names the field and the value.
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Placement on the line-of-sight orbit (DESIGN.md Sec. 2): b1 on the target, b2 horizontal,
+// horizontal radius `radius` about the target, tangential speed speed_scale * sqrt(g (z0 - z*)),
+// plus `vertical_speed` along e3. Omega makes mu_yaw = mu_pitch = 0.
+struct OrbitPlacement {
+  double radius = 0.9;
+  double angle_deg = 20.0;
+  double speed_scale = 1.0;
+  double vertical_speed = 0.0;
+};
+
+struct SimSettings {
+  double dt = 1e-3;
+  double duration = 10.0;
+  LawKind law = LawKind::Vnhc;
+  double control_period = 0.0;  // > 0: sampled-data mode, input held for this long
+};
+
+struct Scenario {
+  std::string name = "orbit";
+  VehicleParams vehicle;
+  Task task;
+  std::variant<OrbitPlacement, State> initial = OrbitPlacement{};
+  Gains gains;
+  SimSettings sim;
+  RegularityLimits limits;
+};
+
+// The relative equilibrium itself, for tests and the GUI's reference circle.
+State orbit_state(const VehicleParams& vp, const Task& task, const OrbitPlacement& o);
+// Tangential speed of the line-of-sight orbit; throws if the altitude is not above the target.
+double orbit_speed(const VehicleParams& vp, const Task& task);
+
+State initial_state(const Scenario& s);
+
+// "orbit", "vertical-kick", or a path to a YAML file.
+Scenario load_scenario(const std::string& name_or_path);
+Scenario builtin_scenario(const std::string& name);  // throws ConfigError if unknown
+Scenario parse_scenario_yaml(const std::string& text, const std::string& source_name);
+
+// Checks everything parse-independent: positive mass/inertia/dt, finite numbers, gains
+// that are non-negative and not too stiff for dt, orbit feasibility. Throws ConfigError.
+void validate(const Scenario& s);
+// Gains: finite, >= 0, and k dt <= kMaxGainTimesDt (RK4 stays stable and accurate).
+constexpr double kMaxGainTimesDt = 0.5;
+std::optional<std::string> gains_problem(const Gains& g, double dt);
+std::optional<std::string> task_problem(const Task& t);
+
+}  // namespace sightline

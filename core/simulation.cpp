@@ -1,0 +1,83 @@
+#include "core/simulation.hpp"
+
+#include <cmath>
+
+namespace sightline {
+
+Simulation::Simulation(Scenario s) { reset(std::move(s)); }
+
+void Simulation::reset(Scenario s) {
+  validate(s);
+  scenario_ = std::move(s);
+  x_ = initial_state(scenario_);
+  steps_ = 0;
+  next_control_step_ = 0;
+  refresh_sample();
+}
+
+std::uint64_t Simulation::total_steps() const {
+  return std::uint64_t(std::llround(scenario_.sim.duration / scenario_.sim.dt));
+}
+
+void Simulation::refresh_sample() {
+  const KinematicState<double> k = to_kinematic(x_);
+  const LawContext c = context();
+  Sample& s = sample_;
+  s.seq = steps_;
+  s.t = time();
+  s.x = x_;
+  s.m = evaluate_metrics(k, c.vehicle, c.task);
+  const bool sampled = scenario_.sim.control_period > 0;
+  if (sampled && steps_ >= next_control_step_) {
+    held_ = compute_inputs(scenario_.sim.law, k, c);
+    next_control_step_ = steps_ + std::uint64_t(std::max<long long>(
+                                      1, std::llround(scenario_.sim.control_period / scenario_.sim.dt)));
+  }
+  s.u = sampled ? held_ : compute_inputs(scenario_.sim.law, k, c);
+  s.gains = c.gains;
+  s.task = c.task;
+  s.law = scenario_.sim.law;
+  s.regularity = regularity_flags(s.m, scenario_.limits);
+  if (!(std::isfinite(s.u.f) && s.u.tau.allFinite())) s.regularity |= kNonFinite;
+}
+
+bool Simulation::step() {
+  if (!sample_.regular()) return false;
+  const bool sampled = scenario_.sim.control_period > 0;
+  const InputPolicy policy{scenario_.sim.law, sampled ? &held_ : nullptr};
+  if (!rk4_step(x_, scenario_.sim.dt, context(), policy)) {
+    sample_.regularity |= kNonFinite;
+    return false;
+  }
+  ++steps_;
+  refresh_sample();
+  return true;
+}
+
+void Simulation::set_gains(const Gains& g) {
+  scenario_.gains = g;
+  next_control_step_ = steps_;  // a held input is recomputed with the new gains
+  refresh_sample();
+}
+
+void Simulation::set_task(const Task& t) {
+  scenario_.task = t;
+  next_control_step_ = steps_;
+  refresh_sample();
+}
+
+void Simulation::set_law(LawKind law) {
+  scenario_.sim.law = law;
+  next_control_step_ = steps_;
+  refresh_sample();
+}
+
+void Simulation::apply_kick(const Kick& k) {
+  x_.v += k.delta_v;
+  const double angle = k.delta_angle.norm();
+  if (angle > 0) x_.q = (x_.q * Quat(Eigen::AngleAxisd(angle, k.delta_angle / angle))).normalized();
+  next_control_step_ = steps_;
+  refresh_sample();
+}
+
+}  // namespace sightline

@@ -1,0 +1,67 @@
+// One simulated vehicle: scenario, state, clock and the live-tunable settings. Stepping is
+// synchronous and allocation-free; threads live elsewhere (core/runner.hpp).
+#pragma once
+
+#include <cstdint>
+
+#include "core/integrator.hpp"
+#include "core/scenario.hpp"
+
+namespace sightline {
+
+// Everything one logged step says about the vehicle (a CSV row, a DDS sample, a plot point).
+struct Sample {
+  std::uint64_t seq = 0;  // step index since the last reset
+  double t = 0;
+  State x;
+  Inputs u;  // what the law commands at x (the held input in sampled-data mode)
+  Metrics m;
+  Gains gains;
+  Task task;
+  LawKind law = LawKind::Vnhc;
+  std::uint32_t regularity = kRegular;  // RegularityFlag bits
+  bool regular() const { return regularity == kRegular; }
+};
+
+// A deliberate off-manifold perturbation (the GUI's "kick").
+struct Kick {
+  Vec3 delta_v = Vec3::Zero();      // added to the world velocity
+  Vec3 delta_angle = Vec3::Zero();  // body-frame rotation vector applied to R
+};
+
+class Simulation {
+ public:
+  explicit Simulation(Scenario s);  // validates; throws ConfigError
+
+  const Scenario& scenario() const { return scenario_; }
+  const State& state() const { return x_; }
+  double time() const { return double(steps_) * scenario_.sim.dt; }
+  std::uint64_t steps() const { return steps_; }
+  std::uint64_t total_steps() const;  // duration / dt, rounded
+
+  // The sample at the current state. Also tells whether the state is regular.
+  const Sample& sample() const { return sample_; }
+
+  // Advances one dt. Returns false, leaving the state as it was, when the current state is
+  // outside the regular set or the step would produce a non-finite value.
+  bool step();
+
+  void set_gains(const Gains& g);  // caller validated (gains_problem)
+  void set_task(const Task& t);    // caller validated (task_problem)
+  void set_law(LawKind law);
+  void apply_kick(const Kick& k);
+  void reset(Scenario s);          // validates; throws ConfigError
+
+ private:
+  void refresh_sample();
+  LawContext context() const { return {scenario_.vehicle, scenario_.task, scenario_.gains}; }
+
+  Scenario scenario_;
+  State x_;
+  std::uint64_t steps_ = 0;
+  Sample sample_;
+  Inputs held_;                       // sampled-data mode: the input being held
+  std::uint64_t next_control_step_ = 0;
+};
+
+}  // namespace sightline

@@ -1,0 +1,111 @@
+// The generic virtual-constraint law of paper Sec. II.C as a reusable piece.
+//
+// A task supplies M residual functions mu(x), linear in the velocities and templated on the
+// scalar type, and the M inputs it solves for (kInputs); inputs it does not select are held
+// at zero. Along the closed loop mu' = G(x) + A(x) u, where G is the derivative of mu along
+// the drift and column j of A its derivative along input direction j. Both are exact
+// directional derivatives, computed in one forward-mode AutoDiff pass carrying M+1
+// tangents. The law solves A u = -G - K mu; A is singular exactly where transversality
+// fails, so its condition number is the regularity monitor. Adding a task never touches
+// this file.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "core/model.hpp"
+#include "core/pointing_task.hpp"
+
+namespace sightline {
+
+template <int M>
+struct VcSolution {
+  Inputs u;
+  Eigen::Matrix<double, M, 1> mu;
+  Eigen::Matrix<double, M, 1> G;
+  Eigen::Matrix<double, M, M> A;
+  double cond = std::numeric_limits<double>::infinity();  // 1-norm condition number of A
+  bool solvable() const { return std::isfinite(cond); }
+};
+
+namespace detail {
+
+constexpr int kFlat = 18;  // p(3), v(3), R(9, column-major), Omega(3)
+using Flat = Eigen::Matrix<double, kFlat, 1>;
+
+inline Flat flatten(const KinematicState<double>& x) {
+  Flat out;
+  out << x.p, x.v, Eigen::Map<const Eigen::Matrix<double, 9, 1>>(x.R.data()), x.omega;
+  return out;
+}
+
+// Tangent of the state along input channel c with unit input.
+inline Flat input_direction(InputChannel c, const KinematicState<double>& x,
+                            const VehicleParams& vp) {
+  Flat d = Flat::Zero();
+  switch (c) {
+    case InputChannel::Thrust: d.segment<3>(3) = x.R.col(2) / vp.mass; break;
+    case InputChannel::Tau1: d(15) = 1.0 / vp.inertia.x(); break;
+    case InputChannel::Tau2: d(16) = 1.0 / vp.inertia.y(); break;
+    case InputChannel::Tau3: d(17) = 1.0 / vp.inertia.z(); break;
+  }
+  return d;
+}
+
+inline void assign_input(Inputs& u, InputChannel c, double value) {
+  switch (c) {
+    case InputChannel::Thrust: u.f = value; break;
+    case InputChannel::Tau1: u.tau.x() = value; break;
+    case InputChannel::Tau2: u.tau.y() = value; break;
+    case InputChannel::Tau3: u.tau.z() = value; break;
+  }
+}
+
+}  // namespace detail
+
+// Solves A u = -G - diag(k) mu for the task's selected inputs at state x.
+template <class TaskT>
+VcSolution<TaskT::kResiduals> solve_virtual_constraint(
+    const TaskT& task, const KinematicState<double>& x, const VehicleParams& vp,
+    const Eigen::Matrix<double, TaskT::kResiduals, 1>& k) {
+  constexpr int M = TaskT::kResiduals;
+  static_assert(M >= 1 && M <= 4 && int(TaskT::kInputs.size()) == M,
+                "a task selects as many inputs as it has residuals (at most 4)");
+  using Tangents = Eigen::Matrix<double, M + 1, 1>;
+  using AD = Eigen::AutoDiffScalar<Tangents>;
+
+  // Tangent 0: the drift (unselected inputs are zero); tangents 1..M: input directions.
+  Eigen::Matrix<double, detail::kFlat, M + 1> dirs;
+  dirs.col(0) = detail::flatten(vector_field<double>(x, vp, 0.0, Vec3::Zero()));
+  for (int j = 0; j < M; ++j) dirs.col(j + 1) = detail::input_direction(TaskT::kInputs[j], x, vp);
+
+  const detail::Flat flat = detail::flatten(x);
+  Eigen::Matrix<AD, detail::kFlat, 1> ad;
+  for (int i = 0; i < detail::kFlat; ++i) ad(i) = AD(flat(i), dirs.row(i).transpose());
+  KinematicState<AD> xs{ad.template segment<3>(0), ad.template segment<3>(3),
+                        Eigen::Map<const Eigen::Matrix<AD, 3, 3>>(ad.data() + 6),
+                        ad.template segment<3>(15)};
+
+  const Eigen::Matrix<AD, M, 1> mu = task.residuals(xs);
+  VcSolution<M> s;
+  for (int a = 0; a < M; ++a) {
+    s.mu(a) = mu(a).value();
+    s.G(a) = mu(a).derivatives()(0);
+    s.A.row(a) = mu(a).derivatives().template tail<M>().transpose();
+  }
+
+  const Eigen::PartialPivLU<Eigen::Matrix<double, M, M>> lu(s.A);
+  const double det = lu.determinant();
+  if (!(std::isfinite(det) && det != 0.0)) return s;  // not transversal: cond stays infinite
+  const Eigen::Matrix<double, M, M> inv = lu.inverse();
+  const auto norm1 = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
+  s.cond = norm1(s.A) * norm1(inv);
+  const Eigen::Matrix<double, M, 1> u = lu.solve(-s.G - k.cwiseProduct(s.mu));
+  for (int j = 0; j < M; ++j) detail::assign_input(s.u, TaskT::kInputs[j], u(j));
+  return s;
+}
+
+}  // namespace sightline
