@@ -1,2 +1,10 @@
 add_executable(sightline-sim sightline_sim.cpp)
 target_link_libraries(sightline-sim PRIVATE sightline_core CLI11::CLI11 sightline_warnings)
+if(SIGHTLINE_WITH_DDS)
+  target_link_libraries(sightline-sim PRIVATE sightline_dds)
+  target_compile_definitions(sightline-sim PRIVATE SIGHTLINE_HAVE_DDS=1)
+  include(dds_tools.cmake)   # sightline-echo, sightline-cmd
+endif()
+if(SIGHTLINE_WITH_GUI)
+  add_subdirectory(gui)      # sightline
+endif()

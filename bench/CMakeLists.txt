@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+include(core_bench.cmake)
+if(SIGHTLINE_WITH_DDS)
+  include(dds_bench.cmake)
+endif()
+if(SIGHTLINE_WITH_GUI)
+  include(gui_bench.cmake)
+endif()
