@@ -2,7 +2,6 @@
 add_library(sightline_core STATIC
   command.cpp
   csv.cpp
-  integrator.cpp
   laws.cpp
   metrics.cpp
   runner.cpp

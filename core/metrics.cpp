@@ -44,9 +44,9 @@ std::string describe_regularity(std::uint32_t flags, const Metrics& m, const Reg
   std::string out;
   const auto add = [&](std::string s) { out += (out.empty() ? "" : "; ") + s; };
   if (flags & kNonFinite) add("non-finite state or input");
-  if (flags & kS3Low) add(fmt::format("|e3'b3| = {:.3g} < {:.3g} (thrust axis horizontal)", std::abs(m.s3), lim.min_abs_s3));
-  if (flags & kRhoLow) add(fmt::format("rho = {:.3g} < {:.3g} (too close to the target)", m.rho, lim.min_rho));
-  if (flags & kCondHigh) add(fmt::format("cond(A) = {:.3g} > {:.3g}", m.cond, lim.max_cond));
+  if (flags & kS3Low) add(fmt::format("|e3'b3| = {:.6g} < {:.6g} (thrust axis horizontal)", std::abs(m.s3), lim.min_abs_s3));
+  if (flags & kRhoLow) add(fmt::format("rho = {:.6g} < {:.6g} (too close to the target)", m.rho, lim.min_rho));
+  if (flags & kCondHigh) add(fmt::format("cond(A) = {:.6g} > {:.6g}", m.cond, lim.max_cond));
   return out;
 }
 

@@ -43,9 +43,14 @@ void Simulation::refresh_sample() {
 
 bool Simulation::step() {
   if (!sample_.regular()) return false;
-  const bool sampled = scenario_.sim.control_period > 0;
-  const InputPolicy policy{scenario_.sim.law, sampled ? &held_ : nullptr};
-  if (!rk4_step(x_, scenario_.sim.dt, context(), policy)) {
+  const LawContext c = context();
+  const LawKind law = scenario_.sim.law;
+  const bool ok =
+      scenario_.sim.control_period > 0
+          ? rk4_step(x_, scenario_.sim.dt, c.vehicle, [&](const KinematicState<double>&) { return held_; })
+          : rk4_step(x_, scenario_.sim.dt, c.vehicle,
+                     [&](const KinematicState<double>& k) { return compute_inputs(law, k, c); });
+  if (!ok) {
     sample_.regularity |= kNonFinite;
     return false;
   }

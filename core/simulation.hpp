@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "core/integrator.hpp"
+#include "core/laws.hpp"
 #include "core/scenario.hpp"
 
 namespace sightline {

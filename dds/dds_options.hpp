@@ -1,6 +1,7 @@
 // Settings shared by every Sightline DDS participant.
 #pragma once
 
+#include <chrono>
 #include <string>
 
 namespace sightline::net {
@@ -11,6 +12,14 @@ struct DdsOptions {
   bool allow_remote_commands = false; // sim side: without it every command is refused
   std::string qos_file;               // empty: the profile file shipped with Sightline
   unsigned publish_every = 1;         // sim side: publish every N-th step's sample
+
+  // Additions (issue 3):
+  // Participant profile of the QoS file: "sightline_participant" (SHM on the host + UDPv4, the
+  // default when empty) or "sightline_participant_udp" (UDPv4 only).
+  std::string participant_profile;
+  // Sim side: how long the publisher thread sleeps when the ring holds nothing new. Bounds the
+  // added step-to-wire latency; the sim thread never waits on it either way.
+  std::chrono::microseconds publish_poll{100};
 };
 
 }  // namespace sightline::net

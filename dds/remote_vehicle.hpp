@@ -18,7 +18,9 @@ namespace sightline::net {
 
 class RemoteVehicle {
  public:
-  explicit RemoteVehicle(const DdsOptions& options);  // options.vehicle_id: the one to follow
+  // options.vehicle_id: the one to follow (empty: every vehicle's samples go into the ring).
+  // Throws std::runtime_error if the participant cannot be created.
+  explicit RemoteVehicle(const DdsOptions& options);
   ~RemoteVehicle();
   RemoteVehicle(const RemoteVehicle&) = delete;
   RemoteVehicle& operator=(const RemoteVehicle&) = delete;
@@ -31,6 +33,19 @@ class RemoteVehicle {
   std::optional<CommandAck> poll_ack();
   // Blocking convenience for the CLI: nullopt if no ack arrived within `timeout`.
   std::optional<CommandAck> send_and_wait(const CommandBody& body, std::chrono::milliseconds timeout);
+
+  // Additions (issue 3).
+  // send_and_wait(), in detail: waits (within `timeout`) until a sim's command reader and ack
+  // writer are matched, sends, and resends the same command id every 250 ms until the target
+  // sim answers (a sim applies an id once and answers repeats again). A refusal from a sim
+  // that is not the target ("unknown vehicle") is returned once every matched sim refused,
+  // or at the deadline if nothing better came.
+  bool command_channel_ready() const;  // a command reader and an ack writer are matched
+  bool wait_command_channel(std::chrono::milliseconds timeout);
+  // The newest received sample of the followed vehicle (what sightline-cmd fills gains from).
+  std::optional<Sample> latest() const;
+  bool wait_for_state(std::chrono::milliseconds timeout) const;
+  std::uint64_t received() const;  // samples of the followed vehicle received so far
 
  private:
   struct Impl;

@@ -1,0 +1,30 @@
+# Core unit tests: one binary for the math (label core), one for the threaded pieces (label
+# tsan: the CI also runs it under ThreadSanitizer),
+# one that drives sightline-sim as a user would.
+add_executable(core_math_tests
+  core/damping_test.cpp
+  core/erratum_test.cpp
+  core/generic_solver_test.cpp
+  core/integrator_test.cpp
+  core/orbit_test.cpp
+  core/scenario_test.cpp
+)
+target_link_libraries(core_math_tests PRIVATE sightline_core GTest::gtest_main sightline_warnings)
+target_include_directories(core_math_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(core_math_tests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
+
+add_executable(core_thread_tests
+  core/runner_test.cpp
+  core/sample_ring_test.cpp
+)
+target_link_libraries(core_thread_tests PRIVATE sightline_core GTest::gtest_main sightline_warnings)
+target_include_directories(core_thread_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(core_thread_tests PROPERTIES LABELS "tsan" DISCOVERY_TIMEOUT 60)
+
+add_executable(sim_cli_tests core/sim_cli_test.cpp)
+target_link_libraries(sim_cli_tests PRIVATE sightline_core GTest::gtest_main sightline_warnings)
+target_include_directories(sim_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sim_cli_tests PRIVATE
+  SIGHTLINE_SIM_BIN="$<TARGET_FILE:sightline-sim>" SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sim_cli_tests sightline-sim)
+gtest_discover_tests(sim_cli_tests PROPERTIES LABELS "cli" DISCOVERY_TIMEOUT 60)

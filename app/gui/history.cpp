@@ -1,0 +1,43 @@
+#include "app/gui/history.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sightline::gui {
+
+History::History(std::size_t capacity) : t_(std::max<std::size_t>(capacity, 2)) {
+  for (auto& c : ch_) c.assign(t_.size(), 0.0f);
+}
+
+void History::push(const Sample& s) {
+  std::size_t k;
+  if (size_ < t_.size()) {
+    k = slot(size_);
+    ++size_;
+  } else {
+    k = start_;
+    start_ = (start_ + 1) % t_.size();
+  }
+  t_[k] = s.t;
+  const float v[kChannelCount] = {float(s.m.e_pt),   float(s.m.e_z),       float(s.m.mu_z),
+                                  float(s.m.mu_yaw), float(s.m.mu_pitch),  float(s.u.f),
+                                  float(s.u.tau.y()), float(s.u.tau.z()), float(std::abs(s.m.s3)),
+                                  float(s.m.rho)};
+  for (int c = 0; c < kChannelCount; ++c) ch_[std::size_t(c)][k] = v[c];
+}
+
+void History::clear() { start_ = size_ = 0; }
+
+std::size_t History::lower_bound(double t) const {
+  std::size_t lo = 0, hi = size_;
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (time(mid) < t)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+
+}  // namespace sightline::gui

@@ -1,0 +1,51 @@
+// Bounded plot history (DESIGN.md Sec. 4: 60 s at 1 kHz): a ring of the plotted channels as
+// floats plus the sample times, oldest first by index. Memory is fixed at construction.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "core/simulation.hpp"
+
+namespace sightline::gui {
+
+enum Channel : int {
+  kEpt,      // pointing error |b1 + p_hat|
+  kEz,       // altitude error |e3'p - z0|
+  kMuZ,      // residuals
+  kMuYaw,
+  kMuPitch,
+  kThrust,   // f
+  kTau2,
+  kTau3,
+  kS3,       // |e3'b3|
+  kRho,      // rho
+  kChannelCount
+};
+
+class History {
+ public:
+  explicit History(std::size_t capacity = 60000);
+
+  void push(const Sample& s);
+  void clear();
+
+  std::size_t size() const { return size_; }
+  std::size_t capacity() const { return t_.size(); }
+  // i in [0, size): 0 is the oldest kept sample.
+  double time(std::size_t i) const { return t_[slot(i)]; }
+  float value(int channel, std::size_t i) const { return ch_[std::size_t(channel)][slot(i)]; }
+  double last_time() const { return size_ ? time(size_ - 1) : 0.0; }
+  // First index whose time is >= t (size() if none).
+  std::size_t lower_bound(double t) const;
+
+ private:
+  std::size_t slot(std::size_t i) const { return (start_ + i) % t_.size(); }
+
+  std::vector<double> t_;
+  std::array<std::vector<float>, kChannelCount> ch_;
+  std::size_t start_ = 0, size_ = 0;
+};
+
+}  // namespace sightline::gui

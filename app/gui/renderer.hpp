@@ -1,0 +1,73 @@
+// The 3D view: ground grid, target marker, translucent altitude plane z = z0, the
+// line-of-sight orbit arc, the flown trail (fading), the quadrotor (body, four arms, rotors)
+// with its body axes b1 red / b2 green / b3 blue, and the line of sight coloured by the
+// pointing error. It draws into whatever framebuffer is bound; it knows nothing of windows,
+// EGL or ImGui (the two context pieces live in gl_context.hpp).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "app/gui/camera.hpp"
+#include "core/simulation.hpp"
+
+namespace sightline::gui {
+
+struct SceneInput {
+  State vehicle;
+  Vec3 target = Vec3::Zero();
+  double altitude = 0.58;    // z0
+  double arc_radius = 0.9;   // the line-of-sight orbit drawn at z0 about the target
+  double pointing_error = 0; // e_pt, colours the line of sight
+  std::span<const Vec3f> trail;  // oldest first; faded towards the oldest
+  bool regular = true;
+};
+
+// Colours of the scene (RGBA in [0,1]); the tests look for them.
+namespace colors {
+inline constexpr float background[3] = {0.085f, 0.095f, 0.125f};
+inline constexpr float b1[3] = {0.95f, 0.18f, 0.16f};
+inline constexpr float b2[3] = {0.25f, 0.85f, 0.30f};
+inline constexpr float b3[3] = {0.25f, 0.50f, 1.00f};
+inline constexpr float arc[3] = {0.35f, 0.90f, 1.00f};
+inline constexpr float plane[4] = {0.35f, 0.60f, 1.00f, 0.16f};
+inline constexpr float target[3] = {1.00f, 0.78f, 0.20f};
+inline constexpr float trail[3] = {0.95f, 0.55f, 1.00f};
+}  // namespace colors
+
+// Sizes of the drawn model (m).
+inline constexpr float kAxisLength = 0.30f;
+inline constexpr float kArmLength = 0.15f;
+
+class SceneRenderer {
+ public:
+  SceneRenderer();  // needs a current GL 3.3 context; compiles the embedded shaders (throws)
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  // Clears `vp` of the bound framebuffer (fb_height tall) and draws the scene into it.
+  void draw(const SceneInput& scene, const OrbitCamera& camera, const Viewport& vp, int fb_height);
+
+  // The camera matrices of the last draw (for picking and for tests).
+  const Mat4f& view_projection() const { return view_projection_; }
+  const Viewport& viewport() const { return viewport_; }
+  std::size_t vertex_count() const { return vertex_count_; }
+
+  struct Vertex {
+    float x, y, z, r, g, b, a;
+  };
+
+ private:
+  void upload_and_draw(const std::vector<Vertex>& v, unsigned mode);
+
+  std::uint32_t program_ = 0, vao_ = 0, vbo_ = 0;
+  int loc_vp_ = -1, loc_fog_color_ = -1, loc_fog_near_ = -1, loc_fog_far_ = -1;
+  std::vector<Vertex> lines_, solid_, translucent_;  // reused every frame
+  Mat4f view_projection_ = Mat4f::Identity();
+  Viewport viewport_;
+  std::size_t vertex_count_ = 0;
+};
+
+}  // namespace sightline::gui

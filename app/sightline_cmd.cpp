@@ -1,0 +1,137 @@
+// sightline-cmd: sends one command to a Sightline sim over DDS, waits for its acknowledgement
+// and prints it.
+//   sightline-cmd [--domain N] [--vehicle ID] [--timeout S] SUBCOMMAND
+//     gains [--k-z K] [--k-yaw K] [--k-pitch K]   omitted gains keep the value the sim last
+//                                                 published (read from sightline/state)
+//     task [--altitude Z] [--target X,Y,Z]        same for the omitted half of the task
+//     reset SCENARIO | pause | resume | step [N] | speed X | law NAME
+// Exit: 0 accepted, 4 refused (the reason is printed), 5 no acknowledgement (or, for a partial
+// gains/task, no state to fill it from) within --timeout, 2 bad arguments.
+#include <cmath>
+#include <iostream>
+#include <optional>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "app/sim_options.hpp"
+#include "dds/remote_vehicle.hpp"
+#include "dds/shutdown.hpp"
+
+namespace {
+
+constexpr int kExitRefused = 4, kExitNoAck = 5, kExitError = 1;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sightline;
+  CLI::App app{"sightline-cmd: send one command to a Sightline sim over DDS and print its acknowledgement"};
+  app.require_subcommand(1, 1);
+  net::DdsOptions dds;
+  double timeout = 5.0;
+  app.add_option("--domain", dds.domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
+  app.add_option("--vehicle", dds.vehicle_id, "vehicle_id of the sim to command")->capture_default_str();
+  app.add_option("--timeout", timeout, "seconds to wait for the acknowledgement")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--qos", dds.qos_file, "QoS profile file (default: the built-in dds/sightline_qos.xml)");
+
+  std::optional<double> k_z, k_yaw, k_pitch, altitude;
+  std::vector<double> target;
+  std::string scenario, law;
+  std::uint32_t steps = 1;
+  double speed = 1.0;
+  auto* gains = app.add_subcommand("gains", "set the residual damping gains [1/s] (omitted ones: keep current)");
+  gains->add_option("--k-z", k_z, "altitude residual damping k_z >= 0");
+  gains->add_option("--k-yaw", k_yaw, "yaw residual damping k_yaw >= 0");
+  gains->add_option("--k-pitch", k_pitch, "pitch residual damping k_pitch >= 0");
+  auto* task = app.add_subcommand("task", "set the pointing-altitude task (omitted half: keep current)");
+  task->add_option("--altitude", altitude, "altitude z0 [m]");
+  task->add_option("--target", target, "target position X,Y,Z [m] (world)")->delimiter(',')->expected(3);
+  auto* reset = app.add_subcommand("reset", "reset to a scenario (built-in name, or a YAML file in the sim's directory)");
+  reset->add_option("scenario", scenario, "orbit | vertical-kick | FILE.yaml")->required();
+  auto* pause = app.add_subcommand("pause", "pause the sim");
+  auto* resume = app.add_subcommand("resume", "resume the sim");
+  auto* step = app.add_subcommand("step", "while paused: advance N steps");
+  step->add_option("count", steps, "number of steps")->capture_default_str();
+  auto* speedc = app.add_subcommand("speed", "set the real-time multiplier");
+  speedc->add_option("factor", speed, "speed multiplier")->required();
+  auto* lawc = app.add_subcommand("law", "switch the control law");
+  lawc->add_option("name", law, "vnhc | vnhc-generic")->required();
+  if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
+
+  if (*gains && !k_z && !k_yaw && !k_pitch) {
+    std::cerr << "sightline-cmd: gains: give at least one of --k-z, --k-yaw, --k-pitch\n";
+    return app::kExitBadInput;
+  }
+  if (*task && !altitude && target.empty()) {
+    std::cerr << "sightline-cmd: task: give --altitude and/or --target\n";
+    return app::kExitBadInput;
+  }
+  std::optional<LawKind> law_kind;
+  if (*lawc && !(law_kind = parse_law(law))) {
+    std::cerr << fmt::format("sightline-cmd: law: unknown law '{}' (vnhc, vnhc-generic)\n", law);
+    return app::kExitBadInput;
+  }
+
+  net::install_shutdown_signals();
+  const auto wait = std::chrono::milliseconds(std::llround(timeout * 1000));
+  try {
+    net::RemoteVehicle remote(dds);
+    CommandBody body;
+    const bool partial = (*gains && (!k_z || !k_yaw || !k_pitch)) || (*task && (!altitude || target.empty()));
+    std::optional<Sample> current;
+    if (partial) {
+      if (!remote.wait_for_state(wait) || !(current = remote.latest())) {
+        std::cerr << fmt::format(
+            "sightline-cmd: no state from '{}' on domain {} within {} s to fill the omitted values; "
+            "give all of them\n",
+            dds.vehicle_id, dds.domain, timeout);
+        return kExitNoAck;
+      }
+    }
+    if (*gains) {
+      Gains g = current ? current->gains : Gains{};
+      if (k_z) g.k_z = *k_z;
+      if (k_yaw) g.k_yaw = *k_yaw;
+      if (k_pitch) g.k_pitch = *k_pitch;
+      body = SetGains{g};
+    } else if (*task) {
+      Task t = current ? current->task : Task{};
+      if (altitude) t.altitude = *altitude;
+      if (!target.empty()) t.target = Vec3(target[0], target[1], target[2]);
+      body = SetTask{t};
+    } else if (*reset) {
+      ResetScenario r;
+      r.scenario.name = scenario;  // the sim resolves the name (load_scenario)
+      body = r;
+    } else if (*pause) {
+      body = Pause{};
+    } else if (*resume) {
+      body = Resume{};
+    } else if (*step) {
+      body = StepOnce{steps};
+    } else if (*speedc) {
+      body = SetSpeed{speed};
+    } else if (*lawc) {
+      body = SetLaw{*law_kind};
+    }
+
+    const std::optional<CommandAck> ack = remote.send_and_wait(body, wait);
+    if (!ack) {
+      std::cerr << fmt::format("sightline-cmd: {}: no acknowledgement from '{}' on domain {} within {} s\n",
+                               command_name(body), dds.vehicle_id, dds.domain, timeout);
+      return kExitNoAck;
+    }
+    if (ack->accepted) {
+      fmt::print("accepted: {} (command {})\n", command_name(body), ack->id);
+      return app::kExitOk;
+    }
+    fmt::print("refused: {} (command {}): {}\n", command_name(body), ack->id, ack->reason);
+    return kExitRefused;
+  } catch (const std::exception& e) {
+    std::cerr << "sightline-cmd: " << e.what() << "\n";
+    return kExitError;
+  }
+}

@@ -1,0 +1,24 @@
+# The Fast DDS layer: participant + QoS profiles, core <-> wire conversion, the sim side
+# (SimBridge) and the client side (RemoteVehicle). Target: sightline_dds.
+#
+# QoS profiles: dds/sightline_qos.xml is the shipped profile file. Its text is compiled into
+# the library (configure_file below) and loaded with load_XML_profiles_string, so binaries
+# find it without any runtime search path; DdsOptions::qos_file loads an edited copy instead.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/sightline_qos.xml SIGHTLINE_QOS_XML_TEXT)
+if(SIGHTLINE_QOS_XML_TEXT MATCHES "\\)SIGHTLINE_QOS_XML")
+  message(FATAL_ERROR "sightline_qos.xml must not contain the raw-string delimiter")
+endif()
+configure_file(qos_xml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/qos_xml.cpp @ONLY)
+set(SIGHTLINE_QOS_FILE ${CMAKE_CURRENT_SOURCE_DIR}/sightline_qos.xml CACHE INTERNAL "Shipped QoS profiles")
+
+add_library(sightline_dds STATIC
+  convert.cpp
+  participant.cpp
+  remote_vehicle.cpp
+  shutdown.cpp
+  sim_bridge.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/qos_xml.cpp
+)
+target_link_libraries(sightline_dds
+  PUBLIC sightline_core sightline_idl fastrtps fastcdr Threads::Threads
+  PRIVATE fmt::fmt sightline_warnings)

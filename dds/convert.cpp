@@ -1,0 +1,184 @@
+#include "dds/convert.hpp"
+
+#include <exception>
+
+#include <fmt/format.h>
+
+namespace sightline::net {
+namespace {
+
+wire::Vector3 vec(const Vec3& v) {
+  wire::Vector3 w;
+  w.x(v.x());
+  w.y(v.y());
+  w.z(v.z());
+  return w;
+}
+Vec3 vec(const wire::Vector3& w) { return {w.x(), w.y(), w.z()}; }
+
+wire::Gains gains(const Gains& g) {
+  wire::Gains w;
+  w.k_z(g.k_z);
+  w.k_yaw(g.k_yaw);
+  w.k_pitch(g.k_pitch);
+  return w;
+}
+Gains gains(const wire::Gains& w) { return {w.k_z(), w.k_yaw(), w.k_pitch()}; }
+
+wire::Task task(const Task& t) {
+  wire::Task w;
+  w.target(vec(t.target));
+  w.altitude(t.altitude);
+  return w;
+}
+Task task(const wire::Task& w) { return {vec(w.target()), w.altitude()}; }
+
+wire::ControlLaw law(LawKind k) {
+  return k == LawKind::VnhcGeneric ? wire::LAW_VNHC_GENERIC : wire::LAW_VNHC;
+}
+std::optional<LawKind> law(wire::ControlLaw k) {
+  switch (k) {
+    case wire::LAW_VNHC: return LawKind::Vnhc;
+    case wire::LAW_VNHC_GENERIC: return LawKind::VnhcGeneric;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+void to_wire(const Sample& s, wire::VehicleState& w) {
+  w.seq(s.seq);
+  w.t(s.t);
+  w.position(vec(s.x.p));
+  w.velocity(vec(s.x.v));
+  wire::Quaternion q;
+  q.w(s.x.q.w());
+  q.x(s.x.q.x());
+  q.y(s.x.q.y());
+  q.z(s.x.q.z());
+  w.attitude(q);
+  w.body_rates(vec(s.x.omega));
+  w.thrust(s.u.f);
+  w.torque(vec(s.u.tau));
+  w.e_pt(s.m.e_pt);
+  w.e_z(s.m.e_z);
+  w.mu_z(s.m.mu_z);
+  w.mu_yaw(s.m.mu_yaw);
+  w.mu_pitch(s.m.mu_pitch);
+  w.rho(s.m.rho);
+  w.s3(s.m.s3);
+  w.cond(s.m.cond);
+  w.regularity(s.regularity);
+  w.law(law(s.law));
+  w.gains(gains(s.gains));
+  w.task(task(s.task));
+}
+
+Sample from_wire(const wire::VehicleState& w) {
+  Sample s;
+  s.seq = w.seq();
+  s.t = w.t();
+  s.x.p = vec(w.position());
+  s.x.v = vec(w.velocity());
+  // Not normalized: the values are the sender's, bit for bit (CSV rows compare exactly).
+  s.x.q = Quat(w.attitude().w(), w.attitude().x(), w.attitude().y(), w.attitude().z());
+  s.x.omega = vec(w.body_rates());
+  s.u.f = w.thrust();
+  s.u.tau = vec(w.torque());
+  s.m.e_pt = w.e_pt();
+  s.m.e_z = w.e_z();
+  s.m.mu_z = w.mu_z();
+  s.m.mu_yaw = w.mu_yaw();
+  s.m.mu_pitch = w.mu_pitch();
+  s.m.rho = w.rho();
+  s.m.s3 = w.s3();
+  s.m.cond = w.cond();
+  s.regularity = w.regularity();
+  s.law = law(w.law()).value_or(LawKind::Vnhc);
+  s.gains = gains(w.gains());
+  s.task = task(w.task());
+  return s;
+}
+
+wire::Command to_wire(const CommandBody& body, std::uint64_t id, const std::string& target_vehicle) {
+  wire::Command c;
+  c.command_id(id);
+  c.target_vehicle(target_vehicle);
+  struct Visitor {
+    wire::Command& c;
+    void operator()(const SetGains& b) {
+      c.kind(wire::CMD_SET_GAINS);
+      c.gains(gains(b.gains));
+    }
+    void operator()(const SetTask& b) {
+      c.kind(wire::CMD_SET_TASK);
+      c.task(task(b.task));
+    }
+    void operator()(const ResetScenario& b) {
+      c.kind(wire::CMD_RESET_SCENARIO);
+      c.scenario(b.scenario.name);
+    }
+    void operator()(const SetLaw& b) {
+      c.kind(wire::CMD_SET_LAW);
+      c.law(law(b.law));
+    }
+    void operator()(const Pause&) { c.kind(wire::CMD_PAUSE); }
+    void operator()(const Resume&) { c.kind(wire::CMD_RESUME); }
+    void operator()(const StepOnce& b) {
+      c.kind(wire::CMD_STEP);
+      c.step_count(b.count);
+    }
+    void operator()(const SetSpeed& b) {
+      c.kind(wire::CMD_SPEED);
+      c.speed(b.speed);
+    }
+    void operator()(const ApplyKick& b) {
+      c.kind(wire::CMD_KICK);
+      c.kick_delta_v(vec(b.kick.delta_v));
+      c.kick_delta_angle(vec(b.kick.delta_angle));
+    }
+  };
+  std::visit(Visitor{c}, body);
+  return c;
+}
+
+std::optional<CommandBody> from_wire(const wire::Command& c, std::string* problem) {
+  switch (c.kind()) {
+    case wire::CMD_SET_GAINS: return SetGains{gains(c.gains())};
+    case wire::CMD_SET_TASK: return SetTask{task(c.task())};
+    case wire::CMD_RESET_SCENARIO: {
+      const std::string& name = c.scenario();
+      if (name.empty()) {
+        *problem = "reset: empty scenario name";
+        return std::nullopt;
+      }
+      if (name.find_first_of("/\\") != std::string::npos || name.front() == '.') {
+        *problem = fmt::format(
+            "reset: scenario '{}' refused: over DDS only built-in names or a file in the sim's "
+            "working directory are accepted",
+            name);
+        return std::nullopt;
+      }
+      try {
+        return ResetScenario{load_scenario(name)};
+      } catch (const std::exception& e) {  // ConfigError, or a YAML/IO error
+        *problem = e.what();
+        return std::nullopt;
+      }
+    }
+    case wire::CMD_PAUSE: return Pause{};
+    case wire::CMD_RESUME: return Resume{};
+    case wire::CMD_STEP: return StepOnce{c.step_count()};
+    case wire::CMD_SPEED: return SetSpeed{c.speed()};
+    case wire::CMD_SET_LAW: {
+      if (auto l = law(c.law())) return SetLaw{*l};
+      *problem = fmt::format("set-law: unknown law {}", static_cast<std::uint32_t>(c.law()));
+      return std::nullopt;
+    }
+    case wire::CMD_KICK: return ApplyKick{Kick{vec(c.kick_delta_v()), vec(c.kick_delta_angle())}};
+  }
+  *problem = fmt::format("unknown command kind {}", static_cast<std::uint32_t>(c.kind()));
+  return std::nullopt;
+}
+
+}  // namespace sightline::net

@@ -1,0 +1,119 @@
+#include "dds/participant.hpp"
+
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fmt/format.h>
+
+#include "sightlinePubSubTypes.h"
+
+namespace sightline::net {
+namespace {
+
+using fdds::DomainParticipantFactory;
+using fdds::ReturnCode_t;
+
+std::mutex g_load_mutex;
+bool g_loaded = false;
+std::string g_loaded_from;  // "" = embedded
+
+template <class PubSubType>
+void register_type(fdds::DomainParticipant* p, const char* wire_name) {
+  fdds::TypeSupport type(new PubSubType());
+  type->setName(wire_name);  // the contract's name, not the C++ namespace sightline::wire
+  type->auto_fill_type_object(false);
+  type->auto_fill_type_information(false);
+  if (type.register_type(p) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(fmt::format("DDS: cannot register type {}", wire_name));
+}
+
+}  // namespace
+
+void load_qos_profiles(const std::string& qos_file) {
+  std::lock_guard lock(g_load_mutex);
+  if (g_loaded) {
+    if (qos_file != g_loaded_from && !qos_file.empty())
+      throw std::runtime_error(fmt::format(
+          "DDS: QoS profiles were already loaded from {} in this process; cannot load '{}' too",
+          g_loaded_from.empty() ? "the built-in profile" : "'" + g_loaded_from + "'", qos_file));
+    return;
+  }
+  auto* f = DomainParticipantFactory::get_instance();
+  f->load_profiles();  // Fast DDS's own default files (FASTRTPS_DEFAULT_PROFILES_FILE, ...)
+  if (!qos_file.empty()) {
+    if (f->load_XML_profiles_file(qos_file) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(fmt::format("DDS: cannot load QoS profile file '{}'", qos_file));
+  } else {
+    const char* xml = embedded_qos_xml();
+    if (f->load_XML_profiles_string(xml, std::strlen(xml)) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("DDS: cannot load the built-in QoS profiles (dds/sightline_qos.xml)");
+  }
+  g_loaded = true;
+  g_loaded_from = qos_file;
+}
+
+Participant::Participant(const DdsOptions& o, const std::string& role) {
+  if (o.domain < 0 || o.domain > 232)
+    throw std::runtime_error(fmt::format("--domain must be in [0, 232], got {}", o.domain));
+  load_qos_profiles(o.qos_file);
+  auto* f = DomainParticipantFactory::get_instance();
+  const std::string profile = o.participant_profile.empty() ? kDefaultParticipantProfile : o.participant_profile;
+  fdds::DomainParticipantQos qos;
+  if (f->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(fmt::format("DDS: no participant profile '{}' in the QoS profiles", profile));
+  qos.name(fmt::format("sightline-{}:{}", role, o.vehicle_id));
+  participant = f->create_participant(o.domain, qos);
+  if (!participant) throw std::runtime_error(fmt::format("DDS: cannot create a participant on domain {}", o.domain));
+  try {
+    register_type<sightline::wire::VehicleStatePubSubType>(participant, kStateType);
+    register_type<sightline::wire::CommandPubSubType>(participant, kCommandType);
+    register_type<sightline::wire::CommandAckPubSubType>(participant, kAckType);
+    publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    state_topic = participant->create_topic(kStateTopic, kStateType, fdds::TOPIC_QOS_DEFAULT);
+    command_topic = participant->create_topic(kCommandTopic, kCommandType, fdds::TOPIC_QOS_DEFAULT);
+    ack_topic = participant->create_topic(kAckTopic, kAckType, fdds::TOPIC_QOS_DEFAULT);
+    if (!publisher || !subscriber || !state_topic || !command_topic || !ack_topic)
+      throw std::runtime_error("DDS: cannot create the publisher, subscriber or topics");
+  } catch (...) {
+    participant->delete_contained_entities();
+    f->delete_participant(participant);
+    throw;
+  }
+}
+
+Participant::~Participant() {
+  if (!participant) return;
+  participant->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant);
+}
+
+fdds::DataWriter* Participant::writer(fdds::Topic* topic, const char* profile, fdds::DataWriterListener* listener,
+                                      const fdds::StatusMask& mask) {
+  fdds::DataWriterQos qos;
+  if (publisher->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(fmt::format("DDS: no data_writer profile '{}'", profile));
+  fdds::DataWriter* w = publisher->create_datawriter(topic, qos, listener, mask);
+  if (!w) throw std::runtime_error(fmt::format("DDS: cannot create a writer on {}", topic->get_name()));
+  return w;
+}
+
+fdds::DataReader* Participant::reader(fdds::Topic* topic, const char* profile, fdds::DataReaderListener* listener,
+                                      const fdds::StatusMask& mask) {
+  fdds::DataReaderQos qos;
+  if (subscriber->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(fmt::format("DDS: no data_reader profile '{}'", profile));
+  fdds::DataReader* r = subscriber->create_datareader(topic, qos, listener, mask);
+  if (!r) throw std::runtime_error(fmt::format("DDS: cannot create a reader on {}", topic->get_name()));
+  return r;
+}
+
+void Participant::delete_endpoints() {
+  if (publisher) publisher->delete_contained_entities();
+  if (subscriber) subscriber->delete_contained_entities();
+}
+
+}  // namespace sightline::net

@@ -1,0 +1,67 @@
+// Internal to sightline_dds: one DomainParticipant with Sightline's three topics, created from
+// the QoS profiles (embedded dds/sightline_qos.xml, or DdsOptions::qos_file), torn down in
+// the right order. Not part of the public interface (sim_bridge.hpp, remote_vehicle.hpp).
+#pragma once
+
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include "dds/dds_options.hpp"
+
+namespace sightline::net {
+
+namespace fdds = eprosima::fastdds::dds;  // not `dds`: Fast DDS declares a global namespace dds
+
+inline constexpr const char* kStateTopic = "sightline/state";
+inline constexpr const char* kCommandTopic = "sightline/command";
+inline constexpr const char* kAckTopic = "sightline/command_ack";
+// Wire type names: the fully scoped names of idl/sightline.idl (the generated C++ lives in
+// sightline::wire, see idl/wrap_module.cmake).
+inline constexpr const char* kStateType = "sightline::VehicleState";
+inline constexpr const char* kCommandType = "sightline::Command";
+inline constexpr const char* kAckType = "sightline::CommandAck";
+
+// Profile names in dds/sightline_qos.xml.
+inline constexpr const char* kDefaultParticipantProfile = "sightline_participant";
+
+// Loads the XML profiles once per process: Fast DDS's default files (load_profiles()), then
+// `qos_file` if given, else the embedded copy of dds/sightline_qos.xml. A later call asking
+// for a different file throws std::runtime_error (profile names can be loaded only once).
+void load_qos_profiles(const std::string& qos_file);
+
+// The embedded text of dds/sightline_qos.xml (generated at configure time).
+const char* embedded_qos_xml();
+
+class Participant {
+ public:
+  // role: a short name for the participant ("sim", "echo", ...). Throws std::runtime_error.
+  Participant(const DdsOptions& o, const std::string& role);
+  ~Participant();  // deletes every entity, then the participant
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  fdds::DataWriter* writer(fdds::Topic* topic, const char* profile,
+                           fdds::DataWriterListener* listener = nullptr,
+                           const fdds::StatusMask& mask = fdds::StatusMask::none());
+  fdds::DataReader* reader(fdds::Topic* topic, const char* profile,
+                           fdds::DataReaderListener* listener = nullptr,
+                           const fdds::StatusMask& mask = fdds::StatusMask::none());
+
+  // Deletes every reader and writer now (their listeners are no longer called afterwards).
+  void delete_endpoints();
+
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+  fdds::Topic* state_topic = nullptr;
+  fdds::Topic* command_topic = nullptr;
+  fdds::Topic* ack_topic = nullptr;
+};
+
+}  // namespace sightline::net

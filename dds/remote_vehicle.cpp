@@ -1,0 +1,219 @@
+#include "dds/remote_vehicle.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <random>
+#include <unordered_set>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "dds/convert.hpp"
+#include "dds/participant.hpp"
+
+namespace sightline::net {
+
+// Threads: Fast DDS listener threads run the callbacks below; the owner's thread calls the
+// public functions. state_mutex_ makes the state listener the ring's single writer even if
+// Fast DDS calls it from two receive threads; ack_mutex_ guards the ack queue.
+struct RemoteVehicle::Impl : fdds::DataReaderListener, fdds::DataWriterListener {
+  explicit Impl(const DdsOptions& o) : opts_(o), ring_(1 << 16), part_(o, "client") {
+    std::random_device rd;
+    id_base_ = (std::uint64_t(rd()) << 32 | rd()) & ~std::uint64_t(0xFFFFF);  // room for 2^20 ids
+    if (id_base_ == 0) id_base_ = 1u << 20;
+    next_id_ = id_base_;
+    const auto reader_mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
+    state_reader_ = part_.reader(part_.state_topic, "sightline_state_reader", this, reader_mask);
+    ack_reader_ = part_.reader(part_.ack_topic, "sightline_ack_reader", this, reader_mask);
+    command_writer_ = part_.writer(part_.command_topic, "sightline_command_writer", this,
+                                   fdds::StatusMask::publication_matched());
+  }
+
+  ~Impl() override { part_.delete_endpoints(); }
+
+  // --- listener callbacks ---------------------------------------------------------------------
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    if (reader == state_reader_) {
+      std::lock_guard lock(state_mutex_);
+      while (reader->take_next_sample(&state_msg_, &info) == fdds::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        if (!opts_.vehicle_id.empty() && state_msg_.vehicle_id() != opts_.vehicle_id) continue;
+        latest_ = from_wire(state_msg_);
+        ring_.push(*latest_);
+        ring_.flush();  // a reader holding the lock is brief; keep written() current
+        received_.fetch_add(1, std::memory_order_release);
+      }
+      state_cv_.notify_all();
+    } else if (reader == ack_reader_) {
+      wire::CommandAck ack;
+      std::lock_guard lock(ack_mutex_);
+      while (reader->take_next_sample(&ack, &info) == fdds::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        const std::uint64_t id = ack.command_id();
+        if (id < id_base_ || id >= next_id_) continue;  // not ours (other clients' acks, history)
+        acks_.push_back(Ack{CommandAck{id, ack.accepted(), ack.reason()}, ack.vehicle_id()});
+        if (acks_.size() > kMaxAcks) acks_.pop_front();
+      }
+      ack_cv_.notify_all();
+    }
+  }
+
+  void on_subscription_matched(fdds::DataReader* reader, const fdds::SubscriptionMatchedStatus& s) override {
+    if (reader == state_reader_) state_writers_.store(s.current_count, std::memory_order_relaxed);
+    if (reader == ack_reader_) ack_writers_.store(s.current_count, std::memory_order_relaxed);
+    std::lock_guard lock(ack_mutex_);
+    ack_cv_.notify_all();
+  }
+
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    command_readers_.store(s.current_count, std::memory_order_relaxed);
+    std::lock_guard lock(ack_mutex_);
+    ack_cv_.notify_all();
+  }
+
+  // --- commands -------------------------------------------------------------------------------
+  struct Ack {
+    CommandAck ack;
+    std::string responder;  // vehicle_id of the sim that answered
+  };
+
+  std::uint64_t send(const CommandBody& body) {
+    std::uint64_t id;
+    {
+      std::lock_guard lock(ack_mutex_);
+      id = next_id_++;
+    }
+    wire::Command c = to_wire(body, id, opts_.vehicle_id);
+    command_writer_->write(&c);  // never under ack_mutex_: the ack may come back on this thread
+    return id;
+  }
+
+  std::optional<CommandAck> poll_ack() {
+    std::lock_guard lock(ack_mutex_);
+    while (!acks_.empty()) {
+      Ack a = std::move(acks_.front());
+      acks_.pop_front();
+      if (a.responder != opts_.vehicle_id) continue;          // another sim refusing
+      if (!answered_.insert(a.ack.id).second) continue;      // duplicate (retransmission)
+      return a.ack;
+    }
+    return std::nullopt;
+  }
+
+  bool channel_ready() const {
+    return command_readers_.load(std::memory_order_relaxed) > 0 && ack_writers_.load(std::memory_order_relaxed) > 0;
+  }
+
+  bool wait_command_channel(std::chrono::milliseconds timeout) {
+    std::unique_lock lock(ack_mutex_);
+    return ack_cv_.wait_for(lock, timeout, [&] { return channel_ready(); });
+  }
+
+  std::optional<CommandAck> send_and_wait(const CommandBody& body, std::chrono::milliseconds timeout) {
+    using Clock = std::chrono::steady_clock;
+    const auto deadline = Clock::now() + timeout;
+    wait_command_channel(timeout);  // a command sent before matching would be lost
+    std::uint64_t id;
+    {
+      std::lock_guard lock(ack_mutex_);
+      id = next_id_++;
+    }
+    const wire::Command c = to_wire(body, id, opts_.vehicle_id);
+    std::optional<CommandAck> foreign;  // a refusal from a sim that is not the target
+    std::unordered_set<std::string> foreign_responders;
+    auto resend_at = Clock::now();
+    for (;;) {
+      const auto now = Clock::now();
+      if (now >= resend_at) {
+        // Resent until answered: the sim answers a repeated id again without applying it twice.
+        command_writer_->write(const_cast<wire::Command*>(&c));
+        resend_at = now + kResend;
+      }
+      std::unique_lock lock(ack_mutex_);
+      for (auto it = acks_.begin(); it != acks_.end();) {
+        if (it->ack.id != id) {
+          ++it;
+          continue;
+        }
+        if (it->responder == opts_.vehicle_id) {
+          CommandAck a = it->ack;
+          answered_.insert(id);
+          acks_.erase(it);
+          // Drop retransmission duplicates of this id.
+          std::erase_if(acks_, [&](const Ack& x) { return x.ack.id == id; });
+          return a;
+        }
+        if (!foreign) foreign = it->ack;
+        foreign_responders.insert(it->responder);
+        it = acks_.erase(it);
+      }
+      // Every sim we reach said the target is not theirs: no point waiting.
+      const int readers = command_readers_.load(std::memory_order_relaxed);
+      if (foreign && readers > 0 && int(foreign_responders.size()) >= readers) return foreign;
+      if (Clock::now() >= deadline) return foreign;
+      ack_cv_.wait_until(lock, std::min(deadline, resend_at));
+    }
+  }
+
+  std::optional<Sample> latest() const {
+    std::lock_guard lock(state_mutex_);
+    return latest_;
+  }
+
+  bool wait_for_state(std::chrono::milliseconds timeout) const {
+    std::unique_lock lock(state_mutex_);
+    return state_cv_.wait_for(lock, timeout, [&] { return latest_.has_value(); });
+  }
+
+  static constexpr std::size_t kMaxAcks = 1024;
+  static constexpr std::chrono::milliseconds kResend{250};
+
+  DdsOptions opts_;
+  SampleRing ring_;
+  Participant part_;
+  fdds::DataReader* state_reader_ = nullptr;
+  fdds::DataReader* ack_reader_ = nullptr;
+  fdds::DataWriter* command_writer_ = nullptr;
+
+  std::atomic<int> state_writers_{0}, ack_writers_{0}, command_readers_{0};
+  std::atomic<std::uint64_t> received_{0};
+
+  mutable std::mutex state_mutex_;
+  mutable std::condition_variable state_cv_;
+  wire::VehicleState state_msg_;  // guarded by state_mutex_ (take buffer)
+  std::optional<Sample> latest_;  // guarded by state_mutex_
+
+  std::mutex ack_mutex_;
+  std::condition_variable ack_cv_;
+  std::uint64_t id_base_ = 0;           // const after construction
+  std::uint64_t next_id_ = 0;           // guarded by ack_mutex_
+  std::deque<Ack> acks_;                // guarded by ack_mutex_
+  std::unordered_set<std::uint64_t> answered_;  // guarded by ack_mutex_
+};
+
+RemoteVehicle::RemoteVehicle(const DdsOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+RemoteVehicle::~RemoteVehicle() = default;
+
+const SampleRing& RemoteVehicle::samples() const { return impl_->ring_; }
+bool RemoteVehicle::state_writer_matched() const { return impl_->state_writers_.load(std::memory_order_relaxed) > 0; }
+std::uint64_t RemoteVehicle::send(const CommandBody& body) { return impl_->send(body); }
+std::optional<CommandAck> RemoteVehicle::poll_ack() { return impl_->poll_ack(); }
+std::optional<CommandAck> RemoteVehicle::send_and_wait(const CommandBody& body, std::chrono::milliseconds timeout) {
+  return impl_->send_and_wait(body, timeout);
+}
+bool RemoteVehicle::command_channel_ready() const { return impl_->channel_ready(); }
+bool RemoteVehicle::wait_command_channel(std::chrono::milliseconds timeout) {
+  return impl_->wait_command_channel(timeout);
+}
+std::optional<Sample> RemoteVehicle::latest() const { return impl_->latest(); }
+bool RemoteVehicle::wait_for_state(std::chrono::milliseconds timeout) const { return impl_->wait_for_state(timeout); }
+std::uint64_t RemoteVehicle::received() const { return impl_->received_.load(std::memory_order_acquire); }
+
+}  // namespace sightline::net

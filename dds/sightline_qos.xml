@@ -1,0 +1,156 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Sightline QoS profiles (Fast DDS 2.9 XML). Shipped with Sightline and compiled into the
+  binaries (dds/CMakeLists.txt embeds this file's text and loads it with
+  DomainParticipantFactory::load_XML_profiles_string), so no runtime search path is involved.
+  To experiment, copy this file, edit it and point the tools at the copy (DdsOptions::qos_file,
+  `--qos FILE` on sightline-echo / sightline-cmd); the profile names below must stay.
+  See docs/dds.md for the reasoning behind each value.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <!-- Same-process participants (tests) talk over the real transports, so listeners run on
+       Fast DDS's receive threads exactly as they do between processes. -->
+  <library_settings>
+    <intraprocess_delivery>OFF</intraprocess_delivery>
+  </library_settings>
+
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>sightline_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>sightline_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!-- Default: shared memory between processes on one host, UDPv4 for everything else
+         (Cyclone DDS and other hosts only see UDP). Short initial announcements so a late
+         joiner matches in well under a second instead of ~3 s. -->
+    <participant profile_name="sightline_participant">
+      <rtps>
+        <name>sightline</name>
+        <userTransports>
+          <transport_id>sightline_shm</transport_id>
+          <transport_id>sightline_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- UDPv4 only (benchmarks; or when shared memory is unavailable, e.g. across containers
+         without a shared /dev/shm). -->
+    <participant profile_name="sightline_participant_udp">
+      <rtps>
+        <name>sightline</name>
+        <userTransports>
+          <transport_id>sightline_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- sightline/state, sim side. Reliable; TRANSIENT_LOCAL so a late joiner (a GUI, an echo)
+         receives the last second of history; KEEP_LAST 1000 per vehicle so a slow subscriber
+         never blocks the publisher thread (it loses the oldest samples instead). -->
+    <data_writer profile_name="sightline_state_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times>
+        <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+
+    <!-- sightline/state, client side (sightline-echo, the GUI's connect mode). TRANSIENT_LOCAL
+         asks the (TRANSIENT_LOCAL) sim writer for its history on matching. -->
+    <data_reader profile_name="sightline_state_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- sightline/command, sim side: VOLATILE so that any writer matches (Cyclone's default
+         writer is VOLATILE, and a VOLATILE writer does not match a TRANSIENT_LOCAL reader). -->
+    <data_reader profile_name="sightline_command_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- sightline/command, client side. -->
+    <data_writer profile_name="sightline_command_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times>
+        <heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+
+    <!-- sightline/command_ack, sim side: TRANSIENT_LOCAL so that a client whose reader the sim
+         matches only after answering still gets the ack from history. -->
+    <data_writer profile_name="sightline_ack_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times>
+        <heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+
+    <!-- sightline/command_ack, client side. -->
+    <data_reader profile_name="sightline_ack_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

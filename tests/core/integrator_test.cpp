@@ -1,0 +1,103 @@
+// RK4 with the law at every stage: R stays on SO(3), invariants of the free rigid body are
+// kept, the closed loop converges at fourth order, and sampled-data is a different model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/integrator.hpp"
+#include "core/scenario.hpp"
+#include "core/simulation.hpp"
+
+namespace sightline {
+namespace {
+
+double orthogonality_error(const Quat& q) {
+  const Mat3 R = q.toRotationMatrix();
+  return (R.transpose() * R - Mat3::Identity()).norm();
+}
+
+TEST(Integrator, RotationStaysOnSO3OverAMillionSteps) {
+  // A tumbling free body with a fast, precessing rate and thrust along a wandering b3.
+  const VehicleParams vp;
+  State x;
+  x.omega = Vec3(3.0, -2.0, 5.0);
+  const auto law = [](const KinematicState<double>&) { return Inputs{9.8, Vec3::Zero()}; };
+  const auto energy = [&](const State& s) { return 0.5 * s.omega.dot(vp.inertia.cwiseProduct(s.omega)); };
+  const auto momentum = [&](const State& s) {
+    return Vec3(s.q.toRotationMatrix() * vp.inertia.cwiseProduct(s.omega));
+  };
+  const double e0 = energy(x);
+  const Vec3 h0 = momentum(x);
+  double worst = 0;
+  for (int i = 1; i <= 1000000; ++i) {
+    ASSERT_TRUE(rk4_step(x, 1e-3, vp, law));
+    if (i % 1000 == 0) worst = std::max(worst, orthogonality_error(x.q));
+  }
+  EXPECT_LE(worst, 1e-12);
+  EXPECT_NEAR(x.q.norm(), 1.0, 1e-15);
+  // 4th-order RK at |Omega| dt = 6e-3 keeps the torque-free invariants to ~1e-9 over 1000 s.
+  EXPECT_NEAR(energy(x), e0, 1e-8 * e0);
+  EXPECT_LT((momentum(x) - h0).norm(), 1e-8 * h0.norm());
+}
+
+// What the test above guards against: plain RK4 on the nine entries of R drifts off SO(3).
+TEST(Integrator, PlainRk4OnMatrixEntriesWouldDrift) {
+  const Vec3 w(3.0, -2.0, 5.0);
+  Mat3 hat;
+  hat << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  Mat3 R = Mat3::Identity();
+  const double h = 1e-3;
+  for (int i = 0; i < 100000; ++i) {
+    const Mat3 k1 = R * hat, k2 = (R + 0.5 * h * k1) * hat, k3 = (R + 0.5 * h * k2) * hat,
+               k4 = (R + h * k3) * hat;
+    R += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  EXPECT_GT((R.transpose() * R - Mat3::Identity()).norm(), 1e-10);
+}
+
+double final_position_error(double dt, double control_period) {
+  // Off the manifold with damping, so the law's feedback matters; compared with dt/16.
+  const auto run = [](double h, double period) {
+    Scenario s = builtin_scenario("vertical-kick");
+    s.gains = {3.0, 2.0, 2.0};
+    s.sim.dt = h;
+    s.sim.duration = 0.5;
+    s.sim.control_period = period;
+    Simulation sim(s);
+    while (sim.steps() < sim.total_steps()) EXPECT_TRUE(sim.step());
+    return sim.state().p;
+  };
+  const Vec3 reference = run(dt / 16, control_period > 0 ? dt / 16 : 0.0);
+  return (run(dt, control_period) - reference).norm();
+}
+
+TEST(Integrator, ClosedLoopIsFourthOrderAccurate) {
+  const double e1 = final_position_error(0.004, 0.0), e2 = final_position_error(0.002, 0.0);
+  EXPECT_GT(e1 / e2, 12.0);  // 2^4 = 16
+  EXPECT_LT(e1 / e2, 20.0);
+}
+
+TEST(Integrator, SampledDataIsADifferentFirstOrderModel) {
+  // Holding the input for a step is a zero-order hold: the gap to continuous feedback
+  // shrinks only linearly in the controller period.
+  const double e1 = final_position_error(0.004, 0.004), e2 = final_position_error(0.002, 0.002);
+  EXPECT_GT(e1 / e2, 1.6);
+  EXPECT_LT(e1 / e2, 2.5);
+  EXPECT_GT(e1, 100 * final_position_error(0.004, 0.0));
+}
+
+TEST(Integrator, NonFiniteStageLeavesTheStateUntouched) {
+  const VehicleParams vp;
+  State x;
+  x.p = Vec3(1, 2, 3);
+  const State before = x;
+  const bool ok = rk4_step(x, 1e-3, vp, [](const KinematicState<double>&) {
+    return Inputs{std::numeric_limits<double>::quiet_NaN(), Vec3::Zero()};
+  });
+  EXPECT_FALSE(ok);
+  EXPECT_EQ(x.p, before.p);
+  EXPECT_TRUE(x.q.coeffs().allFinite());
+}
+
+}  // namespace
+}  // namespace sightline

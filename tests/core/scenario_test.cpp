@@ -1,0 +1,151 @@
+// Scenario files: every key optional with the paper's defaults; every mistake is an error
+// whose message names the key and the value.
+#include <gtest/gtest.h>
+
+#include <cctype>
+
+#include <string>
+
+#include "core/scenario.hpp"
+
+namespace sightline {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_scenario_yaml(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, EmptyFileIsThePaperSetup) {
+  const Scenario s = parse_scenario_yaml("", "empty.yaml");
+  EXPECT_EQ(s.vehicle.mass, 1.0);
+  EXPECT_EQ(s.vehicle.gravity, 9.8);
+  EXPECT_EQ(s.vehicle.inertia, Vec3(2, 2, 6));
+  EXPECT_EQ(s.task.altitude, 0.58);
+  EXPECT_EQ(s.sim.dt, 1e-3);
+  EXPECT_EQ(s.sim.duration, 10.0);
+  EXPECT_EQ(s.sim.law, LawKind::Vnhc);
+  ASSERT_TRUE(std::holds_alternative<OrbitPlacement>(s.initial));
+  EXPECT_EQ(std::get<OrbitPlacement>(s.initial).radius, 0.9);
+}
+
+TEST(Scenario, FullFileIsRead) {
+  const Scenario s = parse_scenario_yaml(R"(
+vehicle: {mass: 1.5, gravity: 9.81, inertia: [0.02, 0.03, 0.04]}
+task:    {target: [1, 2, 0], altitude: 1.2}
+initial:
+  orbit: {radius: 2.0, angle_deg: 45, speed_scale: 0.5, vertical_speed: 0.3}
+gains:   {k_z: 1, k_yaw: 2, k_pitch: 3}
+sim:     {dt: 0.002, duration: 4, law: vnhc-generic, control_period: 0.01}
+regularity: {min_abs_s3: 0.1, min_rho: 0.2, max_cond: 1000}
+)", "full.yaml");
+  EXPECT_EQ(s.name, "full");
+  EXPECT_EQ(s.vehicle.mass, 1.5);
+  EXPECT_EQ(s.vehicle.inertia, Vec3(0.02, 0.03, 0.04));
+  EXPECT_EQ(s.task.target, Vec3(1, 2, 0));
+  EXPECT_EQ(std::get<OrbitPlacement>(s.initial).speed_scale, 0.5);
+  EXPECT_EQ(s.gains, (Gains{1, 2, 3}));
+  EXPECT_EQ(s.sim.law, LawKind::VnhcGeneric);
+  EXPECT_EQ(s.sim.control_period, 0.01);
+  EXPECT_EQ(s.limits.max_cond, 1000);
+  const State x = initial_state(s);
+  EXPECT_NEAR((x.p - s.task.target).head<2>().norm(), 2.0, 1e-14);
+  EXPECT_NEAR(x.v.z(), 0.3, 1e-15);
+}
+
+TEST(Scenario, ExplicitStateIsRead) {
+  const Scenario s = parse_scenario_yaml(R"(
+initial: {position: [1, 0, 0.58], velocity: [0, 1, 0], quaternion: [0.70710678, 0, 0, 0.70710678], omega: [0, 0, 0.5]}
+)", "x.yaml");
+  const State x = initial_state(s);
+  EXPECT_EQ(x.p, Vec3(1, 0, 0.58));
+  EXPECT_NEAR(x.q.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(x.q.toRotationMatrix()(1, 0), 1.0, 1e-8);
+}
+
+struct BadCase {
+  const char* yaml;
+  std::vector<const char*> must_mention;
+};
+
+class BadScenario : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScenario, IsRejectedNamingTheKeyAndValue) {
+  const std::string msg = error_of(GetParam().yaml);
+  ASSERT_FALSE(msg.empty()) << "accepted: " << GetParam().yaml;
+  for (const char* word : GetParam().must_mention)
+    EXPECT_NE(msg.find(word), std::string::npos) << "message: " << msg << "\nlacks: " << word;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadScenario,
+    ::testing::Values(
+        BadCase{"vehicle: {mass: -1}", {"vehicle.mass", "-1"}},
+        BadCase{"vehicle: {mass: 0}", {"vehicle.mass", "0"}},
+        BadCase{"vehicle: {mass: heavy}", {"vehicle.mass", "heavy"}},
+        BadCase{"vehicle: {mass: .nan}", {"vehicle.mass", "finite"}},
+        BadCase{"vehicle: {gravity: .inf}", {"vehicle.gravity", "finite"}},
+        BadCase{"vehicle: {inertia: [2, 0, 6]}", {"vehicle.inertia[1]", "0"}},
+        BadCase{"vehicle: {inertia: [2, 2]}", {"vehicle.inertia", "3 numbers"}},
+        BadCase{"vehicle: {inertia: 2}", {"vehicle.inertia"}},
+        BadCase{"vehicle: {inertia: [2, x, 6]}", {"vehicle.inertia[1]", "x"}},
+        BadCase{"vehicle: 3", {"vehicle", "mapping"}},
+        BadCase{"vehicle: {mas: 1}", {"vehicle.mas", "unknown key"}},
+        BadCase{"vehicles: {}", {"vehicles", "unknown key"}},
+        BadCase{"task: {altitude: [1]}", {"task.altitude", "number"}},
+        BadCase{"task: {target: [0, 0, .nan]}", {"task.target[2]", "finite"}},
+        BadCase{"task: {altitude: -1}", {"task.altitude", "-1", "above the target"}},
+        BadCase{"initial: {orbit: {radius: 0}}", {"initial.orbit.radius", "0"}},
+        BadCase{"initial: {orbit: {radius: -2}}", {"initial.orbit.radius", "-2"}},
+        BadCase{"initial: {orbit: {radius: 1, spin: 2}}", {"initial.orbit.spin", "unknown key"}},
+        BadCase{"initial: {orbit: {}, position: [1, 0, 0]}", {"initial", "not both"}},
+        BadCase{"initial: {quaternion: [1, 1, 0, 0]}", {"initial.quaternion", "unit", "1.41"}},
+        BadCase{"initial: {quaternion: [1, 0, 0]}", {"initial.quaternion"}},
+        BadCase{"initial: {velocity: [1, 0, .inf]}", {"initial.velocity[2]", "finite"}},
+        BadCase{"gains: {k_z: -1}", {"gains.k_z", "-1"}},
+        BadCase{"gains: {k_yaw: 1e9}", {"gains.k_yaw", "1000000000", "too stiff"}},
+        BadCase{"gains: {k_pitch: fast}", {"gains.k_pitch", "fast"}},
+        BadCase{"sim: {dt: 0}", {"sim.dt", "0"}},
+        BadCase{"sim: {dt: -0.001}", {"sim.dt", "-0.001"}},
+        BadCase{"sim: {dt: .nan}", {"sim.dt", "finite"}},
+        BadCase{"sim: {duration: -1}", {"sim.duration", "-1"}},
+        BadCase{"sim: {law: pid}", {"sim.law", "pid"}},
+        BadCase{"sim: {control_period: 0.0001}", {"sim.control_period", "0.0001"}},
+        BadCase{"regularity: {min_rho: -1}", {"regularity.min_rho", "-1"}},
+        BadCase{"sim: {dt: [1, 2]}", {"sim.dt", "number"}},
+        BadCase{"[1, 2, 3]", {"mapping"}},
+        BadCase{"vehicle: {mass: 1", {"YAML"}}),
+    [](const auto& info) {
+      std::string name = std::to_string(info.index) + "_";
+      for (char ch : std::string(info.param.yaml)) name += std::isalnum((unsigned char)ch) ? ch : '_';
+      return name.substr(0, 48);
+    });
+
+TEST(Scenario, UnknownBuiltinListsTheChoices) {
+  try {
+    load_scenario("orbitt");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("orbitt"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("vertical-kick"), std::string::npos);
+  }
+}
+
+TEST(Scenario, MissingFileIsAnError) {
+  EXPECT_THROW(load_scenario("/nonexistent/dir/s.yaml"), ConfigError);
+}
+
+TEST(Scenario, VerticalKickIsTheOrbitWithVerticalSpeed) {
+  const Scenario s = builtin_scenario("vertical-kick");
+  const State a = initial_state(s), b = initial_state(builtin_scenario("orbit"));
+  EXPECT_DOUBLE_EQ(a.v.z(), 0.2);
+  EXPECT_EQ(a.p, b.p);
+  EXPECT_EQ(a.v.head<2>(), b.v.head<2>());
+}
+
+}  // namespace
+}  // namespace sightline

@@ -1,0 +1,178 @@
+// sightline-sim as a user runs it: exit codes, messages, and the CSV contract.
+#include <gtest/gtest.h>
+
+#include <cctype>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/csv.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+fs::path temp_dir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("sightline-cli-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+Result run_sim(const std::string& args) {
+  const fs::path out = temp_dir() / "stdout", err = temp_dir() / "stderr";
+  const std::string cmd = std::string(SIGHTLINE_SIM_BIN) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::vector<std::vector<double>> read_csv(const fs::path& p, std::string* header = nullptr) {
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);
+  if (header) *header = line;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(f, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(SimCli, OrbitCsvFollowsTheContract) {
+  const fs::path csv = temp_dir() / "orbit.csv";
+  const Result r = run_sim("--duration 1 --csv " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string header;
+  const auto rows = read_csv(csv, &header);
+  EXPECT_EQ(header, sightline::kCsvHeader);
+  ASSERT_EQ(rows.size(), 1001u);
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 25u);
+    for (double v : row) ASSERT_TRUE(std::isfinite(v));
+  }
+  EXPECT_EQ(rows.front()[0], 0.0);
+  EXPECT_DOUBLE_EQ(rows.back()[0], 1.0);
+  EXPECT_NEAR(rows.front()[3], 0.58, 1e-15);  // z
+  EXPECT_LT(rows.back()[18], 1e-10);          // e_pt
+  EXPECT_NE(r.out.find("max e_pt"), std::string::npos) << "summary: " << r.out;
+}
+
+TEST(SimCli, CsvEveryKeepsFirstAndLastRow) {
+  const fs::path csv = temp_dir() / "every.csv";
+  const Result r = run_sim("--duration 0.105 --csv-every 10 -q --csv " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = read_csv(csv);
+  ASSERT_EQ(rows.size(), 12u);  // t = 0, 0.01, ..., 0.1 and the final 0.105
+  EXPECT_NEAR(rows[1][0], 0.01, 1e-15);
+  EXPECT_NEAR(rows.back()[0], 0.105, 1e-15);
+}
+
+TEST(SimCli, CsvToStdoutKeepsTheSummaryOnStderr) {
+  const Result r = run_sim("--duration 0.01 --csv -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, sightline::kCsvHeader.size()), sightline::kCsvHeader);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 12);
+  EXPECT_NE(r.err.find("max e_pt"), std::string::npos);
+}
+
+TEST(SimCli, GenericLawGivesTheSameRowsToRoundOff) {
+  const fs::path a = temp_dir() / "a.csv", b = temp_dir() / "b.csv";
+  ASSERT_EQ(run_sim("--scenario vertical-kick --k-z 5 --k-yaw 1 --duration 1 -q --csv " + a.string()).code, 0);
+  ASSERT_EQ(run_sim("--scenario vertical-kick --k-z 5 --k-yaw 1 --duration 1 -q --law vnhc-generic --csv " + b.string()).code, 0);
+  const auto ra = read_csv(a), rb = read_csv(b);
+  ASSERT_EQ(ra.size(), rb.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i)
+    for (std::size_t j = 0; j < 18; ++j) worst = std::max(worst, std::abs(ra[i][j] - rb[i][j]));
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(SimCli, LeavingTheRegularSetExits3WithACompleteCsv) {
+  const fs::path csv = temp_dir() / "collision.csv";
+  const Result r = run_sim(std::string("--scenario ") + SIGHTLINE_SOURCE_DIR + "/scenarios/collision.yaml -q --csv " + csv.string());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("rho"), std::string::npos) << r.err;
+  const auto rows = read_csv(csv);
+  ASSERT_GT(rows.size(), 900u);
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 25u);
+    for (double v : row) ASSERT_TRUE(std::isfinite(v));
+  }
+  // Rows are contiguous steps up to the violation, which is the last row.
+  for (std::size_t i = 1; i < rows.size(); ++i) ASSERT_NEAR(rows[i][0] - rows[i - 1][0], 1e-3, 1e-12);
+  EXPECT_LT(rows.back()[23], 0.05);
+  EXPECT_GE(rows[rows.size() - 2][23], 0.05);
+}
+
+struct BadArgs {
+  const char* args;
+  const char* must_mention;
+};
+
+class SimCliBadArgs : public ::testing::TestWithParam<BadArgs> {};
+
+TEST_P(SimCliBadArgs, Exit2NamingTheProblem) {
+  const Result r = run_sim(GetParam().args);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(GetParam().must_mention), std::string::npos) << "stderr: " << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SimCliBadArgs,
+    ::testing::Values(BadArgs{"--dt 0", "sim.dt"}, BadArgs{"--dt -1", "-1"}, BadArgs{"--dt abc", "--dt"},
+                      BadArgs{"--dt nan", "--dt"}, BadArgs{"--duration -5", "sim.duration"},
+                      BadArgs{"--k-z -1", "k_z"}, BadArgs{"--k-yaw inf", "--k-yaw"},
+                      BadArgs{"--k-pitch 1e6", "too stiff"}, BadArgs{"--law pid", "pid"},
+                      BadArgs{"--scenario nowhere", "nowhere"}, BadArgs{"--scenario /no/such.yaml", "/no/such.yaml"},
+                      BadArgs{"--csv-every 0", "--csv-every"}, BadArgs{"--bogus", "--bogus"},
+                      BadArgs{"--csv /no/such/dir/x.csv", "/no/such/dir/x.csv"},
+                      BadArgs{"--control-period 0.00001", "control_period"}),
+    [](const auto& info) {
+      std::string name = std::to_string(info.index) + "_";
+      for (char ch : std::string(info.param.args)) name += std::isalnum((unsigned char)ch) ? ch : '_';
+      return name.substr(0, 48);
+    });
+
+TEST(SimCli, HelpExplainsEveryFlag) {
+  const Result r = run_sim("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* flag : {"--scenario", "--law", "--k-z", "--k-yaw", "--k-pitch", "--dt", "--duration",
+                           "--csv", "--csv-every", "--realtime", "--control-period", "Exit status"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+}
+
+TEST(SimCli, RealtimeRunWritesEveryRow) {
+  const fs::path csv = temp_dir() / "rt.csv";
+  const Result r = run_sim("--realtime --speed 10 --duration 1 -q --csv " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = read_csv(csv);
+  ASSERT_EQ(rows.size(), 1001u);
+  for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_NEAR(rows[i][0], double(i) * 1e-3, 1e-12);
+}
+
+}  // namespace
