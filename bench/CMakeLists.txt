@@ -1,5 +1,7 @@
+# Benchmarks (not part of the test pass/fail): `ninja -C build bench` builds them all.
 find_package(benchmark REQUIRED)
 include(core_bench.cmake)
+set(SIGHTLINE_BENCH_TARGETS core_bench)
 if(SIGHTLINE_WITH_DDS)
   include(dds_bench.cmake)
 endif()

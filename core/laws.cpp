@@ -29,25 +29,25 @@ Inputs vnhc_closed_form(const KinematicState<double>& x, const LawContext& c) {
   const double m = vp.mass, g = vp.gravity;
   const double J1 = vp.inertia.x(), J2 = vp.inertia.y(), J3 = vp.inertia.z();
   const Vec3 d = x.p - c.task.target;
-  const double rho = d.norm();
-  const double rho_dot = d.dot(x.v) / rho;
+  const double inv_rho = 1.0 / d.norm();                  // one division, reused below
+  const double rho_dot_over_rho2 = d.dot(x.v) * inv_rho * inv_rho * inv_rho;  // rho'/rho^2
   const double v1 = x.R.col(0).dot(x.v), v2 = x.R.col(1).dot(x.v), v3 = x.R.col(2).dot(x.v);
   const double s2 = x.R(2, 1), s3 = x.R(2, 2);
   const double w1 = x.omega.x(), w2 = x.omega.y(), w3 = x.omega.z();
 
   const double mu_z = x.v.z();
-  const double mu_yaw = w3 + v2 / rho;
-  const double mu_pitch = w2 - v3 / rho;
+  const double mu_yaw = w3 + v2 * inv_rho;
+  const double mu_pitch = w2 - v3 * inv_rho;
 
   Inputs u;
   u.f = m * (g - c.gains.k_z * mu_z) / s3;
   u.tau.x() = 0.0;
   u.tau.y() = (J1 - J3) * w1 * w3 +
-              J2 * (-c.gains.k_pitch * mu_pitch + (w2 * v1 - w1 * v2 + u.f / m - g * s3) / rho -
-                    v3 * rho_dot / (rho * rho));
+              J2 * (-c.gains.k_pitch * mu_pitch + (w2 * v1 - w1 * v2 + u.f / m - g * s3) * inv_rho -
+                    v3 * rho_dot_over_rho2);
   u.tau.z() = (J2 - J1) * w1 * w2 +
-              J3 * (-c.gains.k_yaw * mu_yaw - (w1 * v3 - w3 * v1 - g * s2) / rho +
-                    v2 * rho_dot / (rho * rho));
+              J3 * (-c.gains.k_yaw * mu_yaw - (w1 * v3 - w3 * v1 - g * s2) * inv_rho +
+                    v2 * rho_dot_over_rho2);
   return u;
 }
 

@@ -48,8 +48,14 @@ bool Simulation::step() {
   const bool ok =
       scenario_.sim.control_period > 0
           ? rk4_step(x_, scenario_.sim.dt, c.vehicle, [&](const KinematicState<double>&) { return held_; })
-          : rk4_step(x_, scenario_.sim.dt, c.vehicle,
-                     [&](const KinematicState<double>& k) { return compute_inputs(law, k, c); });
+          : rk4_step(x_, scenario_.sim.dt, c.vehicle, [&, first = true](const KinematicState<double>& k) mutable {
+              // Stage 1 is the current state, whose input the sample already holds.
+              if (first) {
+                first = false;
+                return sample_.u;
+              }
+              return compute_inputs(law, k, c);
+            });
   if (!ok) {
     sample_.regularity |= kNonFinite;
     return false;

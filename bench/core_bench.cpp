@@ -1,0 +1,83 @@
+// Core budgets of DESIGN.md Sec. 4: one RK4 step per law, one generic solve, batch
+// real-time factor, and the cost of a CSV row.
+#include <benchmark/benchmark.h>
+
+#include "core/csv.hpp"
+#include "core/simulation.hpp"
+#include "core/vc_solver.hpp"
+
+namespace sightline {
+namespace {
+
+void step_with(benchmark::State& st, LawKind law) {
+  Scenario s = builtin_scenario("vertical-kick");
+  s.gains = {5.0, 1.0, 1.0};
+  s.sim.law = law;
+  s.sim.duration = 1e6;
+  const LawContext c{s.vehicle, s.task, s.gains};
+  const State x0 = initial_state(s);
+  State x = x0;
+  std::int64_t n = 0;
+  for (auto _ : st) {
+    rk4_step(x, 1e-3, s.vehicle, [&](const KinematicState<double>& k) { return compute_inputs(law, k, c); });
+    benchmark::DoNotOptimize(x);
+    if (++n == 1000) {  // stay near the orbit, inside the regular set
+      x = x0;
+      n = 0;
+    }
+  }
+}
+
+void BM_Rk4Step_ClosedForm(benchmark::State& st) { step_with(st, LawKind::Vnhc); }
+void BM_Rk4Step_Generic(benchmark::State& st) { step_with(st, LawKind::VnhcGeneric); }
+BENCHMARK(BM_Rk4Step_ClosedForm);
+BENCHMARK(BM_Rk4Step_Generic);
+
+void BM_GenericSolve(benchmark::State& st) {
+  const Scenario s = builtin_scenario("vertical-kick");
+  const KinematicState<double> x = to_kinematic(initial_state(s));
+  const PointingAltitudeTask task{s.task};
+  const Vec3 k(1, 2, 3);
+  for (auto _ : st) benchmark::DoNotOptimize(solve_virtual_constraint(task, x, s.vehicle, k));
+}
+BENCHMARK(BM_GenericSolve);
+
+void BM_SimulationStep_WithMetrics(benchmark::State& st) {
+  Scenario s = builtin_scenario("orbit");
+  Simulation sim(s);
+  for (auto _ : st) {
+    if (sim.steps() == 1000) sim.reset(s);
+    benchmark::DoNotOptimize(sim.step());
+  }
+}
+BENCHMARK(BM_SimulationStep_WithMetrics);
+
+// Batch: 10 s of the orbit, no CSV. Reports the real-time factor.
+void BM_BatchOrbit10s(benchmark::State& st) {
+  const Scenario s = builtin_scenario("orbit");
+  double sim_time = 0;
+  for (auto _ : st) {
+    Simulation sim(s);
+    while (sim.steps() < sim.total_steps() && sim.step()) {
+    }
+    sim_time += sim.time();
+  }
+  st.counters["real_time_factor"] = benchmark::Counter(sim_time, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BatchOrbit10s)->Unit(benchmark::kMillisecond);
+
+void BM_CsvRow(benchmark::State& st) {
+  Simulation sim(builtin_scenario("orbit"));
+  std::string out;
+  for (auto _ : st) {
+    out.clear();
+    append_csv_row(out, sim.sample());
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_CsvRow);
+
+}  // namespace
+}  // namespace sightline
+
+BENCHMARK_MAIN();
