@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <set>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -231,16 +233,11 @@ Scenario load_scenario(const std::string& name_or_path) {
       throw ConfigError(fmt::format("scenario: cannot read file '{}'", name_or_path));
     return builtin_scenario(name_or_path);  // throws with the list of built-ins
   }
-  std::string text;
-  {
-    std::FILE* f = std::fopen(name_or_path.c_str(), "rb");
-    if (!f) throw ConfigError(fmt::format("scenario: cannot open file '{}'", name_or_path));
-    char buf[4096];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-    std::fclose(f);
-  }
-  return parse_scenario_yaml(text, name_or_path);
+  std::ifstream in(name_or_path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) throw ConfigError(fmt::format("scenario: cannot read file '{}'", name_or_path));
+  return parse_scenario_yaml(text.str(), name_or_path);
 }
 
 std::optional<std::string> gains_problem(const Gains& g, double dt) {
