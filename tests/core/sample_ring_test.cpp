@@ -86,23 +86,28 @@ TEST(LatestValue, ReaderSeesMonotoneValuesAndTheLastOne) {
   LatestValue<Sample> v;
   std::atomic<bool> done{false};
   std::uint64_t regressions = 0, reads = 0;
+  std::atomic<std::uint64_t> reader_progress{0};
   std::thread reader([&] {
     Sample s;
     std::uint64_t prev = 0;
     while (!done.load()) {
       if (v.read(s)) {
         ++reads;
+        reader_progress.store(reads, std::memory_order_relaxed);
         if (s.seq < prev || s.t != double(s.seq)) ++regressions;  // torn or stale
         prev = s.seq;
       }
     }
   });
-  for (std::uint64_t i = 1; i <= 200000; ++i) v.publish(numbered(i));
+  // Publish at least 200000 values, and keep going (bounded) until the reader has had a turn.
+  std::uint64_t i = 1;
+  for (; i <= 200000 || (reader_progress.load(std::memory_order_relaxed) == 0 && i <= 200000000); ++i) v.publish(numbered(i));
+  const std::uint64_t last = i - 1;
   done.store(true);
   reader.join();
   Sample s;
-  EXPECT_TRUE(v.read(s) || s.seq == 200000u);
-  EXPECT_EQ(s.seq, 200000u);
+  v.read(s);
+  EXPECT_EQ(s.seq, last);
   EXPECT_EQ(regressions, 0u);
   EXPECT_GT(reads, 0u);
 }
