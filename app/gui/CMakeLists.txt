@@ -35,8 +35,7 @@ add_library(sightline_gui STATIC
   renderer.cpp
 )
 add_dependencies(sightline_gui sightline_gui_shaders)
-target_include_directories(sightline_gui PUBLIC ${PROJECT_SOURCE_DIR} ${generated_dir}
-                           ${SIGHTLINE_IMGUI_INCLUDE_DIRS}/backends)
+target_include_directories(sightline_gui PUBLIC ${PROJECT_SOURCE_DIR} ${generated_dir})
 target_compile_definitions(sightline_gui PUBLIC GL_GLEXT_PROTOTYPES GLFW_INCLUDE_NONE)
 if(SIGHTLINE_SANITIZE)
   # Mesa under ASan: keep the DRI driver loaded across eglTerminate (DESIGN.md, Sanitizer facts).

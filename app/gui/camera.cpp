@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace sightline::gui {
 
@@ -11,13 +12,27 @@ constexpr float kDeg = 3.14159265358979f / 180.0f;
 
 void OrbitCamera::frame(const Vec3& target, double z0, double radius, float aspect) {
   const float r = float(std::max(radius, 0.2));
-  // Centre between the target and the arc; fit the arc's extent vertically and horizontally.
   center = Vec3f(float(target.x()), float(target.y()), float(0.5 * (target.z() + z0)));
-  const float half_v = 0.5f * fov_deg * kDeg;
-  const float half_h = std::atan(std::tan(half_v) * std::max(aspect, 0.2f));
-  const float need_v = (r * std::sin(pitch_deg * kDeg) + 0.5f * float(std::abs(z0 - target.z())) + 0.35f * r) / std::tan(half_v);
-  const float need_h = 1.2f * r / std::tan(half_h);
-  distance = std::max({need_v, need_h, 1.0f}) + r;
+  // The arc, its plane's corners and the target must all project inside 88% of the view.
+  std::vector<Vec3f> pts{target.cast<float>()};
+  for (int i = 0; i < 48; ++i) {
+    const float a = 2 * 3.14159265f * float(i) / 48;
+    pts.emplace_back(float(target.x()) + r * std::cos(a), float(target.y()) + r * std::sin(a), float(z0));
+  }
+  const auto fits = [&] {
+    const Mat4f vp = view_projection(aspect);
+    for (const Vec3f& p : pts) {
+      const Eigen::Vector4f c = vp * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.0f);
+      if (c.w() <= 0 || std::abs(c.x() / c.w()) > 0.88f || std::abs(c.y() / c.w()) > 0.88f) return false;
+    }
+    return true;
+  };
+  float lo = 0.2f, hi = 200.0f;
+  for (int it = 0; it < 40; ++it) {
+    distance = 0.5f * (lo + hi);
+    (fits() ? hi : lo) = distance;
+  }
+  distance = hi;
 }
 
 void OrbitCamera::rotate(float dx, float dy) {

@@ -23,7 +23,7 @@ class OrbitCamera {
  public:
   Vec3f center{0, 0, 0.3f};
   float yaw_deg = -55.0f;   // azimuth of the eye about the centre, from +x
-  float pitch_deg = 30.0f;  // elevation of the eye
+  float pitch_deg = 32.0f;  // elevation of the eye
   float distance = 3.0f;
   float fov_deg = 40.0f;    // vertical
   bool follow = false;      // keep the centre on the vehicle

@@ -39,7 +39,7 @@ struct Notice {
 
 class ControlSeam {
  public:
-  explicit ControlSeam(const LiveSettings& initial = {}) : applied_(initial), edited(initial) {}
+  explicit ControlSeam(const LiveSettings& initial = {}) : edited(initial), applied_(initial) {}
 
   // The widgets' copy; edit freely, then call sync().
   LiveSettings edited;

@@ -15,7 +15,7 @@ const char* last_glfw_error() {
 }  // namespace
 
 GlfwWindow::GlfwWindow(int width, int height, const std::string& title) {
-  if (!glfwInit()) throw std::runtime_error(std::string("glfwInit failed: ") + last_glfw_error());
+  if (!glfwInit()) throw std::runtime_error(std::string("cannot open a window (") + last_glfw_error() + "); use --headless to render without one");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);

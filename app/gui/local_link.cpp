@@ -21,7 +21,7 @@ RunnerLink::RunnerLink(const Scenario& scenario, double speed, bool start_paused
 RunnerLink::~RunnerLink() { runner_->stop(); }
 
 std::optional<Sample> RunnerLink::poll(std::vector<Sample>& fresh) {
-  if (runner_->read_snapshot(snapshot_) || !have_snapshot_) have_snapshot_ = true;
+  runner_->read_snapshot(snapshot_);  // the newest value, fresh or not
   runner_->samples().read(cursor_, fresh);
   return snapshot_.sample;
 }
@@ -32,6 +32,7 @@ LinkStatus RunnerLink::status() const {
   s.paused = snapshot_.status.paused;
   s.speed = snapshot_.status.speed;
   s.realtime = true;
+  s.has_timing = true;
   s.real_time_factor = snapshot_.status.real_time_factor;
   s.lateness_p99 = snapshot_.status.lateness_p99;
   s.lost = cursor_.lost;

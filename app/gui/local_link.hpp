@@ -28,7 +28,6 @@ class RunnerLink final : public VehicleLink {
   std::unique_ptr<Runner> runner_;
   SampleRing::Cursor cursor_;
   Snapshot snapshot_;
-  bool have_snapshot_ = false;
   std::uint64_t next_id_ = 1;
   std::vector<CommandAck> acks_;
 };
@@ -47,6 +46,7 @@ class SteppedLink final : public VehicleLink {
   std::vector<CommandAck> take_acks() override;
 
   const Simulation& simulation() const { return sim_; }
+  void set_sim_time_per_frame(double s) { sim_time_per_frame_ = s; }
 
  private:
   void apply(const CommandBody& body);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
 namespace sightline::gui {
@@ -27,12 +28,19 @@ void format_tick(char* buf, std::size_t n, double v, double step, bool log_abs) 
     std::snprintf(buf, n, "1e%d", int(std::lround(v)));
     return;
   }
-  if (std::abs(v) < step * 1e-6) v = 0;
-  const int digits = std::clamp(int(-std::floor(std::log10(step) + 1e-9)), 0, 6);
-  if (std::abs(v) >= 1e5 || (step < 1e-4 && v != 0))
-    std::snprintf(buf, n, "%.1e", v);
-  else
-    std::snprintf(buf, n, "%.*f", digits, v);
+  if (std::abs(v) < step * 1e-6) {
+    std::snprintf(buf, n, "0");
+    return;
+  }
+  const double a = std::abs(v);
+  if (a >= 1e-3 && a < 1e5) {
+    // Fixed point with as many decimals as the step needs.
+    const int decimals = std::clamp(int(-std::floor(std::log10(step) + 1e-9)), 0, 6);
+    std::snprintf(buf, n, "%.*f", decimals, v);
+  } else {
+    const int digits = std::clamp(int(std::floor(std::log10(a))) - int(std::floor(std::log10(step) + 1e-9)) + 1, 1, 6);
+    std::snprintf(buf, n, "%.*e", digits - 1, v);
+  }
 }
 
 void dashed_hline(ImDrawList* dl, float x0, float x1, float y, ImU32 col) {
@@ -52,7 +60,7 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
   ImGui::InvisibleButton("##plot", ImVec2(width, o.height));
   res.hovered = ImGui::IsItemHovered();
 
-  const float left = std::floor(font * 3.6f);
+  const float left = std::floor(font * 4.0f);
   const ImVec2 fmin(std::floor(pos.x + left), std::floor(pos.y + font + 4));
   const ImVec2 fmax(std::floor(pos.x + width - 2), std::floor(pos.y + o.height - (o.show_time_labels ? font + 3 : 3)));
   res.frame_min = fmin;
@@ -104,6 +112,8 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
   char buf[32];
   {
     double step = nice_step((ymax - ymin) / std::max(2.0, double(fh) / (2.2 * font)));
+    // Keep labels at least ~1.3 lines apart, however short the plot.
+    for (int i = 0; i < 8 && step / (ymax - ymin) * double(fh) < 1.3 * double(font); ++i) step = nice_step(step * 2.1);
     if (o.log_abs) step = std::max(1.0, std::round(step));
     for (double y = std::ceil(ymin / step) * step; y <= ymax; y += step) {
       const float py = std::round(to_y(y)) + 0.5f;
@@ -120,13 +130,15 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
       dl->AddLine(ImVec2(px, fmin.y), ImVec2(px, fmax.y), grid);
       if (o.show_time_labels) {
         format_tick(buf, sizeof buf, t, step, false);
+        if (t + step > t1 + 1e-9) std::snprintf(buf + std::strlen(buf), sizeof buf - std::strlen(buf), " s");
         const ImVec2 ts = ImGui::CalcTextSize(buf);
         dl->AddText(ImVec2(std::clamp(px - 0.5f * ts.x, fmin.x, fmax.x - ts.x), fmax.y + 2), text, buf);
       }
     }
   }
 
-  // Title with unit, then a colour legend.
+  // Title with unit, then a colour legend (clipped to the widget).
+  dl->PushClipRect(pos, ImVec2(pos.x + width, pos.y + o.height), true);
   {
     float x = pos.x + 2;
     if (o.unit && *o.unit)
@@ -143,6 +155,7 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
     }
     if (o.log_abs) dl->AddText(ImVec2(x, pos.y), IM_COL32(150, 155, 165, 255), "(log10 |y|)");
   }
+  dl->PopClipRect();
 
   dl->PushClipRect(fmin, fmax, true);
   for (const PlotThreshold& th : thresholds) {
@@ -178,7 +191,7 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
       for (std::size_t i = lo; i < hi; ++i) {
         const double y = transform(history.value(s.channel, i), o.log_abs);
         if (!std::isfinite(y)) continue;
-        const int c = std::clamp(int((history.time(i) - t0) / (t1 - t0) * fw), -1, columns);
+        const int c = int(std::clamp((history.time(i) - t0) / (t1 - t0) * double(fw), -1.0, double(columns)));
         if (c != col) {
           flush();
           col = c;
@@ -191,7 +204,7 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
       }
       flush();
     }
-    if (pts.size() >= 2) dl->AddPolyline(pts.data(), int(pts.size()), s.color, 0, 1.6f);
+    if (pts.size() >= 2) dl->AddPolyline(pts.data(), int(pts.size()), s.color, 0, 2.0f);
     res.points_drawn += int(pts.size());
   }
   dl->PopClipRect();

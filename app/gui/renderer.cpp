@@ -39,9 +39,18 @@ void quad(std::vector<Vertex>& out, const Vec3f& a, const Vec3f& b, const Vec3f&
   tri(out, a, c, d, col);
 }
 
-// A flat band of `width` from a to b that faces the eye: a thick line in any GL profile.
-void ribbon(std::vector<Vertex>& out, const Vec3f& eye, const Vec3f& a, const Vec3f& b, float width,
-            Rgba ca, Rgba cb) {
+// Where the eye is, and how many metres one pixel spans at unit distance.
+struct Eye {
+  Vec3f pos;
+  float metres_per_pixel;
+};
+
+// A flat band of `width` m (at least `min_px` pixels) from a to b that faces the eye: a thick
+// line in any GL profile.
+void ribbon(std::vector<Vertex>& out, const Eye& eye_, const Vec3f& a, const Vec3f& b, float width,
+            Rgba ca, Rgba cb, float min_px = 1.6f) {
+  const Vec3f& eye = eye_.pos;
+  width = std::max(width, min_px * eye_.metres_per_pixel * (0.5f * (a + b) - eye).norm());
   const Vec3f dir = b - a;
   Vec3f side = dir.cross(eye - 0.5f * (a + b));
   if (side.norm() < 1e-9f) return;
@@ -148,7 +157,7 @@ void SceneRenderer::upload_and_draw(const std::vector<Vertex>& v, unsigned mode)
 void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const Viewport& vp, int fb_height) {
   viewport_ = vp;
   view_projection_ = camera.view_projection(vp.aspect());
-  const Vec3f eye = camera.eye();
+  const Eye eye{camera.eye(), 2.0f * std::tan(0.5f * camera.fov_deg * kPi / 180.0f) / float(std::max(vp.height, 1))};
   lines_.clear();
   solid_.clear();
   translucent_.clear();
@@ -171,7 +180,7 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
 
   // Target marker: an octahedron with a post down to the ground.
   {
-    const float a = 0.045f;
+    const float a = 0.06f;
     const Vec3f e[6] = {Vec3f(a, 0, 0), Vec3f(-a, 0, 0), Vec3f(0, a, 0), Vec3f(0, -a, 0), Vec3f(0, 0, a), Vec3f(0, 0, -a)};
     const int faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
     for (const auto& f : faces) {
@@ -180,6 +189,13 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
     }
     if (std::abs(target.z()) > 1e-3f)
       line(lines_, Vec3f(target.x(), target.y(), 0), target, rgb(colors::target, 0.6f));
+    // The arc's axis: from the target up to the altitude plane.
+    line(lines_, target, Vec3f(target.x(), target.y(), z0), rgb(colors::target, 0.55f));
+    for (int i = 0; i < 32; ++i) {  // a ring on the ground around the target
+      const float a0 = 2 * kPi * float(i) / 32, a1 = 2 * kPi * float(i + 1) / 32;
+      line(lines_, Vec3f(target.x() + 0.1f * std::cos(a0), target.y() + 0.1f * std::sin(a0), 0),
+           Vec3f(target.x() + 0.1f * std::cos(a1), target.y() + 0.1f * std::sin(a1), 0), rgb(colors::target, 0.8f));
+    }
   }
 
   // Line-of-sight orbit arc at z0 about the target, and the vehicle's drop line to the ground.
@@ -188,7 +204,7 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
     const float a0 = 2 * kPi * float(i) / arc_n, a1 = 2 * kPi * float(i + 1) / arc_n;
     const Vec3f q0(target.x() + r * std::cos(a0), target.y() + r * std::sin(a0), z0);
     const Vec3f q1(target.x() + r * std::cos(a1), target.y() + r * std::sin(a1), z0);
-    ribbon(solid_, eye, q0, q1, 0.012f * std::max(1.0f, r), rgb(colors::arc), rgb(colors::arc));
+    ribbon(solid_, eye, q0, q1, 0.010f * std::max(1.0f, r), rgb(colors::arc), rgb(colors::arc), 2.0f);
   }
   line(lines_, Vec3f(p.x(), p.y(), 0), p, Rgba{0.55f, 0.58f, 0.65f, 1});
 
@@ -209,29 +225,32 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
     const Rgba rotor = k < 2 ? Rgba{0.85f, 0.88f, 0.95f, 0.35f} : Rgba{0.95f, 0.75f, 0.55f, 0.35f};
     disc(translucent_, tip + 0.028f * b3, b1, b2, 0.062f, rotor);
   }
-  const float aw = 0.016f;
-  ribbon(solid_, eye, p, p + kAxisLength * b1, aw, rgb(colors::b1), rgb(colors::b1));
-  ribbon(solid_, eye, p, p + kAxisLength * b2, aw, rgb(colors::b2), rgb(colors::b2));
-  ribbon(solid_, eye, p, p + kAxisLength * b3, aw, rgb(colors::b3), rgb(colors::b3));
-
   // Line of sight to the target, green on target through yellow to orange at e_pt >= 0.5.
   {
     const float e = std::clamp(float(s.pointing_error) / 0.5f, 0.0f, 1.0f);
-    const Rgba c = e < 0.5f ? Rgba{0.30f + 1.4f * e, 0.95f, 0.35f - 0.3f * e, 0.9f}
-                            : Rgba{1.0f, 0.95f - 1.1f * (e - 0.5f), 0.20f, 0.9f};
-    ribbon(translucent_, eye, p, target, 0.007f, c, c);
+    const Rgba c = e < 0.5f ? Rgba{0.30f + 1.4f * e, 0.95f, 0.35f - 0.3f * e, 1.0f}
+                            : Rgba{1.0f, 0.95f - 1.1f * (e - 0.5f), 0.20f, 1.0f};
+    const Vec3f los = target - p;
+    const float len = los.norm();
+    // Starts where b1 ends, so that b1 on target reads as one red-then-coloured line.
+    if (len > kAxisLength) ribbon(solid_, eye, p + (kAxisLength / len) * los, target, 0.008f, c, c);
   }
+
+  const float aw = 0.018f;
+  ribbon(solid_, eye, p, p + kAxisLength * b1, aw, rgb(colors::b1), rgb(colors::b1), 3.0f);
+  ribbon(solid_, eye, p, p + kAxisLength * b2, aw, rgb(colors::b2), rgb(colors::b2), 3.0f);
+  ribbon(solid_, eye, p, p + kAxisLength * b3, aw, rgb(colors::b3), rgb(colors::b3), 3.0f);
 
   // Flown trail, fading towards its oldest point.
   const std::size_t n = s.trail.size();
   for (std::size_t i = 1; i < n; ++i) {
-    const float a0 = 0.85f * float(i - 1) / float(n), a1 = 0.85f * float(i) / float(n);
-    ribbon(translucent_, eye, s.trail[i - 1], s.trail[i], 0.008f, rgb(colors::trail, a0), rgb(colors::trail, a1));
+    const float a0 = 0.95f * float(i - 1) / float(n), a1 = 0.95f * float(i) / float(n);
+    ribbon(translucent_, eye, s.trail[i - 1], s.trail[i], 0.010f, rgb(colors::trail, a0), rgb(colors::trail, a1), 2.0f);
   }
 
   // Altitude plane z = z0 (translucent) with a faint outline.
   {
-    const float h = 1.45f * r;
+    const float h = std::max(1.45f * r, 0.8f);
     const Vec3f c(target.x(), target.y(), z0);
     const Vec3f q[4] = {c + Vec3f(-h, -h, 0), c + Vec3f(h, -h, 0), c + Vec3f(h, h, 0), c + Vec3f(-h, h, 0)};
     quad(translucent_, q[0], q[1], q[2], q[3], Rgba{colors::plane[0], colors::plane[1], colors::plane[2], colors::plane[3]});

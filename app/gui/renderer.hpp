@@ -37,8 +37,8 @@ inline constexpr float trail[3] = {0.95f, 0.55f, 1.00f};
 }  // namespace colors
 
 // Sizes of the drawn model (m).
-inline constexpr float kAxisLength = 0.30f;
-inline constexpr float kArmLength = 0.15f;
+inline constexpr float kAxisLength = 0.40f;
+inline constexpr float kArmLength = 0.18f;
 
 class SceneRenderer {
  public:

@@ -23,6 +23,7 @@ struct LinkStatus {
   bool paused = false;
   double speed = 1.0;
   bool realtime = true;        // false: sim time advances per frame, not with the wall clock
+  bool has_timing = false;     // real_time_factor and lateness_p99 are known (in-process Runner)
   double real_time_factor = 0;
   double lateness_p99 = 0;     // s
   std::uint64_t lost = 0;      // samples the GUI's cursor missed

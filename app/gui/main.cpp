@@ -1,0 +1,173 @@
+// sightline: the GUI (DESIGN.md Sec. 3, "Other executables"). Windowed through GLFW, or
+// headless through EGL surfaceless (--headless, or automatically without DISPLAY); both render
+// into the same offscreen framebuffer, so a screenshot is the same in either mode.
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <regex>
+
+#include "app/gui/app.hpp"
+#include "app/gui/gl_context.hpp"
+#include "app/gui/local_link.hpp"
+#include "app/sim_options.hpp"
+#ifdef SIGHTLINE_GUI_HAVE_DDS
+#include "app/gui/remote_link.hpp"
+#endif
+
+namespace {
+
+using namespace sightline;
+using namespace sightline::gui;
+
+struct GuiOptions {
+  bool headless = false;
+  std::optional<int> frames;
+  std::optional<std::string> screenshot;
+  std::string size = "1280x720";
+  double sim_time_per_frame = 1.0 / 60.0;
+  bool connect = false;
+  int domain = 0;
+  std::string vehicle = "sim0";
+};
+
+float font_for(int height) { return height <= 400 ? 13.0f : height <= 800 ? 15.0f : 17.0f; }
+
+// Renders frames until done; writes the screenshot of the last one. Returns the exit code.
+template <class Window>
+int run_frames(Window* window, GuiApp& app, UiContext& ui, Framebuffer& fb, const GuiOptions& o,
+               bool deterministic, const std::optional<std::string>& screenshot) {
+  const int frames = o.frames.value_or(-1);
+  // ImGui sizes auto-fitting windows a frame or two late: never capture before frame 3.
+  const int total = frames < 0 ? -1 : std::max(frames, screenshot ? 3 : 1);
+  for (int n = 0; total < 0 || n < total; ++n) {
+    if constexpr (!std::is_same_v<Window, std::nullptr_t>) {
+      if (window->should_close()) break;
+      glfwPollEvents();
+      int w = 0, h = 0;
+      window->framebuffer_size(w, h);
+      if (w > 0 && h > 0) fb.resize(w, h);
+    }
+    ui.new_frame(fb.width(), fb.height(), deterministic ? o.sim_time_per_frame : 0.0, o.frames.has_value());
+    app.frame(fb, n < frames || frames < 0);
+    if constexpr (!std::is_same_v<Window, std::nullptr_t>) {
+      fb.blit_to_default(fb.width(), fb.height());
+      window->swap();
+    }
+  }
+  if (screenshot) {
+    const Image img = fb.read();
+    if (!write_png(*screenshot, img)) {
+      std::cerr << "sightline: cannot write screenshot " << *screenshot << "\n";
+      return 1;
+    }
+    std::cout << "sightline: wrote screenshot " << std::filesystem::absolute(*screenshot).string() << " ("
+              << img.width << "x" << img.height << ")\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"sightline: quadrotor pointing-altitude simulator, GUI (windowed or headless)"};
+  app::ScenarioOptions so;
+  app::add_scenario_options(cli, so);
+  GuiOptions o;
+  cli.add_flag("--headless", o.headless, "render through EGL surfaceless into an image, no window (default without DISPLAY)");
+  cli.add_option("--frames", o.frames, "quit after N frames (headless default: 60)")->check(CLI::PositiveNumber);
+  cli.add_option("--screenshot", o.screenshot, "write the last frame to PATH.png (headless default: sightline.png)");
+  cli.add_option("--size", o.size, "frame size WxH in pixels")->capture_default_str();
+  cli.add_option("--sim-time-per-frame", o.sim_time_per_frame,
+                 "headless: simulated seconds per frame (deterministic stepping)")
+      ->capture_default_str();
+  cli.add_flag("--connect", o.connect, "show a sim running in another process over DDS");
+  cli.add_option("--domain", o.domain, "DDS domain for --connect")->capture_default_str();
+  cli.add_option("--vehicle", o.vehicle, "vehicle id to follow with --connect")->capture_default_str();
+  if (auto code = app::parse_or_exit(cli, argc, argv)) return *code;
+
+  int width = 0, height = 0;
+  {
+    std::smatch m;
+    if (!std::regex_match(o.size, m, std::regex(R"((\d{1,5})x(\d{1,5}))")) ||
+        (width = std::stoi(m[1])) < 64 || (height = std::stoi(m[2])) < 64 || width > 8192 || height > 8192) {
+      std::cerr << "sightline: --size: expected WxH with 64 <= W, H <= 8192, got '" << o.size << "'\n";
+      return app::kExitBadInput;
+    }
+  }
+  if (!(std::isfinite(o.sim_time_per_frame) && o.sim_time_per_frame > 0 && o.sim_time_per_frame <= 10)) {
+    std::cerr << "sightline: --sim-time-per-frame: must be in (0, 10] s, got " << o.sim_time_per_frame << "\n";
+    return app::kExitBadInput;
+  }
+  Scenario scenario;
+  try {
+    scenario = app::resolve_scenario(so);
+  } catch (const ConfigError& e) {
+    std::cerr << "sightline: " << e.what() << "\n";
+    return app::kExitBadInput;
+  }
+#ifndef SIGHTLINE_GUI_HAVE_DDS
+  if (o.connect) {
+    std::cerr << "sightline: --connect needs a build with SIGHTLINE_WITH_DDS=ON\n";
+    return app::kExitBadInput;
+  }
+#endif
+
+  const char* display = std::getenv("DISPLAY");
+  if (!o.headless && (!display || !*display)) {
+    std::cerr << "sightline: no DISPLAY; rendering headless (EGL surfaceless)\n";
+    o.headless = true;
+  }
+  std::optional<std::string> screenshot = o.screenshot;
+  if (o.headless) {
+    if (!o.frames) o.frames = 60;
+    if (!screenshot) screenshot = "sightline.png";
+  }
+
+  AppConfig config;
+  config.scenario = scenario;
+  config.scenario_label = so.scenario;
+  config.deterministic = o.headless;
+  config.know_scenario = !o.connect;
+  // 60 s of history at the scenario's step (60000 samples at the default 1 kHz).
+  config.history_capacity = std::size_t(std::clamp(60.0 / scenario.sim.dt, 1000.0, 600000.0));
+
+  try {
+    std::unique_ptr<VehicleLink> link;
+#ifdef SIGHTLINE_GUI_HAVE_DDS
+    if (o.connect) {
+      net::DdsOptions dds;
+      dds.domain = o.domain;
+      dds.vehicle_id = o.vehicle;
+      link = std::make_unique<RemoteLink>(dds);
+    }
+#endif
+    if (!link) {
+      if (o.headless)
+        link = std::make_unique<SteppedLink>(scenario, o.sim_time_per_frame);
+      else
+        link = std::make_unique<RunnerLink>(scenario);
+    }
+    if (o.headless) {
+      EglContext context;
+      UiContext ui(nullptr, font_for(height));
+      Framebuffer fb(width, height);
+      GuiApp app(*link, config);
+      return run_frames<std::nullptr_t>(nullptr, app, ui, fb, o, true, screenshot);
+    }
+    GlfwWindow window(width, height, "Sightline");
+    UiContext ui(window.handle(), font_for(height));
+    Framebuffer fb(width, height);
+    GuiApp app(*link, config);
+    return run_frames(&window, app, ui, fb, o, false, screenshot);
+  } catch (const std::exception& e) {
+    std::cerr << "sightline: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,43 @@
+#include "app/gui/remote_link.hpp"
+
+#include <string>
+
+namespace sightline::gui {
+
+RemoteLink::RemoteLink(const net::DdsOptions& options)
+    : options_(options), remote_(std::make_unique<net::RemoteVehicle>(options)) {
+  cursor_ = remote_->samples().cursor();
+}
+
+std::optional<Sample> RemoteLink::poll(std::vector<Sample>& fresh) {
+  const std::size_t before = fresh.size();
+  remote_->samples().read(cursor_, fresh);
+  if (fresh.size() > before) latest_ = fresh.back();
+  return latest_;
+}
+
+LinkStatus RemoteLink::status() const {
+  LinkStatus s;
+  s.source = "remote " + options_.vehicle_id + " @ domain " + std::to_string(options_.domain);
+  s.paused = paused_;
+  s.speed = speed_;
+  s.realtime = true;
+  s.lost = cursor_.lost;
+  s.connected = remote_->state_writer_matched();
+  return s;
+}
+
+std::uint64_t RemoteLink::submit(const CommandBody& body) {
+  if (std::holds_alternative<Pause>(body)) paused_ = true;
+  if (std::holds_alternative<Resume>(body)) paused_ = false;
+  if (const auto* sp = std::get_if<SetSpeed>(&body)) speed_ = sp->speed;
+  return remote_->send(body);
+}
+
+std::vector<CommandAck> RemoteLink::take_acks() {
+  std::vector<CommandAck> out;
+  while (auto ack = remote_->poll_ack()) out.push_back(std::move(*ack));
+  return out;
+}
+
+}  // namespace sightline::gui

@@ -1,0 +1,31 @@
+// --connect: a sim running in another process, over DDS (dds/remote_vehicle.hpp). Samples come
+// from the subscriber's ring, commands go out on sightline/command and their acknowledgements
+// (accepted, or why not) come back asynchronously. Built only with SIGHTLINE_WITH_DDS.
+#pragma once
+
+#include <memory>
+
+#include "app/gui/vehicle_link.hpp"
+#include "dds/remote_vehicle.hpp"
+
+namespace sightline::gui {
+
+class RemoteLink final : public VehicleLink {
+ public:
+  explicit RemoteLink(const net::DdsOptions& options);
+
+  std::optional<Sample> poll(std::vector<Sample>& fresh) override;
+  LinkStatus status() const override;
+  std::uint64_t submit(const CommandBody& body) override;
+  std::vector<CommandAck> take_acks() override;
+
+ private:
+  net::DdsOptions options_;
+  std::unique_ptr<net::RemoteVehicle> remote_;
+  SampleRing::Cursor cursor_;
+  std::optional<Sample> latest_;
+  bool paused_ = false;  // as last commanded from here (the state topic does not carry it)
+  double speed_ = 1.0;
+};
+
+}  // namespace sightline::gui

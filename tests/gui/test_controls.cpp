@@ -1,0 +1,194 @@
+// The UI-to-command seam: widgets edit a shadow copy; only changes become Commands; the link
+// validates them; a refused value snaps back and its reason is shown. No GL needed.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "app/gui/controls.hpp"
+#include "app/gui/history.hpp"
+#include "app/gui/local_link.hpp"
+
+using namespace sightline;
+using namespace sightline::gui;
+
+TEST(CommandsForEdits, NothingChangedSendsNothing) {
+  LiveSettings a;
+  EXPECT_TRUE(commands_for_edits(a, a).empty());
+}
+
+TEST(CommandsForEdits, EachChangedGroupBecomesOneCommandInOrder) {
+  LiveSettings a, b;
+  b.gains.k_z = 5;
+  b.gains.k_pitch = 2;
+  b.task.altitude = 0.7;
+  b.speed = 2;
+  b.paused = true;
+  const auto cmds = commands_for_edits(a, b);
+  ASSERT_EQ(cmds.size(), 4u);
+  const auto* g = std::get_if<SetGains>(&cmds[0]);
+  ASSERT_NE(g, nullptr);
+  EXPECT_EQ(g->gains.k_z, 5);
+  EXPECT_EQ(g->gains.k_yaw, 0);
+  EXPECT_EQ(g->gains.k_pitch, 2);
+  ASSERT_NE(std::get_if<SetTask>(&cmds[1]), nullptr);
+  EXPECT_EQ(std::get<SetTask>(cmds[1]).task.altitude, 0.7);
+  ASSERT_NE(std::get_if<SetSpeed>(&cmds[2]), nullptr);
+  EXPECT_NE(std::get_if<Pause>(&cmds[3]), nullptr);
+  b.paused = false;
+  a.paused = true;
+  EXPECT_NE(std::get_if<Resume>(&commands_for_edits(a, b).back()), nullptr);
+}
+
+TEST(MakeKick, VerticalSpeedAndNudgeAboutTheChosenAxis) {
+  const Kick k = make_kick(0.3, 90.0, 1);
+  EXPECT_EQ(k.delta_v, Vec3(0, 0, 0.3));
+  EXPECT_NEAR(k.delta_angle.y(), 1.5707963267948966, 1e-15);
+  EXPECT_EQ(k.delta_angle.x(), 0);
+  EXPECT_EQ(k.delta_angle.z(), 0);
+}
+
+namespace {
+LiveSettings settings_of(const Scenario& s) { return {s.gains, s.task, s.sim.law, 1.0, false}; }
+}  // namespace
+
+TEST(ControlSeam, AcceptedGainEditReachesTheSimulation) {
+  const Scenario s = load_scenario("orbit");
+  SteppedLink link(s, 1.0 / 60);
+  ControlSeam seam(settings_of(s));
+  seam.edited.gains.k_z = 5.0;
+  seam.sync(link);
+  EXPECT_EQ(link.simulation().scenario().gains.k_z, 5.0);
+  EXPECT_EQ(seam.applied().gains.k_z, 5.0);
+  EXPECT_FALSE(seam.notice().has_value());
+}
+
+TEST(ControlSeam, RefusedGainSnapsBackWithTheReason) {
+  const Scenario s = load_scenario("orbit");
+  SteppedLink link(s, 1.0 / 60);
+  ControlSeam seam(settings_of(s));
+  seam.edited.gains.k_z = 5.0;
+  seam.sync(link);
+
+  seam.edited.gains.k_z = -1.0;  // negative damping: refused by core validation
+  seam.sync(link);
+  EXPECT_EQ(link.simulation().scenario().gains.k_z, 5.0);
+  EXPECT_EQ(seam.edited.gains.k_z, 5.0);
+  EXPECT_EQ(seam.applied().gains.k_z, 5.0);
+  ASSERT_TRUE(seam.notice().has_value());
+  EXPECT_TRUE(seam.notice()->error);
+  EXPECT_NE(seam.notice()->text.find("refused"), std::string::npos);
+  EXPECT_GT(seam.notice()->text.size(), std::string("SetGains refused: ").size());
+
+  // Too stiff for dt: k dt > kMaxGainTimesDt.
+  seam.edited.gains.k_yaw = 2.0 * kMaxGainTimesDt / s.sim.dt;
+  seam.sync(link);
+  EXPECT_EQ(link.simulation().scenario().gains.k_yaw, 0.0);
+  EXPECT_EQ(seam.edited.gains.k_yaw, 0.0);
+  ASSERT_TRUE(seam.notice().has_value());
+
+  // The next accepted edit clears the message.
+  seam.edited.gains.k_yaw = 1.0;
+  seam.sync(link);
+  EXPECT_EQ(link.simulation().scenario().gains.k_yaw, 1.0);
+  EXPECT_FALSE(seam.notice().has_value());
+}
+
+TEST(ControlSeam, RefusedSpeedAndKickCarryReasons) {
+  const Scenario s = load_scenario("orbit");
+  SteppedLink link(s, 1.0 / 60);
+  ControlSeam seam(settings_of(s));
+  seam.edited.speed = 1e6;
+  seam.sync(link);
+  EXPECT_EQ(link.status().speed, 1.0);
+  EXPECT_EQ(seam.edited.speed, 1.0);
+  ASSERT_TRUE(seam.notice().has_value());
+
+  seam.send(link, ApplyKick{make_kick(1e3, 0, 1)});  // far above kMaxKickSpeed
+  ASSERT_TRUE(seam.notice().has_value());
+  EXPECT_NE(seam.notice()->text.find("refused"), std::string::npos);
+}
+
+TEST(ControlSeam, AdoptsChangesMadeOnTheSimSide) {
+  Scenario s = load_scenario("orbit");
+  SteppedLink link(s, 1.0 / 60);
+  ControlSeam seam(settings_of(s));
+  std::vector<Sample> fresh;
+  seam.observe(*link.poll(fresh), link.status());
+  // Someone else (a reset to a scenario with other gains) changes the sim.
+  Scenario other = s;
+  other.gains.k_z = 3.0;
+  link.submit(ResetScenario{other});
+  link.take_acks();
+  seam.observe(*link.poll(fresh), link.status());
+  EXPECT_EQ(seam.edited.gains.k_z, 3.0);
+  EXPECT_TRUE(commands_for_edits(seam.applied(), seam.edited).empty());
+}
+
+TEST(ControlSeam, RunnerLinkValidatesToo) {
+  const Scenario s = load_scenario("orbit");
+  RunnerLink link(s, 1.0, /*start_paused=*/true);
+  ControlSeam seam(settings_of(s));
+  seam.edited.gains.k_pitch = -3.0;
+  seam.sync(link);
+  EXPECT_EQ(seam.edited.gains.k_pitch, 0.0);
+  ASSERT_TRUE(seam.notice().has_value());
+  seam.edited.gains.k_pitch = 4.0;
+  seam.sync(link);
+  EXPECT_FALSE(seam.notice().has_value());
+  // The sim thread applies it between steps; wait (bounded) until its snapshot shows it.
+  std::vector<Sample> fresh;
+  bool seen = false;
+  for (int i = 0; i < 2000 && !seen; ++i) {
+    seen = link.poll(fresh)->gains.k_pitch == 4.0;
+    if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_TRUE(seen);
+}
+
+TEST(SteppedLink, AdvancesAFixedNumberOfStepsPerFrame) {
+  const Scenario s = load_scenario("orbit");
+  SteppedLink link(s, 1.0 / 60);
+  for (int i = 0; i < 60; ++i) link.advance_frame();
+  EXPECT_EQ(link.simulation().steps(), 1000u);  // 60 frames of 1/60 s at dt = 1 ms
+  std::vector<Sample> fresh;
+  link.poll(fresh);
+  EXPECT_EQ(fresh.size(), 1001u);  // the initial sample and one per step
+  link.submit(Pause{});
+  link.advance_frame();
+  EXPECT_EQ(link.simulation().steps(), 1000u);
+  link.submit(StepOnce{7});
+  link.advance_frame();
+  EXPECT_EQ(link.simulation().steps(), 1007u);
+}
+
+TEST(History, BoundedAndOrdered) {
+  History h(100);
+  Sample s;
+  for (int i = 0; i < 250; ++i) {
+    s.t = 0.01 * i;
+    s.m.rho = i;
+    h.push(s);
+  }
+  EXPECT_EQ(h.size(), 100u);
+  EXPECT_DOUBLE_EQ(h.time(0), 1.5);
+  EXPECT_EQ(h.value(kRho, 99), 249.0f);
+  EXPECT_EQ(h.lower_bound(2.0), 50u);
+  EXPECT_EQ(h.lower_bound(100.0), 100u);
+  EXPECT_EQ(h.lower_bound(-1.0), 0u);
+  h.clear();
+  EXPECT_EQ(h.size(), 0u);
+}
+
+TEST(History, StoresAbsoluteS3AndTheTwoTorques) {
+  History h(4);
+  Sample s;
+  s.m.s3 = -0.5;
+  s.u.tau = Vec3(1, 2, 3);
+  s.u.f = 9.8f;
+  h.push(s);
+  EXPECT_EQ(h.value(kS3, 0), 0.5f);
+  EXPECT_EQ(h.value(kTau2, 0), 2.0f);
+  EXPECT_EQ(h.value(kTau3, 0), 3.0f);
+  EXPECT_FLOAT_EQ(h.value(kThrust, 0), 9.8f);
+}

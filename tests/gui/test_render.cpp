@@ -1,0 +1,260 @@
+// Semantic pixel checks on headless (EGL surfaceless) renders, independent of the goldens:
+// the renderer's camera projects the vehicle and the target to pixels, and the test looks for
+// the colours that must be there.
+#include <gtest/gtest.h>
+
+#include <imgui.h>
+
+#include <cmath>
+#include <memory>
+
+#include "app/gui/app.hpp"
+#include "app/gui/gl_context.hpp"
+#include "app/gui/local_link.hpp"
+
+using namespace sightline;
+using namespace sightline::gui;
+
+namespace {
+
+// One EGL context for the whole binary (created once, as the app does).
+class GlEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override { context = std::make_unique<EglContext>(); }
+  void TearDown() override { context.reset(); }
+  static inline std::unique_ptr<EglContext> context;
+};
+[[maybe_unused]] auto* const gl_env = ::testing::AddGlobalTestEnvironment(new GlEnvironment);
+
+constexpr int kW = 640, kH = 360;
+
+bool near_color(const std::uint8_t* px, const float c[3], int tol) {
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(int(px[i]) - int(std::lround(c[i] * 255))) > tol) return false;
+  return true;
+}
+
+// Some pixel within `radius` of (x, y) satisfies pred.
+template <class Pred>
+bool any_near(const Image& img, float x, float y, int radius, Pred pred) {
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx) {
+      const int px = int(std::lround(x)) + dx, py = int(std::lround(y)) + dy;
+      if (px >= 0 && py >= 0 && px < img.width && py < img.height && pred(img.at(px, py))) return true;
+    }
+  return false;
+}
+
+bool is_red(const std::uint8_t* p) { return p[0] > 170 && p[1] < 90 && p[2] < 90; }
+
+struct SceneShot {
+  Image img;
+  Mat4f vp;
+  Viewport viewport;
+};
+
+SceneShot render_scene(const Sample& s, double arc_radius, OrbitCamera cam) {
+  Framebuffer fb(kW, kH);
+  SceneRenderer r;
+  SceneInput in;
+  in.vehicle = s.x;
+  in.target = s.task.target;
+  in.altitude = s.task.altitude;
+  in.arc_radius = arc_radius;
+  in.pointing_error = s.m.e_pt;
+  const Viewport vp{0, 0, kW, kH};
+  cam.frame(s.task.target, s.task.altitude, arc_radius, vp.aspect());
+  fb.bind();
+  r.draw(in, cam, vp, kH);
+  return {fb.read(), r.view_projection(), vp};
+}
+
+}  // namespace
+
+TEST(SceneRender, B1IsRedFromTheVehicleTowardTheTarget) {
+  const Scenario s = load_scenario("orbit");
+  Simulation sim(s);
+  for (int yaw : {-55, 30, 120}) {  // a few camera azimuths, so it is not one lucky view
+    OrbitCamera cam;
+    cam.yaw_deg = float(yaw);
+    const SceneShot shot = render_scene(sim.sample(), 0.9, cam);
+    const Vec3f p = sim.state().p.cast<float>();
+    const Vec3f t = s.task.target.cast<float>();
+    const Vec3f b1 = (sim.state().q.toRotationMatrix().col(0)).cast<float>();
+    ASSERT_LT((b1 - (t - p).normalized()).norm(), 1e-6f) << "orbit start: b1 on the target";
+    int red = 0, checked = 0;
+    // Beyond the body and rotors (> 0.22 m), up to the tip of the drawn axis.
+    for (float d = 0.24f; d <= kAxisLength - 0.02f; d += 0.02f) {
+      const auto px = project(shot.vp, shot.viewport, p + d * b1);
+      ASSERT_TRUE(px.has_value());
+      ++checked;
+      red += any_near(shot.img, px->x(), px->y(), 1, is_red);
+    }
+    EXPECT_GE(red, checked - 1) << "yaw " << yaw << ": red pixels along b1 " << red << "/" << checked;
+    // And the segment from the vehicle away from the target is not red (b1 points the right way).
+    int wrong = 0;
+    for (float d = 0.24f; d <= kAxisLength - 0.02f; d += 0.02f) {
+      const auto px = project(shot.vp, shot.viewport, p - d * b1);
+      wrong += px && any_near(shot.img, px->x(), px->y(), 0, is_red);
+    }
+    EXPECT_LE(wrong, 1) << "yaw " << yaw;
+  }
+}
+
+TEST(SceneRender, ArcAndAltitudePlaneAreVisible) {
+  const Scenario s = load_scenario("orbit");
+  Simulation sim(s);
+  const SceneShot shot = render_scene(sim.sample(), 0.9, OrbitCamera{});
+  // The arc: cyan pixels at its projected points, around the whole circle.
+  int on_arc = 0, n = 0;
+  for (int i = 0; i < 36; ++i) {
+    const double a = 2 * M_PI * i / 36;
+    const Vec3f q(float(0.9 * std::cos(a)), float(0.9 * std::sin(a)), float(s.task.altitude));
+    const auto px = project(shot.vp, shot.viewport, q);
+    ASSERT_TRUE(px.has_value());
+    ++n;
+    on_arc += any_near(shot.img, px->x(), px->y(), 1, [](const std::uint8_t* p) { return near_color(p, colors::arc, 40); });
+  }
+  EXPECT_GE(on_arc, n - 4) << on_arc << "/" << n;  // the vehicle may hide a few
+  // The plane: inside it (between arc and corner), bluer and brighter than the background.
+  int tinted = 0;
+  for (const Vec3f& q : {Vec3f(1.15f, 1.15f, 0.58f), Vec3f(-1.15f, 1.15f, 0.58f), Vec3f(-1.15f, -1.15f, 0.58f)}) {
+    const auto px = project(shot.vp, shot.viewport, q);
+    ASSERT_TRUE(px.has_value());
+    const std::uint8_t* p = shot.img.at(int(px->x()), int(px->y()));
+    const int bg_b = int(colors::background[2] * 255);
+    tinted += p[2] > bg_b + 12 && p[2] > p[0] + 20;
+  }
+  EXPECT_EQ(tinted, 3);
+}
+
+namespace {
+
+// A full GUI frame (panels, plots, banner) through the same code as `sightline --headless`.
+struct Gui {
+  explicit Gui(const Scenario& s) : ui(nullptr, 13.0f), fb(kW, kH), link(s, 1.0 / 60) {
+    AppConfig c;
+    c.scenario = s;
+    c.scenario_label = s.name;
+    c.deterministic = true;
+    app = std::make_unique<GuiApp>(link, c);
+  }
+  void frames(int n) {
+    for (int i = 0; i < n; ++i) {
+      ui.new_frame(kW, kH, 1.0 / 60, true);
+      app->frame(fb);
+    }
+  }
+  UiContext ui;
+  Framebuffer fb;
+  SteppedLink link;
+  std::unique_ptr<GuiApp> app;
+};
+
+int count_in(const Image& img, const PlotResult& r, ImU32 color, int tol) {
+  const float c[3] = {float((color >> IM_COL32_R_SHIFT) & 0xFF) / 255, float((color >> IM_COL32_G_SHIFT) & 0xFF) / 255,
+                      float((color >> IM_COL32_B_SHIFT) & 0xFF) / 255};
+  int n = 0;
+  for (int y = int(r.frame_min.y) + 1; y < int(r.frame_max.y) - 1; ++y)
+    for (int x = int(r.frame_min.x) + 1; x < int(r.frame_max.x) - 1; ++x) n += near_color(img.at(x, y), c, tol);
+  return n;
+}
+
+}  // namespace
+
+TEST(GuiFrame, PlotsContainTheirCurves) {
+  Scenario s = load_scenario("vertical-kick");
+  s.gains.k_z = 5;
+  Gui g(s);
+  g.frames(60);
+  const Image img = g.fb.read();
+  const FrameReport& rep = g.app->report();
+  for (const PlotResult& p : rep.plots) {
+    EXPECT_GT(p.frame_max.x - p.frame_min.x, 50.0f);
+    EXPECT_GT(p.frame_max.y - p.frame_min.y, 20.0f);
+    EXPECT_GT(p.points_drawn, 20);
+  }
+  // Thrust (orange), mu_z (light blue) and |e3'b3| (violet) are drawn inside their frames.
+  EXPECT_GT(count_in(img, rep.plots[2], IM_COL32(255, 170, 80, 255), 40), 20);
+  EXPECT_GT(count_in(img, rep.plots[1], IM_COL32(90, 200, 255, 255), 40), 20);
+  EXPECT_GT(count_in(img, rep.plots[4], IM_COL32(200, 160, 255, 255), 40), 20);
+  // The mu_z curve decays: its first visible value is far above the last (k_z = 5 damping).
+  const History& h = g.app->history();
+  EXPECT_GT(std::abs(h.value(kMuZ, 0)), 10 * std::abs(h.value(kMuZ, h.size() - 1)));
+  EXPECT_FALSE(rep.banner);
+}
+
+TEST(GuiFrame, BannerWhenTheRunLeavesTheRegularSet) {
+  const Scenario s = load_scenario(std::string(SIGHTLINE_SOURCE_DIR) + "/scenarios/collision.yaml");
+  Gui g(s);
+  g.frames(30);
+  EXPECT_FALSE(g.app->report().banner);
+  g.frames(90);  // rho -> 0 after about 1 s
+  const FrameReport& rep = g.app->report();
+  ASSERT_TRUE(rep.latest.has_value());
+  EXPECT_FALSE(rep.latest->regular());
+  EXPECT_TRUE(rep.latest->regularity & kRhoLow);
+  EXPECT_TRUE(rep.banner);
+  // The banner's dark red fills the top of the viewport.
+  const Image img = g.fb.read();
+  const Viewport& vp = rep.viewport;
+  int red = 0;
+  for (int x = vp.x + 20; x < vp.x + vp.width - 20; ++x) {
+    const std::uint8_t* p = img.at(x, vp.y + 14);
+    red += p[0] > 110 && p[1] < 50 && p[2] < 50;
+  }
+  EXPECT_GT(red, (vp.width - 40) * 3 / 4);
+}
+
+TEST(GuiFrame, SameInputsSameBytes) {
+  const Scenario s = load_scenario("orbit");
+  Image a, b;
+  {
+    Gui g(s);
+    g.frames(20);
+    a = g.fb.read();
+  }
+  {
+    Gui g(s);
+    g.frames(20);
+    b = g.fb.read();
+  }
+  EXPECT_TRUE(a.rgba == b.rgba);
+}
+
+TEST(GuiFrame, HoverReadOutAndCameraGestures) {
+  const Scenario s = load_scenario("orbit");
+  Gui g(s);
+  g.frames(30);
+  // Hover the thrust plot: the widget reports it and draws its read-out tooltip.
+  const PlotResult thrust = g.app->report().plots[2];
+  UiContext::Pointer p;
+  p.x = thrust.frame_min.x + 0.3f * (thrust.frame_max.x - thrust.frame_min.x);
+  p.y = 0.5f * (thrust.frame_min.y + thrust.frame_max.y);
+  for (int i = 0; i < 3; ++i) {
+    g.ui.new_frame(kW, kH, 1.0 / 60, true, &p);
+    g.app->frame(g.fb);
+  }
+  EXPECT_TRUE(g.app->report().plots[2].hovered);
+  EXPECT_FALSE(g.app->report().plots[0].hovered);
+
+  // Drag in the 3D view: the camera turns. Scroll: it zooms in.
+  const Viewport vp = g.app->report().viewport;
+  const float yaw0 = g.app->camera().yaw_deg, dist0 = g.app->camera().distance;
+  p.x = float(vp.x + vp.width / 2);
+  p.y = float(vp.y + vp.height / 2);
+  g.ui.new_frame(kW, kH, 1.0 / 60, true, &p);  // move there first, then press
+  g.app->frame(g.fb);
+  p.left = true;
+  for (int i = 0; i < 6; ++i) {
+    g.ui.new_frame(kW, kH, 1.0 / 60, true, &p);
+    g.app->frame(g.fb);
+    p.x += 10;
+  }
+  p.left = false;
+  EXPECT_LT(g.app->camera().yaw_deg, yaw0 - 5.0f);
+  p.wheel = 2;
+  g.ui.new_frame(kW, kH, 1.0 / 60, true, &p);
+  g.app->frame(g.fb);
+  EXPECT_LT(g.app->camera().distance, dist0 * 0.9f);
+}
