@@ -7,7 +7,9 @@
 //     reset SCENARIO | pause | resume | step [N] | speed X | law NAME
 // Exit: 0 accepted, 4 refused (the reason is printed), 5 no acknowledgement (or, for a partial
 // gains/task, no state to fill it from) within --timeout, 2 bad arguments.
+#include <algorithm>
 #include <cmath>
+#include <thread>
 #include <iostream>
 #include <optional>
 #include <vector>
@@ -78,12 +80,38 @@ int main(int argc, char** argv) {
   net::install_shutdown_signals();
   const auto wait = std::chrono::milliseconds(std::llround(timeout * 1000));
   try {
+    const auto deadline = std::chrono::steady_clock::now() + wait;
+    const auto remaining = [&] {
+      return std::max(std::chrono::milliseconds(1), std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                         deadline - std::chrono::steady_clock::now()));
+    };
+    // Waits for the sim's command reader and ack writer (starting over with a fresh
+    // participant every 1.5 s if discovery stalls, see docs/dds.md "Known issues").
     net::RemoteVehicle remote(dds);
+    remote.wait_command_channel(remaining());
     CommandBody body;
     const bool partial = (*gains && (!k_z || !k_yaw || !k_pitch)) || (*task && (!altitude || target.empty()));
     std::optional<Sample> current;
     if (partial) {
-      if (!remote.wait_for_state(wait) || !(current = remote.latest())) {
+      // The first samples are the writer's TRANSIENT_LOCAL history (up to a second old): let the
+      // burst finish (20 ms without a new sample, as when the sim is paused) or, with a live
+      // 1 kHz stream, take the newest after 300 ms.
+      if (remote.wait_for_state(remaining())) {
+        using Clock = std::chrono::steady_clock;
+        const auto first = Clock::now();
+        auto last_change = first;
+        std::uint64_t seen = remote.received();
+        while (Clock::now() - last_change < std::chrono::milliseconds(20) &&
+               Clock::now() - first < std::chrono::milliseconds(300) && Clock::now() < deadline) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));
+          if (const std::uint64_t n = remote.received(); n != seen) {
+            seen = n;
+            last_change = Clock::now();
+          }
+        }
+        current = remote.latest();
+      }
+      if (!current) {
         std::cerr << fmt::format(
             "sightline-cmd: no state from '{}' on domain {} within {} s to fill the omitted values; "
             "give all of them\n",
@@ -118,7 +146,7 @@ int main(int argc, char** argv) {
       body = SetLaw{*law_kind};
     }
 
-    const std::optional<CommandAck> ack = remote.send_and_wait(body, wait);
+    const std::optional<CommandAck> ack = remote.send_and_wait(body, remaining());
     if (!ack) {
       std::cerr << fmt::format("sightline-cmd: {}: no acknowledgement from '{}' on domain {} within {} s\n",
                                command_name(body), dds.vehicle_id, dds.domain, timeout);

@@ -59,7 +59,14 @@ int main(int argc, char** argv) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                                  std::chrono::duration<double>(timeout));
     int code = app::kExitOk;
+    // Fast DDS 2.9 discovery stall workaround (docs/dds.md, "Known issues"): while nothing has
+    // matched or arrived, start over with a fresh participant every 2 s.
+    auto rediscover_at = std::chrono::steady_clock::now() + std::chrono::seconds(2);
     while (!net::shutdown_requested()) {
+      if (remote.received() == 0 && !remote.state_writer_matched() && std::chrono::steady_clock::now() >= rediscover_at) {
+        remote.rediscover();
+        rediscover_at = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      }
       batch.clear();
       ring.read(cursor, batch, 4096);
       for (const Sample& s : batch) {

@@ -44,6 +44,7 @@ struct Options {
   std::string vehicle_id = "sim0";
   bool allow_remote_commands = false;
   unsigned publish_every = 1;
+  std::string qos_file;
 };
 
 // Peaks over the run, for the closing summary.
@@ -112,6 +113,7 @@ std::unique_ptr<net::SimBridge> make_bridge(const Options& o, const SampleRing& 
   d.vehicle_id = o.vehicle_id;
   d.allow_remote_commands = o.allow_remote_commands;
   d.publish_every = o.publish_every;
+  d.qos_file = o.qos_file;
   return std::make_unique<net::SimBridge>(ring, runner, d);
 }
 #endif
@@ -245,6 +247,9 @@ int main(int argc, char** argv) {
   app.add_option("--publish-every", o.publish_every, "publish every N-th step")
       ->check(CLI::Range(1u, 1000000u))
       ->capture_default_str();
+  app.add_option("--qos", o.qos_file,
+                 "Fast DDS XML profile file to load instead of the built-in one (README, 'DDS')")
+      ->check(CLI::ExistingFile);
 #endif
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
 

@@ -5,7 +5,7 @@
 # the library (configure_file below) and loaded with load_XML_profiles_string, so binaries
 # find it without any runtime search path; DdsOptions::qos_file loads an edited copy instead.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/sightline_qos.xml SIGHTLINE_QOS_XML_TEXT)
-if(SIGHTLINE_QOS_XML_TEXT MATCHES "\\)SIGHTLINE_QOS_XML")
+if(SIGHTLINE_QOS_XML_TEXT MATCHES "\\)SLQOSXML")
   message(FATAL_ERROR "sightline_qos.xml must not contain the raw-string delimiter")
 endif()
 configure_file(qos_xml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/qos_xml.cpp @ONLY)

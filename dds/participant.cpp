@@ -14,7 +14,6 @@ namespace sightline::net {
 namespace {
 
 using fdds::DomainParticipantFactory;
-using fdds::ReturnCode_t;
 
 std::mutex g_load_mutex;
 bool g_loaded = false;

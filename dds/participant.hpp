@@ -17,6 +17,7 @@
 namespace sightline::net {
 
 namespace fdds = eprosima::fastdds::dds;  // not `dds`: Fast DDS declares a global namespace dds
+using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
 inline constexpr const char* kStateTopic = "sightline/state";
 inline constexpr const char* kCommandTopic = "sightline/command";

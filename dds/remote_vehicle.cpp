@@ -7,6 +7,7 @@
 #include <mutex>
 #include <random>
 #include <unordered_set>
+#include <vector>
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
@@ -22,60 +23,101 @@ namespace sightline::net {
 // Threads: Fast DDS listener threads run the callbacks below; the owner's thread calls the
 // public functions. state_mutex_ makes the state listener the ring's single writer even if
 // Fast DDS calls it from two receive threads; ack_mutex_ guards the ack queue.
-struct RemoteVehicle::Impl : fdds::DataReaderListener, fdds::DataWriterListener {
-  explicit Impl(const DdsOptions& o) : opts_(o), ring_(1 << 16), part_(o, "client") {
+struct RemoteVehicle::Impl : fdds::DataWriterListener {
+  // One listener per reader: a callback can run before create_datareader() has returned the
+  // reader's pointer, so callbacks never compare it.
+  struct StateListener : fdds::DataReaderListener {
+    Impl* impl;
+    explicit StateListener(Impl* i) : impl(i) {}
+    void on_data_available(fdds::DataReader* r) override { impl->on_state_data(r); }
+    void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+      impl->state_writers_.store(s.current_count, std::memory_order_relaxed);
+      impl->notify_ack_waiters();
+    }
+  };
+  struct AckListener : fdds::DataReaderListener {
+    Impl* impl;
+    explicit AckListener(Impl* i) : impl(i) {}
+    void on_data_available(fdds::DataReader* r) override { impl->on_ack_data(r); }
+    void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+      impl->ack_writers_.store(s.current_count, std::memory_order_relaxed);
+      impl->notify_ack_waiters();
+    }
+  };
+
+  explicit Impl(const DdsOptions& o) : opts_(o), ring_(1 << 16) {
     std::random_device rd;
     id_base_ = (std::uint64_t(rd()) << 32 | rd()) & ~std::uint64_t(0xFFFFF);  // room for 2^20 ids
     if (id_base_ == 0) id_base_ = 1u << 20;
     next_id_ = id_base_;
-    const auto reader_mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
-    state_reader_ = part_.reader(part_.state_topic, "sightline_state_reader", this, reader_mask);
-    ack_reader_ = part_.reader(part_.ack_topic, "sightline_ack_reader", this, reader_mask);
-    command_writer_ = part_.writer(part_.command_topic, "sightline_command_writer", this,
-                                   fdds::StatusMask::publication_matched());
+    connect();
   }
 
-  ~Impl() override { part_.delete_endpoints(); }
+  ~Impl() override { disconnect(); }
+
+  void connect() {
+    part_ = std::make_unique<Participant>(opts_, "client");
+    const auto reader_mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
+    state_reader_ = part_->reader(part_->state_topic, "sightline_state_reader", &state_listener_, reader_mask);
+    ack_reader_ = part_->reader(part_->ack_topic, "sightline_ack_reader", &ack_listener_, reader_mask);
+    command_writer_ = part_->writer(part_->command_topic, "sightline_command_writer", this,
+                                    fdds::StatusMask::publication_matched());
+  }
+
+  void disconnect() {
+    if (!part_) return;
+    part_->delete_endpoints();  // no listener call after this
+    part_.reset();
+    state_writers_ = 0;
+    ack_writers_ = 0;
+    command_readers_ = 0;
+  }
+
+  // Fast DDS 2.9 workaround (docs/dds.md, "Known issues"): a new participant occasionally never
+  // learns some of a remote participant's endpoints. A fresh participant (new GUID) discovers
+  // everything again. Samples already received stay in the ring.
+  void rediscover() {
+    disconnect();
+    connect();
+  }
 
   // --- listener callbacks ---------------------------------------------------------------------
-  void on_data_available(fdds::DataReader* reader) override {
+  void on_state_data(fdds::DataReader* reader) {
     fdds::SampleInfo info;
-    if (reader == state_reader_) {
-      std::lock_guard lock(state_mutex_);
-      while (reader->take_next_sample(&state_msg_, &info) == fdds::ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        if (!opts_.vehicle_id.empty() && state_msg_.vehicle_id() != opts_.vehicle_id) continue;
-        latest_ = from_wire(state_msg_);
-        ring_.push(*latest_);
-        ring_.flush();  // a reader holding the lock is brief; keep written() current
-        received_.fetch_add(1, std::memory_order_release);
-      }
-      state_cv_.notify_all();
-    } else if (reader == ack_reader_) {
-      wire::CommandAck ack;
-      std::lock_guard lock(ack_mutex_);
-      while (reader->take_next_sample(&ack, &info) == fdds::ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        const std::uint64_t id = ack.command_id();
-        if (id < id_base_ || id >= next_id_) continue;  // not ours (other clients' acks, history)
-        acks_.push_back(Ack{CommandAck{id, ack.accepted(), ack.reason()}, ack.vehicle_id()});
-        if (acks_.size() > kMaxAcks) acks_.pop_front();
-      }
-      ack_cv_.notify_all();
+    std::lock_guard lock(state_mutex_);
+    while (reader->take_next_sample(&state_msg_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (!opts_.vehicle_id.empty() && state_msg_.vehicle_id() != opts_.vehicle_id) continue;
+      latest_ = from_wire(state_msg_);
+      ring_.push(*latest_);
+      ring_.flush();  // readers hold the ring's lock briefly; keeps written() current
+      received_.fetch_add(1, std::memory_order_release);
     }
+    state_cv_.notify_all();
   }
 
-  void on_subscription_matched(fdds::DataReader* reader, const fdds::SubscriptionMatchedStatus& s) override {
-    if (reader == state_reader_) state_writers_.store(s.current_count, std::memory_order_relaxed);
-    if (reader == ack_reader_) ack_writers_.store(s.current_count, std::memory_order_relaxed);
+  void on_ack_data(fdds::DataReader* reader) {
+    fdds::SampleInfo info;
+    wire::CommandAck ack;
+    std::lock_guard lock(ack_mutex_);
+    while (reader->take_next_sample(&ack, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const std::uint64_t id = ack.command_id();
+      if (id < id_base_ || id >= next_id_) continue;  // not ours (other clients' acks, history)
+      acks_.push_back(Ack{CommandAck{id, ack.accepted(), ack.reason()}, ack.vehicle_id()});
+      if (acks_.size() > kMaxAcks) acks_.pop_front();
+    }
+    ack_cv_.notify_all();
+  }
+
+  void notify_ack_waiters() {
     std::lock_guard lock(ack_mutex_);
     ack_cv_.notify_all();
   }
 
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
     command_readers_.store(s.current_count, std::memory_order_relaxed);
-    std::lock_guard lock(ack_mutex_);
-    ack_cv_.notify_all();
+    notify_ack_waiters();
   }
 
   // --- commands -------------------------------------------------------------------------------
@@ -84,27 +126,42 @@ struct RemoteVehicle::Impl : fdds::DataReaderListener, fdds::DataWriterListener 
     std::string responder;  // vehicle_id of the sim that answered
   };
 
+  // Asynchronous sending (the GUI): the command is resent every kResend from poll_ack() until
+  // the target answers or kPendingLifetime passes (a command written before discovery matched
+  // the sim's reader would otherwise be lost). Owner thread only.
   std::uint64_t send(const CommandBody& body) {
     std::uint64_t id;
     {
       std::lock_guard lock(ack_mutex_);
       id = next_id_++;
     }
-    wire::Command c = to_wire(body, id, opts_.vehicle_id);
-    command_writer_->write(&c);  // never under ack_mutex_: the ack may come back on this thread
+    const auto now = std::chrono::steady_clock::now();
+    pending_.push_back(Pending{to_wire(body, id, opts_.vehicle_id), now + kResend, now + kPendingLifetime});
+    command_writer_->write(&pending_.back().cmd);  // never under ack_mutex_: the ack may come back on this thread
     return id;
   }
 
   std::optional<CommandAck> poll_ack() {
-    std::lock_guard lock(ack_mutex_);
-    while (!acks_.empty()) {
-      Ack a = std::move(acks_.front());
-      acks_.pop_front();
-      if (a.responder != opts_.vehicle_id) continue;          // another sim refusing
-      if (!answered_.insert(a.ack.id).second) continue;      // duplicate (retransmission)
-      return a.ack;
+    std::optional<CommandAck> result;
+    {
+      std::lock_guard lock(ack_mutex_);
+      while (!acks_.empty() && !result) {
+        Ack a = std::move(acks_.front());
+        acks_.pop_front();
+        if (a.responder != opts_.vehicle_id) continue;          // another sim refusing
+        if (!answered_.insert(a.ack.id).second) continue;      // duplicate (retransmission)
+        result = a.ack;
+      }
+      std::erase_if(pending_, [&](const Pending& p) { return answered_.count(p.cmd.command_id()) > 0; });
     }
-    return std::nullopt;
+    const auto now = std::chrono::steady_clock::now();
+    std::erase_if(pending_, [&](const Pending& p) { return now >= p.expires; });
+    for (Pending& p : pending_)
+      if (now >= p.resend_at) {
+        command_writer_->write(&p.cmd);
+        p.resend_at = now + kResend;
+      }
+    return result;
   }
 
   bool channel_ready() const {
@@ -112,8 +169,17 @@ struct RemoteVehicle::Impl : fdds::DataReaderListener, fdds::DataWriterListener 
   }
 
   bool wait_command_channel(std::chrono::milliseconds timeout) {
-    std::unique_lock lock(ack_mutex_);
-    return ack_cv_.wait_for(lock, timeout, [&] { return channel_ready(); });
+    using Clock = std::chrono::steady_clock;
+    const auto deadline = Clock::now() + timeout;
+    for (;;) {
+      const auto attempt_end = std::min(deadline, Clock::now() + kRediscover);
+      {
+        std::unique_lock lock(ack_mutex_);
+        if (ack_cv_.wait_until(lock, attempt_end, [&] { return channel_ready(); })) return true;
+      }
+      if (Clock::now() + kRediscover / 2 >= deadline) return false;
+      rediscover();
+    }
   }
 
   std::optional<CommandAck> send_and_wait(const CommandBody& body, std::chrono::milliseconds timeout) {
@@ -129,6 +195,7 @@ struct RemoteVehicle::Impl : fdds::DataReaderListener, fdds::DataWriterListener 
     std::optional<CommandAck> foreign;  // a refusal from a sim that is not the target
     std::unordered_set<std::string> foreign_responders;
     auto resend_at = Clock::now();
+    const auto sent_at = resend_at;
     for (;;) {
       const auto now = Clock::now();
       if (now >= resend_at) {
@@ -154,9 +221,11 @@ struct RemoteVehicle::Impl : fdds::DataReaderListener, fdds::DataWriterListener 
         foreign_responders.insert(it->responder);
         it = acks_.erase(it);
       }
-      // Every sim we reach said the target is not theirs: no point waiting.
+      // Every sim we reach said the target is not theirs, and discovery had kForeignGrace to
+      // show us more sims: no point waiting.
       const int readers = command_readers_.load(std::memory_order_relaxed);
-      if (foreign && readers > 0 && int(foreign_responders.size()) >= readers) return foreign;
+      if (foreign && readers > 0 && int(foreign_responders.size()) >= readers && Clock::now() >= sent_at + kForeignGrace)
+        return foreign;
       if (Clock::now() >= deadline) return foreign;
       ack_cv_.wait_until(lock, std::min(deadline, resend_at));
     }
@@ -174,10 +243,21 @@ struct RemoteVehicle::Impl : fdds::DataReaderListener, fdds::DataWriterListener 
 
   static constexpr std::size_t kMaxAcks = 1024;
   static constexpr std::chrono::milliseconds kResend{250};
+  static constexpr std::chrono::milliseconds kRediscover{1500};
+  static constexpr std::chrono::milliseconds kForeignGrace{1000};
+  static constexpr std::chrono::milliseconds kPendingLifetime{10000};
+
+  struct Pending {
+    wire::Command cmd;
+    std::chrono::steady_clock::time_point resend_at, expires;
+  };
+  std::vector<Pending> pending_;  // owner thread (send, poll_ack)
 
   DdsOptions opts_;
   SampleRing ring_;
-  Participant part_;
+  StateListener state_listener_{this};
+  AckListener ack_listener_{this};
+  std::unique_ptr<Participant> part_;  // owner's thread (connect/disconnect)
   fdds::DataReader* state_reader_ = nullptr;
   fdds::DataReader* ack_reader_ = nullptr;
   fdds::DataWriter* command_writer_ = nullptr;
@@ -214,6 +294,7 @@ bool RemoteVehicle::wait_command_channel(std::chrono::milliseconds timeout) {
 }
 std::optional<Sample> RemoteVehicle::latest() const { return impl_->latest(); }
 bool RemoteVehicle::wait_for_state(std::chrono::milliseconds timeout) const { return impl_->wait_for_state(timeout); }
+void RemoteVehicle::rediscover() { impl_->rediscover(); }
 std::uint64_t RemoteVehicle::received() const { return impl_->received_.load(std::memory_order_acquire); }
 
 }  // namespace sightline::net

@@ -28,24 +28,31 @@ class RemoteVehicle {
   const SampleRing& samples() const;
   bool state_writer_matched() const;
 
-  // Asynchronous: returns the command id; the ack shows up in poll_ack().
+  // Asynchronous: returns the command id; the ack shows up in poll_ack(). Call poll_ack()
+  // regularly (every frame): it also resends unanswered commands every 250 ms for up to 10 s.
   std::uint64_t send(const CommandBody& body);
   std::optional<CommandAck> poll_ack();
   // Blocking convenience for the CLI: nullopt if no ack arrived within `timeout`.
   std::optional<CommandAck> send_and_wait(const CommandBody& body, std::chrono::milliseconds timeout);
 
   // Additions (issue 3).
+  // The public functions are meant for one owner thread (the CLI's main, the GUI thread).
   // send_and_wait(), in detail: waits (within `timeout`) until a sim's command reader and ack
   // writer are matched, sends, and resends the same command id every 250 ms until the target
   // sim answers (a sim applies an id once and answers repeats again). A refusal from a sim
-  // that is not the target ("unknown vehicle") is returned once every matched sim refused,
-  // or at the deadline if nothing better came.
+  // that is not the target ("unknown vehicle") is returned once every matched sim refused and
+  // 1 s has passed since sending (time for other sims to be discovered), or at the deadline.
   bool command_channel_ready() const;  // a command reader and an ack writer are matched
   bool wait_command_channel(std::chrono::milliseconds timeout);
   // The newest received sample of the followed vehicle (what sightline-cmd fills gains from).
   std::optional<Sample> latest() const;
   bool wait_for_state(std::chrono::milliseconds timeout) const;
   std::uint64_t received() const;  // samples of the followed vehicle received so far
+  // Replaces the participant by a fresh one (new GUID); received samples stay in the ring.
+  // Works around a Fast DDS 2.9 discovery stall (docs/dds.md, "Known issues");
+  // wait_command_channel() and send_and_wait() do it by themselves every 1.5 s without a
+  // channel. Not thread-safe against send()/poll_ack(): call from the owner's thread.
+  void rediscover();
 
  private:
   struct Impl;

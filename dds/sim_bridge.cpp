@@ -141,7 +141,6 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     return s;
   }
 
-  using ReturnCode_t = fdds::ReturnCode_t;
   static constexpr std::size_t kBatch = 256;
   static constexpr std::size_t kRecent = 256;
 

@@ -1,0 +1,46 @@
+# DDS layer tests (label "dds"; those run under ThreadSanitizer also carry "tsan").
+# Every test uses a test-unique domain id (dds_test_util.hpp / the scripts derive it from the
+# process id) and leaves no /dev/shm/fastrtps_* behind (checked by the script tests).
+set(_tsan_shim "")
+set(_test_env "")
+if(SIGHTLINE_SANITIZE MATCHES "thread")
+  # DESIGN.md "Sanitizer facts": makes Fast DDS's pthread_mutex_clocklock visible to TSan.
+  # TSan test binaries only; not a suppression.
+  set(_tsan_shim ${CMAKE_CURRENT_SOURCE_DIR}/tsan_clocklock_shim.c)
+  # Fast DDS-internal lock-order reports only (see the file); data races are never suppressed.
+  set(_test_env "TSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp second_deadlock_stack=1")
+endif()
+
+function(sightline_dds_gtest name)
+  add_executable(${name} ${name}.cpp ${_tsan_shim})
+  target_link_libraries(${name} PRIVATE sightline_dds GTest::gtest_main sightline_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # gtest_add_tests (configure-time scan) rather than gtest_discover_tests: the latter flattens
+  # PROPERTIES lists, so LABELS "dds;tsan" would lose its second label (CMake 3.25).
+  gtest_add_tests(TARGET ${name} TEST_PREFIX "dds." TEST_LIST _tests)
+  set_tests_properties(${_tests} PROPERTIES LABELS "dds;tsan" TIMEOUT 120 ENVIRONMENT "${_test_env}")
+endfunction()
+
+sightline_dds_gtest(dds_pubsub_test)
+sightline_dds_gtest(dds_command_test)
+
+# Stand-in for `sightline-sim --realtime --dds` built from Runner + SimBridge (see the file).
+add_executable(dds_test_sim dds_test_sim.cpp ${_tsan_shim})
+target_link_libraries(dds_test_sim PRIVATE sightline_dds sightline_app_options sightline_warnings)
+
+# End to end across processes: sim CSV == echo CSV, and sightline-cmd exit codes.
+# *_helper runs against dds_test_sim, *_sim against the real sightline-sim.
+find_program(BASH bash REQUIRED)
+foreach(kind helper sim)
+  if(kind STREQUAL "helper")
+    set(sim_cmd $<TARGET_FILE:dds_test_sim>)
+  else()
+    set(sim_cmd $<TARGET_FILE:sightline-sim>)
+  endif()
+  add_test(NAME dds.e2e_echo_csv_${kind}
+    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_echo_csv.sh ${sim_cmd} $<TARGET_FILE:sightline-echo>)
+  add_test(NAME dds.e2e_cmd_${kind}
+    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_cmd.sh ${sim_cmd} $<TARGET_FILE:sightline-cmd>
+            $<TARGET_FILE:sightline-echo>)
+  set_tests_properties(dds.e2e_echo_csv_${kind} dds.e2e_cmd_${kind} PROPERTIES LABELS "dds;e2e" TIMEOUT 90 RUN_SERIAL TRUE)
+endforeach()

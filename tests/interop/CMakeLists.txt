@@ -1,0 +1,22 @@
+# Cross-vendor interop (label "interop"): a C program built with Cyclone DDS from the same
+# idl/sightline.idl (Cyclone's idlc, at build time) reads sightline/state from a Fast DDS sim
+# and has a command accepted by it.
+find_package(CycloneDDS REQUIRED)   # cyclonedds-dev; provides idlc_generate() and CycloneDDS::ddsc
+
+idlc_generate(TARGET sightline_cyclone_types FILES ${SIGHTLINE_IDL_FILE} DEFAULT_EXTENSIBILITY final)
+
+add_executable(interop_cyclone interop_cyclone.c)
+target_link_libraries(interop_cyclone PRIVATE sightline_cyclone_types CycloneDDS::ddsc m)
+target_compile_options(interop_cyclone PRIVATE -Wall -Wextra -Wpedantic)
+
+find_program(BASH bash REQUIRED)
+foreach(kind helper sim)
+  if(kind STREQUAL "helper")
+    set(sim_cmd $<TARGET_FILE:dds_test_sim>)
+  else()
+    set(sim_cmd $<TARGET_FILE:sightline-sim>)
+  endif()
+  add_test(NAME interop.cyclone_${kind}
+    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/interop_cyclone.sh ${sim_cmd} $<TARGET_FILE:interop_cyclone>)
+  set_tests_properties(interop.cyclone_${kind} PROPERTIES LABELS "interop;dds" TIMEOUT 90 RUN_SERIAL TRUE)
+endforeach()

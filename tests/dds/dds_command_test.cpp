@@ -1,0 +1,213 @@
+// sightline/command -> validation -> Runner::submit -> sightline/command_ack, against a
+// real-time Runner: valid commands take effect (visible in the published state), invalid ones
+// are refused with a reason and leave the sim flying with its previous values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "core/runner.hpp"
+#include "dds/remote_vehicle.hpp"
+#include "dds/sim_bridge.hpp"
+#include "dds_test_util.hpp"
+
+namespace sightline::net {
+namespace {
+
+using std::chrono::milliseconds;
+constexpr milliseconds kAckTimeout{10000};
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+class DdsCommands : public ::testing::Test {
+ protected:
+  void start(bool allow_remote, bool with_runner = true, int domain_offset = 10) {
+    opts_.domain = test::unique_domain(domain_offset);
+    opts_.vehicle_id = test::unique_vehicle("cmd");
+    opts_.allow_remote_commands = allow_remote;
+    Scenario s = load_scenario("orbit");
+    s.gains = initial_;
+    runner_ = std::make_unique<Runner>(s, RunnerOptions{});
+    bridge_ = std::make_unique<SimBridge>(runner_->samples(), with_runner ? runner_.get() : nullptr, opts_);
+    remote_ = std::make_unique<RemoteVehicle>(opts_);
+    runner_->start();
+    ASSERT_TRUE(remote_->wait_for_state(kAckTimeout));
+  }
+  void TearDown() override {
+    remote_.reset();
+    if (runner_) runner_->stop();
+    bridge_.reset();
+    runner_.reset();
+  }
+
+  CommandAck send(const CommandBody& b) {
+    auto ack = remote_->send_and_wait(b, kAckTimeout);
+    EXPECT_TRUE(ack) << "no ack for " << command_name(b);
+    return ack.value_or(CommandAck{});
+  }
+
+  // Waits for a published sample satisfying pred; returns it.
+  template <class Pred>
+  std::optional<Sample> wait_state(Pred pred) {
+    std::optional<Sample> hit;
+    test::wait_until(
+        [&] {
+          auto s = remote_->latest();
+          if (s && pred(*s)) hit = s;
+          return hit.has_value();
+        },
+        kAckTimeout);
+    return hit;
+  }
+
+  // The sim keeps flying: published seq advances by at least 100 steps, still regular.
+  void expect_still_flying_with(const Gains& g) {
+    const std::uint64_t seq0 = remote_->latest()->seq;
+    auto later = wait_state([&](const Sample& s) { return s.seq >= seq0 + 100; });
+    ASSERT_TRUE(later) << "the sim stopped publishing";
+    EXPECT_TRUE(later->regular());
+    EXPECT_EQ(later->gains, g);
+    EXPECT_TRUE(std::isfinite(later->x.p.norm()));
+  }
+
+  Gains initial_{0.5, 0.5, 0.5};
+  DdsOptions opts_;
+  std::unique_ptr<Runner> runner_;
+  std::unique_ptr<SimBridge> bridge_;
+  std::unique_ptr<RemoteVehicle> remote_;
+};
+
+TEST_F(DdsCommands, ValidGainsChangeThePublishedState) {
+  start(true, true, 11);
+  const Gains g{2.0, 3.0, 4.0};
+  const CommandAck ack = send(SetGains{g});
+  EXPECT_TRUE(ack.accepted) << ack.reason;
+  EXPECT_TRUE(ack.reason.empty());
+  const auto s = wait_state([&](const Sample& x) { return x.gains == g; });
+  ASSERT_TRUE(s) << "the new gains never showed up in sightline/state";
+  expect_still_flying_with(g);
+  EXPECT_EQ(bridge_->stats().commands_accepted, 1u);
+}
+
+TEST_F(DdsCommands, InvalidCommandsAreRefusedWithAReason) {
+  start(true, true, 12);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    CommandBody body;
+    const char* reason_part;
+  };
+  ResetScenario unknown;
+  unknown.scenario.name = "no-such-scenario";
+  const std::vector<Case> cases = {
+      {SetGains{Gains{nan, 1, 1}}, "k_z"},
+      {SetGains{Gains{1, -1, 1}}, "k_yaw"},
+      {SetGains{Gains{1, 1, 1e6}}, "k_pitch"},  // k dt = 1000 > 0.5
+      {SetSpeed{std::numeric_limits<double>::infinity()}, "speed"},
+      {StepOnce{0}, "step.count"},
+      {unknown, "unknown scenario 'no-such-scenario'"},
+  };
+  for (const Case& c : cases) {
+    const CommandAck ack = send(c.body);
+    EXPECT_FALSE(ack.accepted) << command_name(c.body);
+    EXPECT_TRUE(contains(ack.reason, c.reason_part)) << command_name(c.body) << ": '" << ack.reason << "'";
+  }
+  EXPECT_EQ(bridge_->stats().commands_refused, cases.size());
+  EXPECT_EQ(bridge_->stats().commands_accepted, 0u);
+  expect_still_flying_with(initial_);
+}
+
+TEST_F(DdsCommands, UnknownVehicleIsRefused) {
+  start(true, true, 13);
+  DdsOptions other = opts_;
+  other.vehicle_id = "not-" + opts_.vehicle_id;
+  RemoteVehicle stranger(other);
+  const auto ack = stranger.send_and_wait(SetGains{Gains{1, 1, 1}}, kAckTimeout);
+  ASSERT_TRUE(ack);
+  EXPECT_FALSE(ack->accepted);
+  EXPECT_TRUE(contains(ack->reason, "unknown vehicle '" + other.vehicle_id + "'")) << ack->reason;
+  expect_still_flying_with(initial_);
+}
+
+TEST_F(DdsCommands, WithoutAllowRemoteCommandsEverythingIsRefused) {
+  start(false, true, 14);
+  ResetScenario reset;
+  reset.scenario.name = "orbit";
+  for (const CommandBody& b : std::vector<CommandBody>{SetGains{Gains{1, 1, 1}}, Pause{}, SetSpeed{2}, reset}) {
+    const CommandAck ack = send(b);
+    EXPECT_FALSE(ack.accepted) << command_name(b);
+    EXPECT_TRUE(contains(ack.reason, "--allow-remote-commands")) << ack.reason;
+  }
+  expect_still_flying_with(initial_);
+}
+
+TEST_F(DdsCommands, BatchModeRefusesCommands) {
+  start(true, false, 15);
+  const CommandAck ack = send(SetGains{Gains{1, 1, 1}});
+  EXPECT_FALSE(ack.accepted);
+  EXPECT_TRUE(contains(ack.reason, "batch")) << ack.reason;
+}
+
+TEST_F(DdsCommands, ResetByNameRestartsTheScenario) {
+  start(true, true, 16);
+  ASSERT_TRUE(wait_state([](const Sample& s) { return s.seq >= 200; }));
+  ResetScenario reset;
+  reset.scenario.name = "vertical-kick";
+  const CommandAck ack = send(reset);
+  ASSERT_TRUE(ack.accepted) << ack.reason;
+  // vertical-kick starts with mu_z = e3'v = 0.2 at seq 0 and resets the gains to its own (0).
+  const auto s = wait_state([](const Sample& x) { return x.seq < 100 && std::abs(x.m.mu_z) > 0.1; });
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->gains, Gains{});
+}
+
+TEST_F(DdsCommands, PauseStepResumeAndPollAck) {
+  start(true, true, 17);
+  ASSERT_TRUE(send(Pause{}).accepted);
+  // Asynchronous API: send() + poll_ack().
+  const std::uint64_t id = remote_->send(StepOnce{5});
+  std::optional<CommandAck> polled;
+  ASSERT_TRUE(test::wait_until([&] { return (polled = remote_->poll_ack()).has_value(); }, kAckTimeout));
+  EXPECT_EQ(polled->id, id);
+  EXPECT_TRUE(polled->accepted) << polled->reason;
+  ASSERT_TRUE(send(Resume{}).accepted);
+  const std::uint64_t seq0 = remote_->latest()->seq;
+  EXPECT_TRUE(wait_state([&](const Sample& s) { return s.seq > seq0 + 50; }));
+}
+
+// send() right after the client's creation, before discovery has matched anything: poll_ack()
+// resends it until the sim answers.
+TEST_F(DdsCommands, AsyncSendBeforeDiscoveryIsDelivered) {
+  start(true, true, 19);
+  RemoteVehicle fresh(opts_);
+  const std::uint64_t id = fresh.send(SetGains{Gains{1, 1, 1}});
+  std::optional<CommandAck> ack;
+  ASSERT_TRUE(test::wait_until([&] { return (ack = fresh.poll_ack()).has_value(); }, kAckTimeout));
+  EXPECT_EQ(ack->id, id);
+  EXPECT_TRUE(ack->accepted) << ack->reason;
+  EXPECT_TRUE(wait_state([](const Sample& s) { return s.gains == Gains{1, 1, 1}; }));
+  EXPECT_EQ(bridge_->stats().commands_accepted, 1u);  // resent, applied once
+}
+
+// Two sims on one domain: a command for the second is accepted by it although the first
+// refuses it as "unknown vehicle".
+TEST_F(DdsCommands, TheTargetSimAnswersAmongSeveral) {
+  start(true, true, 18);
+  DdsOptions o2 = opts_;
+  o2.vehicle_id = opts_.vehicle_id + "-b";
+  Runner runner2(load_scenario("orbit"), RunnerOptions{});
+  SimBridge bridge2(runner2.samples(), &runner2, o2);
+  runner2.start();
+  RemoteVehicle remote2(o2);
+  ASSERT_TRUE(test::wait_until([&] { return remote2.command_channel_ready(); }, kAckTimeout));
+  // Wait until both sims' command readers are matched, so both answer.
+  const auto ack = remote2.send_and_wait(SetGains{Gains{1, 2, 3}}, kAckTimeout);
+  ASSERT_TRUE(ack);
+  EXPECT_TRUE(ack->accepted) << ack->reason;
+  runner2.stop();
+  EXPECT_EQ(bridge2.stats().commands_accepted, 1u);
+}
+
+}  // namespace
+}  // namespace sightline::net

@@ -1,0 +1,187 @@
+// sightline/state: conversion, an in-process round trip of every field, and a reliable 1 kHz
+// stream from a real-time Runner with zero loss and contiguous sequence numbers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/runner.hpp"
+#include "dds/convert.hpp"
+#include "dds/remote_vehicle.hpp"
+#include "dds/sim_bridge.hpp"
+#include "dds_test_util.hpp"
+
+namespace sightline::net {
+namespace {
+
+using std::chrono::milliseconds;
+
+// A sample whose every field holds a distinct, non-round value.
+Sample distinctive_sample(std::uint64_t seq) {
+  Sample s;
+  s.seq = seq;
+  s.t = 0.001 * double(seq) + 1.0 / 3.0;
+  s.x.p = Vec3(0.1, -0.2, 0.3 + 1e-17);
+  s.x.v = Vec3(1.5, -2.5, std::nextafter(3.5, 4.0));
+  s.x.q = Quat(0.9, 0.1, -0.3, 0.2);  // deliberately not normalized: bits must survive
+  s.x.omega = Vec3(-0.01, 0.02, -0.03);
+  s.u.f = 9.80665;
+  s.u.tau = Vec3(0.0, -1e-300, 7.25);
+  s.m = Metrics{0.11, 0.12, 0.13, 0.14, 0.15, 1.0708, 0.97, 12.5};
+  s.gains = Gains{1.25, 2.5, 3.75};
+  s.task = Task{Vec3(0.5, -0.5, 0.05), 0.61};
+  s.law = LawKind::VnhcGeneric;
+  s.regularity = kS3Low | kCondHigh;
+  return s;
+}
+
+void expect_same(const Sample& a, const Sample& b) {
+  EXPECT_EQ(a.seq, b.seq);
+  EXPECT_EQ(a.t, b.t);
+  EXPECT_EQ(a.x.p, b.x.p);
+  EXPECT_EQ(a.x.v, b.x.v);
+  EXPECT_EQ(a.x.q.coeffs(), b.x.q.coeffs());
+  EXPECT_EQ(a.x.omega, b.x.omega);
+  EXPECT_EQ(a.u.f, b.u.f);
+  EXPECT_EQ(a.u.tau, b.u.tau);
+  EXPECT_EQ(a.m.e_pt, b.m.e_pt);
+  EXPECT_EQ(a.m.e_z, b.m.e_z);
+  EXPECT_EQ(a.m.mu_z, b.m.mu_z);
+  EXPECT_EQ(a.m.mu_yaw, b.m.mu_yaw);
+  EXPECT_EQ(a.m.mu_pitch, b.m.mu_pitch);
+  EXPECT_EQ(a.m.rho, b.m.rho);
+  EXPECT_EQ(a.m.s3, b.m.s3);
+  EXPECT_EQ(a.m.cond, b.m.cond);
+  EXPECT_EQ(a.gains, b.gains);
+  EXPECT_EQ(a.task.target, b.task.target);
+  EXPECT_EQ(a.task.altitude, b.task.altitude);
+  EXPECT_EQ(a.law, b.law);
+  EXPECT_EQ(a.regularity, b.regularity);
+}
+
+TEST(DdsConvert, StateRoundTripKeepsEveryField) {
+  const Sample s = distinctive_sample(42);
+  wire::VehicleState w;
+  to_wire(s, w);
+  expect_same(s, from_wire(w));
+}
+
+TEST(DdsConvert, CommandsRoundTrip) {
+  std::string problem;
+  const CommandBody bodies[] = {SetGains{Gains{1, 2, 3}},
+                                SetTask{Task{Vec3(1, 2, 3), 4}},
+                                Pause{},
+                                Resume{},
+                                StepOnce{17},
+                                SetSpeed{2.5},
+                                SetLaw{LawKind::VnhcGeneric},
+                                ApplyKick{Kick{Vec3(0.1, 0, 0), Vec3(0, 0.2, 0)}}};
+  for (const CommandBody& b : bodies) {
+    const wire::Command w = to_wire(b, 99, "v");
+    EXPECT_EQ(w.command_id(), 99u);
+    EXPECT_EQ(w.target_vehicle(), "v");
+    const auto back = from_wire(w, &problem);
+    ASSERT_TRUE(back) << problem;
+    EXPECT_EQ(back->index(), b.index());
+  }
+  const auto g = std::get<SetGains>(*from_wire(to_wire(SetGains{Gains{1, 2, 3}}, 1, "v"), &problem));
+  EXPECT_EQ(g.gains, (Gains{1, 2, 3}));
+  const auto k = std::get<StepOnce>(*from_wire(to_wire(StepOnce{17}, 1, "v"), &problem));
+  EXPECT_EQ(k.count, 17u);
+
+  ResetScenario r;
+  r.scenario.name = "vertical-kick";
+  const auto reset = from_wire(to_wire(r, 1, "v"), &problem);
+  ASSERT_TRUE(reset) << problem;
+  EXPECT_EQ(std::get<ResetScenario>(*reset).scenario.name, "vertical-kick");
+
+  r.scenario.name = "no-such-scenario";
+  EXPECT_FALSE(from_wire(to_wire(r, 1, "v"), &problem));
+  EXPECT_NE(problem.find("unknown scenario 'no-such-scenario'"), std::string::npos) << problem;
+  r.scenario.name = "/etc/passwd";
+  EXPECT_FALSE(from_wire(to_wire(r, 1, "v"), &problem));
+  EXPECT_NE(problem.find("refused"), std::string::npos) << problem;
+
+  wire::Command bad = to_wire(Pause{}, 1, "v");
+  bad.kind(static_cast<wire::CommandKind>(77));
+  EXPECT_FALSE(from_wire(bad, &problem));
+  EXPECT_NE(problem.find("unknown command kind 77"), std::string::npos) << problem;
+}
+
+TEST(DdsPubSub, EveryFieldSurvivesTheWire) {
+  DdsOptions o;
+  o.domain = test::unique_domain(1);
+  o.vehicle_id = test::unique_vehicle("fields");
+  SampleRing ring(64);
+  std::vector<Sample> sent;
+  for (std::uint64_t i = 0; i < 5; ++i) sent.push_back(distinctive_sample(i));
+  for (const Sample& s : sent) ring.push(s);
+  ring.flush();
+
+  RemoteVehicle remote(o);
+  SimBridge bridge(ring, nullptr, o);
+  ASSERT_TRUE(test::wait_until([&] { return remote.received() >= sent.size(); }, milliseconds(10000)))
+      << "received " << remote.received();
+  std::vector<Sample> got;
+  SampleRing::Cursor c = remote.samples().cursor(false);
+  remote.samples().read(c, got);
+  ASSERT_EQ(got.size(), sent.size());
+  for (std::size_t i = 0; i < sent.size(); ++i) expect_same(sent[i], got[i]);
+  EXPECT_TRUE(remote.state_writer_matched());
+  bridge.finish();
+  EXPECT_EQ(bridge.stats().published, sent.size());
+  EXPECT_EQ(bridge.stats().lost, 0u);
+}
+
+TEST(DdsPubSub, PublishEveryNthStep) {
+  DdsOptions o;
+  o.domain = test::unique_domain(2);
+  o.vehicle_id = test::unique_vehicle("every");
+  o.publish_every = 10;
+  SampleRing ring(256);
+  for (std::uint64_t i = 0; i < 100; ++i) ring.push(distinctive_sample(i));
+  ring.flush();
+  RemoteVehicle remote(o);
+  SimBridge bridge(ring, nullptr, o);
+  ASSERT_TRUE(test::wait_until([&] { return remote.received() >= 10; }, milliseconds(10000)));
+  bridge.finish();
+  std::vector<Sample> got;
+  SampleRing::Cursor c = remote.samples().cursor(false);
+  remote.samples().read(c, got);
+  ASSERT_EQ(got.size(), 10u);
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].seq, 10 * i);
+}
+
+TEST(DdsPubSub, ReliableSubscriberLosesNothingAt1kHz) {
+  DdsOptions o;
+  o.domain = test::unique_domain(3);
+  o.vehicle_id = test::unique_vehicle("rate");
+  Scenario s = load_scenario("orbit");
+  RunnerOptions ro;
+  ro.realtime = true;  // paced at dt = 1 ms: 1 kHz
+  Runner runner(s, ro);
+  RemoteVehicle remote(o);
+  SimBridge bridge(runner.samples(), &runner, o);
+  runner.start();
+  constexpr std::uint64_t kSteps = 3000;  // 3 s at 1 kHz
+  ASSERT_TRUE(test::wait_until([&] { return runner.steps() >= kSteps; }, milliseconds(30000)));
+  runner.stop();
+  bridge.finish();
+  const BridgeStats st = bridge.stats();
+  EXPECT_GE(st.published, kSteps + 1);  // sample 0 + every step
+  EXPECT_EQ(st.lost, 0u);
+  ASSERT_TRUE(test::wait_until([&] { return remote.received() >= st.published; }, milliseconds(10000)))
+      << remote.received() << " of " << st.published;
+  std::vector<Sample> got;
+  SampleRing::Cursor c = remote.samples().cursor(false);
+  remote.samples().read(c, got);
+  EXPECT_EQ(c.lost, 0u);
+  ASSERT_EQ(got.size(), st.published);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].seq, i) << "gap or reorder at " << i;
+    ASSERT_TRUE(got[i].regular());
+  }
+}
+
+}  // namespace
+}  // namespace sightline::net

@@ -1,0 +1,69 @@
+// dds_test_sim: a stand-in for `sightline-sim --realtime --dds [--csv PATH]` built from the
+// same pieces (Runner + SimBridge + CsvWriter on its own SampleRing cursor), so the DDS layer's
+// end-to-end and interop tests do not depend on app/sightline_sim.cpp. The same scripts also
+// run against the real sightline-sim (tests named *_sim).
+//   dds_test_sim --domain N --vehicle-id ID --duration S [--csv PATH] [--allow-remote-commands]
+#include <iostream>
+#include <optional>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "app/sim_options.hpp"
+#include "core/csv.hpp"
+#include "core/runner.hpp"
+#include "dds/shutdown.hpp"
+#include "dds/sim_bridge.hpp"
+
+int main(int argc, char** argv) {
+  using namespace sightline;
+  CLI::App app{"dds_test_sim"};
+  net::DdsOptions dds;
+  double duration = 1.0;
+  std::optional<std::string> csv;
+  bool realtime = true, with_dds = true;  // accepted for command-line compatibility with sightline-sim
+  app.add_flag("--realtime", realtime);
+  app.add_flag("--dds", with_dds);
+  app.add_option("--domain", dds.domain);
+  app.add_option("--vehicle-id", dds.vehicle_id);
+  app.add_flag("--allow-remote-commands", dds.allow_remote_commands);
+  app.add_option("--publish-every", dds.publish_every);
+  app.add_option("--duration", duration);
+  app.add_option("--csv", csv);
+  app.add_option("--qos", dds.qos_file);
+  if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
+  net::install_shutdown_signals();
+
+  Scenario s = load_scenario("orbit");
+  s.sim.duration = duration;
+  RunnerOptions ro;
+  ro.realtime = true;
+  ro.stop_at_duration = true;
+  Runner runner(s, ro);
+  std::optional<CsvWriter> writer;
+  if (csv) writer.emplace(*csv);
+  SampleRing::Cursor cursor = runner.samples().cursor(false);
+  std::vector<Sample> batch;
+  const auto drain = [&] {
+    batch.clear();
+    runner.samples().read(cursor, batch);
+    if (writer)
+      for (const Sample& x : batch)
+        if (row_is_finite(x)) writer->write(x);
+  };
+  {
+    net::SimBridge bridge(runner.samples(), &runner, dds);
+    runner.start();
+    while (!runner.finished() && !net::shutdown_requested()) {
+      drain();
+      net::sleep_unless_shutdown(std::chrono::milliseconds(5));
+    }
+    runner.stop();
+    drain();
+    bridge.finish();
+    const net::BridgeStats st = bridge.stats();
+    std::cerr << "dds_test_sim: published " << st.published << ", lost " << st.lost << ", commands accepted "
+              << st.commands_accepted << ", refused " << st.commands_refused << "\n";
+  }
+  return 0;
+}

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# sightline-cmd against a running sim: exit codes 0 / 4 / 5 / 2, the effect of accepted gains in
+# the published state, refusals keep the previous values, and --allow-remote-commands.
+# Usage: e2e_cmd.sh SIM CMD ECHO
+SIM=$1 CMD=$2 ECHO=$3
+source "$(dirname "$0")/e2e_lib.sh"
+OTHER_DOMAIN=$(( (DOMAIN + 1) % 220 + 10 ))
+UNUSED_DOMAIN=$(( (DOMAIN + 2) % 220 + 10 ))
+
+"$SIM" --realtime --dds --allow-remote-commands --domain "$DOMAIN" --vehicle-id "$VEHICLE" --duration 600 \
+  >"$WORK/sim.out" 2>&1 &
+SIM_PID=$!; PIDS+=("$SIM_PID")
+"$SIM" --realtime --dds --domain "$OTHER_DOMAIN" --vehicle-id "$VEHICLE" --duration 600 >"$WORK/sim2.out" 2>&1 &
+SIM2_PID=$!; PIDS+=("$SIM2_PID")
+
+# expect CODE PATTERN -- ARGS...: runs sightline-cmd, checks its exit code and output.
+expect() {
+  local code=$1 pattern=$2; shift 3
+  local out rc
+  out=$("$CMD" "$@" 2>&1); rc=$?
+  echo "sightline-cmd $* -> $rc: $out"
+  [ "$rc" -eq "$code" ] || fail "sightline-cmd $*: exit $rc, expected $code"
+  echo "$out" | grep -q -- "$pattern" || fail "sightline-cmd $*: output lacks '$pattern'"
+}
+last_state() {  # the newest sample the sim published (the writer's history ends with it)
+  "$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 1000 --timeout 20 | tail -1
+}
+
+D=(--domain "$DOMAIN" --vehicle "$VEHICLE" --timeout 10)
+expect 0 "accepted: set-gains" -- "${D[@]}" gains --k-z 2 --k-yaw 3 --k-pitch 4
+expect 0 "accepted: set-gains" -- "${D[@]}" gains --k-z 1   # k_yaw, k_pitch from the state
+sleep 0.2  # let a few samples with the new gains be published (checked below, not assumed)
+state=$(last_state); echo "state: $state"
+echo "$state" | grep -q "gains=(1,3,4) regular" || fail "published state does not show gains (1,3,4)"
+
+expect 4 "finite"             -- "${D[@]}" gains --k-z nan --k-yaw 1 --k-pitch 1
+expect 4 "must be >= 0"       -- "${D[@]}" gains --k-z -1 --k-yaw 1 --k-pitch 1
+expect 4 "too stiff"          -- "${D[@]}" gains --k-z 1e6 --k-yaw 1 --k-pitch 1
+expect 4 "unknown vehicle"    -- --domain "$DOMAIN" --vehicle "nobody-$$" --timeout 10 gains --k-z 1 --k-yaw 1 --k-pitch 1
+expect 4 "unknown scenario 'no-such-scenario'" -- "${D[@]}" reset no-such-scenario
+expect 4 "speed must be"      -- "${D[@]}" speed 0
+state=$(last_state); echo "state: $state"
+echo "$state" | grep -q "gains=(1,3,4) regular" || fail "a refused command changed the sim"
+
+expect 4 "--allow-remote-commands" -- --domain "$OTHER_DOMAIN" --vehicle "$VEHICLE" --timeout 10 pause
+expect 5 "no acknowledgement" -- --domain "$UNUSED_DOMAIN" --vehicle "$VEHICLE" --timeout 2 pause
+expect 2 "at least one"       -- "${D[@]}" gains
+expect 2 "" -- "${D[@]}" frobnicate
+expect 0 "accepted: pause"    -- "${D[@]}" pause
+expect 0 "accepted: step"     -- "${D[@]}" step 10
+expect 0 "accepted: resume"   -- "${D[@]}" resume
+expect 0 "accepted: reset"    -- "${D[@]}" reset vertical-kick
+
+# Clean shutdown on SIGINT / SIGTERM: exit status 0, nothing left in /dev/shm.
+kill -INT "$SIM_PID"; wait_pid "$SIM_PID" 20
+[ "$WAIT_RC" -eq 0 ] || { cat "$WORK/sim.out"; fail "sim exited with $WAIT_RC after SIGINT"; }
+kill -TERM "$SIM2_PID"; wait_pid "$SIM2_PID" 20
+[ "$WAIT_RC" -eq 0 ] || { cat "$WORK/sim2.out"; fail "sim exited with $WAIT_RC after SIGTERM"; }
+PIDS=()
+check_shm
+echo "PASS"

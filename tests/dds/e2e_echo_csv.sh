@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# sightline-sim --realtime --dds --csv A  and  sightline-echo --csv B  ->  A == B, row by row.
+# Usage: e2e_echo_csv.sh SIM ECHO
+SIM=$1 ECHO=$2
+source "$(dirname "$0")/e2e_lib.sh"
+DURATION=0.8                 # 801 rows: below the writer's KEEP_LAST 1000 history, so a late
+ROWS=801                     # match while the sim runs still delivers every row (TRANSIENT_LOCAL)
+
+"$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count "$ROWS" --timeout 40 --csv "$WORK/echo.csv" \
+  2>"$WORK/echo.err" &
+ECHO_PID=$!; PIDS+=("$ECHO_PID")
+sleep 1   # not synchronization (history covers a late match): lets the echo's participant come up
+
+"$SIM" --realtime --dds --domain "$DOMAIN" --vehicle-id "$VEHICLE" --duration "$DURATION" --csv "$WORK/sim.csv" \
+  >"$WORK/sim.out" 2>&1 || { cat "$WORK/sim.out"; fail "sim exited with $?"; }
+wait_pid "$ECHO_PID" 40
+[ "$WAIT_RC" -eq 0 ] || { cat "$WORK/echo.err"; fail "echo exited with $WAIT_RC"; }
+
+sim_rows=$(( $(wc -l <"$WORK/sim.csv") - 1 ))
+echo_rows=$(( $(wc -l <"$WORK/echo.csv") - 1 ))
+echo "sim rows: $sim_rows, echo rows: $echo_rows"
+[ "$sim_rows" -eq "$ROWS" ] || fail "sim wrote $sim_rows rows, expected $ROWS"
+head -1 "$WORK/sim.csv" | grep -q '^t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3' \
+  || fail "unexpected sim header: $(head -1 "$WORK/sim.csv")"
+# The sim may append more columns (DESIGN.md); compare the contract's 25.
+cut -d, -f1-25 "$WORK/sim.csv" >"$WORK/sim25.csv"
+cut -d, -f1-25 "$WORK/echo.csv" >"$WORK/echo25.csv"
+cmp -s "$WORK/sim25.csv" "$WORK/echo25.csv" || { diff "$WORK/sim25.csv" "$WORK/echo25.csv" | head -5; fail "rows differ"; }
+check_shm
+echo "PASS: $ROWS rows identical"

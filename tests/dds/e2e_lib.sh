@@ -1,0 +1,32 @@
+# Shared by the end-to-end DDS scripts: a test-unique domain, a scratch dir, bounded waits and
+# the /dev/shm leftover check. Sourced, not run.
+set -u
+DOMAIN=$(( 10 + ( $$ * 7 + ${DOMAIN_OFFSET:-0} ) % 220 ))
+VEHICLE="e2e-$$"
+WORK=$(mktemp -d)
+PIDS=()
+shm_list() { ls /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_' | sort; }
+SHM_BEFORE=$(shm_list)
+fail() { echo "FAIL: $*" >&2; exit 1; }
+cleanup() {
+  for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  for p in "${PIDS[@]}"; do wait "$p" 2>/dev/null || true; done
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+# wait_pid PID SECONDS: waits for PID to exit (bounded), sets WAIT_RC.
+wait_pid() {
+  local pid=$1 limit=$2 t=0
+  while kill -0 "$pid" 2>/dev/null; do
+    sleep 0.1; t=$((t + 1))
+    if [ "$t" -ge $((limit * 10)) ]; then kill -KILL "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; fail "pid $pid did not exit within ${limit}s"; fi
+  done
+  wait "$pid"; WAIT_RC=$?
+}
+# Every /dev/shm/fastrtps_* created during the test must be gone (participants deleted).
+check_shm() {
+  local left
+  sleep 0.2
+  left=$(comm -13 <(echo "$SHM_BEFORE") <(shm_list))
+  [ -z "$left" ] || fail "left in /dev/shm: $left"
+}
