@@ -61,6 +61,12 @@ int main(int argc, char** argv) {
   speedc->add_option("factor", speed, "speed multiplier")->required();
   auto* lawc = app.add_subcommand("law", "switch the control law");
   lawc->add_option("name", law, "vnhc | vnhc-generic")->required();
+  std::vector<double> kick_dv, kick_angle;
+  auto* kick = app.add_subcommand("kick", "perturb the flying vehicle off the manifold (watch the residuals recover)");
+  kick->add_option("--dv", kick_dv, "velocity change DX,DY,DZ [m/s] (world)")->delimiter(',')->expected(3);
+  kick->add_option("--angle", kick_angle, "attitude nudge: rotation vector RX,RY,RZ [rad] (body)")
+      ->delimiter(',')
+      ->expected(3);
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
 
   if (*gains && !k_z && !k_yaw && !k_pitch) {
@@ -69,6 +75,10 @@ int main(int argc, char** argv) {
   }
   if (*task && !altitude && target.empty()) {
     std::cerr << "sightline-cmd: task: give --altitude and/or --target\n";
+    return app::kExitBadInput;
+  }
+  if (*kick && kick_dv.empty() && kick_angle.empty()) {
+    std::cerr << "sightline-cmd: kick: give --dv and/or --angle\n";
     return app::kExitBadInput;
   }
   std::optional<LawKind> law_kind;
@@ -144,6 +154,11 @@ int main(int argc, char** argv) {
       body = SetSpeed{speed};
     } else if (*lawc) {
       body = SetLaw{*law_kind};
+    } else if (*kick) {
+      Kick k;
+      if (!kick_dv.empty()) k.delta_v = Vec3(kick_dv[0], kick_dv[1], kick_dv[2]);
+      if (!kick_angle.empty()) k.delta_angle = Vec3(kick_angle[0], kick_angle[1], kick_angle[2]);
+      body = ApplyKick{k};
     }
 
     const std::optional<CommandAck> ack = remote.send_and_wait(body, remaining());
