@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -28,6 +29,8 @@ namespace {
 
 using namespace sightline;
 using Clock = std::chrono::steady_clock;
+
+constexpr int kExitIoError = 1;  // the CSV could not be written (or, never seen, lost rows)
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_signal(int) { g_interrupted.store(true); }
@@ -206,15 +209,13 @@ int run_realtime(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, st
   Snapshot snap;
   runner.read_snapshot(snap);
   sum.steps = snap.sample.seq;
-  if (cursor.lost > 0) {
+  if (cursor.lost > 0)  // never expected (the ring holds a minute); say so rather than hide it
     std::cerr << fmt::format("sightline-sim: error: the CSV writer lost {} samples\n", cursor.lost);
-    return 1;
-  }
   if (!snap.sample.regular()) {
     stop_reason = describe_regularity(snap.sample.regularity, snap.sample.m, snap.status.limits);
     return app::kExitIrregular;
   }
-  return app::kExitOk;
+  return cursor.lost > 0 ? kExitIoError : app::kExitOk;
 }
 
 }  // namespace
@@ -254,28 +255,29 @@ int main(int argc, char** argv) {
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
 
   Scenario sc;
+  std::unique_ptr<CsvWriter> csv;
   try {
+    if (!std::isfinite(o.speed)) throw ConfigError(fmt::format("--speed: must be a finite number, got {}", o.speed));
     sc = app::resolve_scenario(o.scenario);
-  } catch (const ConfigError& e) {
+    if (!o.csv.empty()) csv = std::make_unique<CsvWriter>(o.csv);
+  } catch (const std::exception& e) {  // bad flags, bad scenario, a CSV path that cannot be opened
     std::cerr << "sightline-sim: " << e.what() << "\n";
     return app::kExitBadInput;
   }
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  std::unique_ptr<CsvWriter> csv;
   std::string stop_reason;
   Summary sum;
   int code = 0;
   const auto wall0 = Clock::now();
   try {
-    if (!o.csv.empty()) csv = std::make_unique<CsvWriter>(o.csv);
     code = o.realtime ? run_realtime(o, sc, csv.get(), sum, stop_reason)
                       : run_batch(o, sc, csv.get(), sum, stop_reason);
     if (csv) csv->flush();
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // a write failed mid-run (disk full, closed pipe)
     std::cerr << "sightline-sim: " << e.what() << "\n";
-    return o.csv.empty() ? 1 : app::kExitBadInput;
+    return kExitIoError;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
 

@@ -18,7 +18,7 @@ struct ResetScenario { Scenario scenario; };
 struct SetLaw { LawKind law; };
 struct Pause {};
 struct Resume {};
-struct StepOnce { std::uint32_t count = 1; };  // while paused: advance this many steps
+struct StepOnce { std::uint32_t count = 1; };  // while paused: advance this many steps (ignored while running)
 struct SetSpeed { double speed = 1.0; };       // real-time multiplier
 struct ApplyKick { Kick kick; };
 
@@ -43,7 +43,8 @@ inline constexpr double kMaxKickSpeed = 10.0;   // m/s
 inline constexpr double kMaxKickAngle = 1.0;    // rad
 inline constexpr std::uint32_t kMaxStepCount = 1000000;
 
-// Why `c` cannot be applied to a simulation whose step is `dt`; nullopt if it can.
-std::optional<std::string> command_problem(const CommandBody& c, double dt);
+// Why `c` cannot be applied to a simulation whose control step (control_step()) is `step`;
+// nullopt if it can.
+std::optional<std::string> command_problem(const CommandBody& c, double step);
 
 }  // namespace sightline

@@ -30,7 +30,8 @@ Metrics evaluate_metrics(const KinematicState<double>& x, const VehicleParams& v
 
 std::uint32_t regularity_flags(const Metrics& m, const RegularityLimits& lim) {
   std::uint32_t f = kRegular;
-  const double vals[] = {m.e_pt, m.e_z, m.mu_z, m.mu_yaw, m.mu_pitch, m.rho, m.s3, m.cond};
+  // cond may be +inf (A singular): that is kCondHigh, not a non-finite state.
+  const double vals[] = {m.e_pt, m.e_z, m.mu_z, m.mu_yaw, m.mu_pitch, m.rho, m.s3};
   for (double v : vals)
     if (!std::isfinite(v)) f |= kNonFinite;
   if (!(std::abs(m.s3) >= lim.min_abs_s3)) f |= kS3Low;

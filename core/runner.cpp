@@ -5,10 +5,12 @@
 namespace sightline {
 
 Runner::Runner(Scenario scenario, RunnerOptions options)
-    : sim_(std::move(scenario)), options_(options), dt_(sim_.scenario().sim.dt),
+    : sim_(std::move(scenario)), options_(options), control_step_(control_step(sim_.scenario().sim)),
       ring_(options.ring_capacity) {
+  if (auto problem = command_problem(SetSpeed{options.speed}, control_step_))
+    throw ConfigError(*problem);
   status_.paused = options.start_paused;
-  status_.speed = std::clamp(options.speed, kMinSpeed, kMaxSpeed);
+  status_.speed = options.speed;
   status_.limits = sim_.scenario().limits;
   ring_.push(sim_.sample());  // the initial state is sample 0 (before the thread exists)
   publish();
@@ -35,7 +37,7 @@ void Runner::wait_finished() {
 
 CommandAck Runner::submit(Command c) {
   CommandAck ack{c.id, false, {}};
-  if (auto problem = command_problem(c.body, dt_.load(std::memory_order_relaxed))) {
+  if (auto problem = command_problem(c.body, control_step_.load(std::memory_order_relaxed))) {
     ack.reason = *problem;
     return ack;
   }
@@ -58,8 +60,8 @@ void Runner::drain_commands() {
     batch.swap(queue_);
   }
   for (const Command& c : batch) {
-    // Re-check: an earlier command in the batch (a reset) may have changed dt.
-    if (command_problem(c.body, sim_.scenario().sim.dt)) {
+    // Re-check: an earlier command in the batch (a reset) may have changed the step.
+    if (command_problem(c.body, control_step(sim_.scenario().sim))) {
       ++status_.commands_rejected_late;
       continue;
     }
@@ -77,18 +79,24 @@ void Runner::apply(const CommandBody& body) {
     void operator()(const ResetScenario& c) {
       r.sim_.reset(c.scenario);
       r.ring_.push(r.sim_.sample());
-      r.dt_.store(c.scenario.sim.dt, std::memory_order_relaxed);
+      r.pending_steps_ = 0;
+      r.control_step_.store(control_step(c.scenario.sim), std::memory_order_relaxed);
       r.status_.limits = c.scenario.limits;
-      r.status_.finished = false;
       r.reanchor_ = true;
     }
     void operator()(const SetLaw& c) { r.sim_.set_law(c.law); }
-    void operator()(const Pause&) { r.status_.paused = true; }
+    void operator()(const Pause&) {
+      r.status_.paused = true;
+      r.pending_steps_ = 0;
+    }
     void operator()(const Resume&) {
       r.status_.paused = false;
+      r.pending_steps_ = 0;
       r.reanchor_ = true;
     }
-    void operator()(const StepOnce& c) { r.pending_steps_ += c.count; }
+    void operator()(const StepOnce& c) {  // only meaningful while paused; ignored while running
+      if (r.status_.paused) r.pending_steps_ = std::min<std::uint64_t>(r.pending_steps_ + c.count, kMaxStepCount);
+    }
     void operator()(const SetSpeed& c) {
       r.status_.speed = c.speed;
       r.reanchor_ = true;
@@ -129,8 +137,10 @@ void Runner::run() {
       std::unique_lock lock(queue_mutex_, std::try_to_lock);
       if (lock && stop_requested_) break;
     }
-    const bool idle = (status_.paused && pending_steps_ == 0) || !sim_.sample().regular() ||
-                      status_.finished;
+    if (options_.stop_at_duration &&
+        (sim_.steps() >= sim_.total_steps() || !sim_.sample().regular()))
+      break;  // the CLI's run is over (duration reached, or the regular set left)
+    const bool idle = (status_.paused && pending_steps_ == 0) || !sim_.sample().regular();
     if (idle) {
       // Nothing to simulate: sleep until a command arrives (or a short timeout).
       std::unique_lock lock(queue_mutex_);
@@ -171,10 +181,7 @@ void Runner::run() {
       ring_.push(s);
     }
     update_timing(now, lateness);
-    if (options_.stop_at_duration && sim_.steps() >= sim_.total_steps()) status_.finished = true;
     publish();
-    if (status_.finished && options_.stop_at_duration) break;
-    if (!sim_.sample().regular() && options_.stop_at_duration) break;
   }
   ring_.flush();
   status_.finished = true;

@@ -31,7 +31,7 @@ struct RunnerOptions {
 
 struct RunnerStatus {
   bool paused = false;
-  bool finished = false;  // reached the duration, or stopped
+  bool finished = false;  // the sim thread has ended (duration reached, or stopped)
   double speed = 1.0;
   double real_time_factor = 0;    // sim time / wall time over the last ~0.5 s
   double lateness_p99 = 0;        // s, step start vs its deadline, last 1024 steps
@@ -88,9 +88,9 @@ class Runner {
   std::condition_variable queue_cv_;
   std::deque<Command> queue_;  // guarded by queue_mutex_
   bool stop_requested_ = false;  // guarded by queue_mutex_
-  std::atomic<double> dt_;       // current dt, for validation on producer threads
+  std::atomic<double> control_step_;  // current control step, for validation on producer threads
 
-  std::uint32_t pending_steps_ = 0;  // sim thread: single steps requested while paused
+  std::uint64_t pending_steps_ = 0;  // sim thread: single steps requested while paused
   Clock::time_point anchor_time_;
   std::uint64_t anchor_step_ = 0;
   bool reanchor_ = true;

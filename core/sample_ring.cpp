@@ -1,6 +1,7 @@
 #include "core/sample_ring.hpp"
 
 #include <algorithm>
+#include <thread>
 
 namespace sightline {
 
@@ -20,11 +21,13 @@ void SampleRing::push(const Sample& s) {
   ++staged_;
   std::unique_lock lock(mutex_, std::try_to_lock);
   if (lock) move_staged_in();
+  writer_locked_out_.store(!lock, std::memory_order_relaxed);
 }
 
 void SampleRing::flush() {
   std::lock_guard lock(mutex_);
   move_staged_in();
+  writer_locked_out_.store(false, std::memory_order_relaxed);
 }
 
 void SampleRing::move_staged_in() {
@@ -55,21 +58,29 @@ SampleRing::Cursor SampleRing::cursor(bool latest) const {
 }
 
 std::size_t SampleRing::read(Cursor& c, std::vector<Sample>& out, std::size_t max) const {
-  std::lock_guard lock(mutex_);
-  const std::uint64_t oldest = head_ > slots_.size() ? head_ - slots_.size() : 0;
-  if (c.next < oldest) {
-    c.lost += oldest - c.next;
-    c.next = oldest;
-  }
   std::size_t n = 0;
-  for (; c.next < head_ && n < max; ++c.next) {
-    const std::size_t i = c.next % slots_.size();
-    if (!valid_[i]) {
-      ++c.lost;
-      continue;
+  std::uint64_t end = UINT64_MAX;  // a read stops at the head it found, never chases the writer
+  for (bool more = true; more && n < max;) {
+    for (int i = 0; i < 200 && n > 0 && writer_locked_out_.load(std::memory_order_relaxed); ++i)
+      std::this_thread::yield();  // let the writer in (bounded: a paused writer never clears it)
+    std::lock_guard lock(mutex_);
+    const std::uint64_t oldest = head_ > slots_.size() ? head_ - slots_.size() : 0;
+    if (c.next < oldest) {
+      c.lost += oldest - c.next;
+      c.next = oldest;
     }
-    out.push_back(slots_[i]);
-    ++n;
+    if (end == UINT64_MAX) end = head_;
+    const std::size_t chunk_end = n + std::min(max - n, kReadChunk);
+    for (; c.next < end && n < chunk_end; ++c.next) {
+      const std::size_t i = c.next % slots_.size();
+      if (!valid_[i]) {
+        ++c.lost;
+        continue;
+      }
+      out.push_back(slots_[i]);
+      ++n;
+    }
+    more = c.next < end;
   }
   c.read += n;
   return n;

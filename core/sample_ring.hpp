@@ -32,8 +32,12 @@ class SampleRing {
   // A cursor that starts at the oldest sample still held (or at the newest, if `latest`).
   Cursor cursor(bool latest = false) const;
 
-  // Copies up to `max` unread samples into out (appending); returns how many.
+  // Copies up to `max` unread samples into out (appending); returns how many. Readers give
+  // way: the lock is released every kReadChunk samples and, if the writer's last try failed,
+  // the reader yields (briefly, bounded) so the writer can move its staged samples in. A large
+  // read therefore never overflows the staging area; the writer still never waits.
   std::size_t read(Cursor& c, std::vector<Sample>& out, std::size_t max = SIZE_MAX) const;
+  static constexpr std::size_t kReadChunk = 128;
 
   std::uint64_t written() const { return written_.load(std::memory_order_acquire); }
   std::uint64_t dropped_in_staging() const { return staging_dropped_.load(std::memory_order_relaxed); }
@@ -51,6 +55,7 @@ class SampleRing {
   std::uint64_t gap_ = 0;            // writer-owned: staged samples dropped, not yet marked
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> staging_dropped_{0};
+  std::atomic<bool> writer_locked_out_{false};  // the writer's last try_lock failed
 };
 
 }  // namespace sightline

@@ -82,9 +82,11 @@ class Reader {
   void only_keys(const YAML::Node& n, const std::string& path,
                  std::initializer_list<const char*> allowed) const {
     require_map(n, path);
-    std::set<std::string> ok(allowed.begin(), allowed.end());
+    std::set<std::string> ok(allowed.begin(), allowed.end()), seen;
     for (const auto& kv : n) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(path, "keys must be plain names");
+      const std::string key = kv.first.Scalar();
+      if (!seen.insert(key).second) fail(join(path, key), "given twice");
       if (!ok.count(key)) {
         std::string list;
         for (const auto* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
@@ -132,16 +134,30 @@ void positive(const Reader& r, const std::string& path, double v) {
   if (!(v > 0)) r.fail(path, fmt::format("must be positive, got {}", v));
 }
 
+Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source_name);
+
 }  // namespace
 
 Scenario parse_scenario_yaml(const std::string& text, const std::string& source_name) {
   const Reader r(source_name);
-  YAML::Node root;
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}: not valid YAML: {}", source_name, e.what()));
   }
+  if (docs.size() > 1)
+    throw ConfigError(fmt::format("{}: holds {} YAML documents; a scenario is one", source_name, docs.size()));
+  try {
+    return read_scenario(r, docs.empty() ? YAML::Node() : docs.front(), source_name);
+  } catch (const YAML::Exception& e) {  // anything the reader did not anticipate
+    throw ConfigError(fmt::format("{}: {}", source_name, e.what()));
+  }
+}
+
+namespace {
+
+Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source_name) {
   Scenario s;
   s.name = std::filesystem::path(source_name).stem().string();
   if (root.IsNull()) return s;
@@ -225,6 +241,8 @@ Scenario parse_scenario_yaml(const std::string& text, const std::string& source_
   return s;
 }
 
+}  // namespace
+
 Scenario load_scenario(const std::string& name_or_path) {
   if (name_or_path == "orbit" || name_or_path == "vertical-kick") return builtin_scenario(name_or_path);
   std::error_code ec;
@@ -240,14 +258,17 @@ Scenario load_scenario(const std::string& name_or_path) {
   return parse_scenario_yaml(text.str(), name_or_path);
 }
 
+double control_step(const SimSettings& sim) { return std::max(sim.dt, sim.control_period); }
+
 std::optional<std::string> gains_problem(const Gains& g, double dt) {
   const std::pair<const char*, double> ks[] = {{"k_z", g.k_z}, {"k_yaw", g.k_yaw}, {"k_pitch", g.k_pitch}};
   for (const auto& [name, k] : ks) {
     if (!std::isfinite(k)) return fmt::format("gains.{} must be a finite number, got {}", name, k);
     if (k < 0) return fmt::format("gains.{} must be >= 0 (a negative gain makes the residual grow), got {}", name, k);
     if (k * dt > kMaxGainTimesDt)
-      return fmt::format("gains.{} = {} is too stiff for dt = {}: k*dt must be <= {} (k <= {})", name,
-                         k, dt, kMaxGainTimesDt, kMaxGainTimesDt / dt);
+      return fmt::format("gains.{} = {} is too stiff for a control step of {} s (dt, or the control "
+                         "period in sampled-data mode): k*step must be <= {} (k <= {})",
+                         name, k, dt, kMaxGainTimesDt, kMaxGainTimesDt / dt);
   }
   return std::nullopt;
 }
@@ -266,23 +287,50 @@ void validate(const Scenario& s) {
   for (int i = 0; i < 3; ++i)
     if (!(s.vehicle.inertia(i) > 0) || !std::isfinite(s.vehicle.inertia(i)))
       bad(fmt::format("vehicle.inertia[{}]: must be positive, got {}", i, s.vehicle.inertia(i)));
+  // Far outside these, products such as m g / s3 or J Omega^2 overflow within a step.
+  const auto in_range = [&](const std::string& key, double v) {
+    if (v < kMinVehicleValue || v > kMaxVehicleValue)
+      bad(fmt::format("{}: {} is outside the supported range [{}, {}]", key, v, kMinVehicleValue, kMaxVehicleValue));
+  };
+  in_range("vehicle.mass", s.vehicle.mass);
+  in_range("vehicle.gravity", s.vehicle.gravity);
+  for (int i = 0; i < 3; ++i) in_range(fmt::format("vehicle.inertia[{}]", i), s.vehicle.inertia(i));
   if (!(s.sim.dt > 0) || !std::isfinite(s.sim.dt)) bad(fmt::format("sim.dt: must be positive, got {}", s.sim.dt));
   if (s.sim.dt > 0.1) bad(fmt::format("sim.dt: {} s is too coarse for this model (at most 0.1)", s.sim.dt));
   if (!(s.sim.duration >= 0) || !std::isfinite(s.sim.duration)) bad(fmt::format("sim.duration: must be >= 0, got {}", s.sim.duration));
   if (s.sim.duration / s.sim.dt > 1e10) bad(fmt::format("sim.duration: {} s at dt = {} is more than 1e10 steps", s.sim.duration, s.sim.dt));
   if (!(s.sim.control_period >= 0) || !std::isfinite(s.sim.control_period))
     bad(fmt::format("sim.control_period: must be >= 0 (0: law at every RK stage), got {}", s.sim.control_period));
-  if (s.sim.control_period > 0 && s.sim.control_period < s.sim.dt)
-    bad(fmt::format("sim.control_period: {} is shorter than dt = {}", s.sim.control_period, s.sim.dt));
-  if (auto p = gains_problem(s.gains, s.sim.dt)) bad(*p);
+  if (s.sim.control_period > 0) {
+    const double n = s.sim.control_period / s.sim.dt;
+    if (n < 1 - 1e-9 || n > 1e9 || std::abs(n - std::round(n)) > 1e-9 * n)
+      bad(fmt::format("sim.control_period: {} must be a whole number (1 to 1e9) of steps dt = {} "
+                      "(it is {} steps)", s.sim.control_period, s.sim.dt, n));
+  }
+  if (auto p = gains_problem(s.gains, control_step(s.sim))) bad(*p);
   if (auto p = task_problem(s.task)) bad(*p);
   if (!(s.limits.min_abs_s3 >= 0 && s.limits.min_abs_s3 < 1)) bad(fmt::format("regularity.min_abs_s3: must be in [0, 1), got {}", s.limits.min_abs_s3));
   if (!(s.limits.min_rho >= 0) || !std::isfinite(s.limits.min_rho)) bad(fmt::format("regularity.min_rho: must be >= 0, got {}", s.limits.min_rho));
   if (!(s.limits.max_cond >= 1)) bad(fmt::format("regularity.max_cond: must be >= 1, got {}", s.limits.max_cond));
-  if (const auto* o = std::get_if<OrbitPlacement>(&s.initial)) {
-    if (!(o->radius > 0)) bad(fmt::format("initial.orbit.radius: must be positive, got {}", o->radius));
+  const auto* orbit = std::get_if<OrbitPlacement>(&s.initial);
+  if (orbit) {
+    if (!(orbit->radius > 0)) bad(fmt::format("initial.orbit.radius: must be positive, got {}", orbit->radius));
     orbit_speed(s.vehicle, s.task);  // throws if the altitude is not above the target
   }
+  // The run must start inside the regular set, with finite inputs.
+  const char* what = orbit ? "initial.orbit" : "initial (position, velocity, quaternion, omega)";
+  const State x = initial_state(s);
+  if (!(x.p.allFinite() && x.v.allFinite() && x.q.coeffs().allFinite() && x.omega.allFinite()))
+    bad(fmt::format("{}: gives a non-finite initial state (values too large?)", what));
+  const KinematicState<double> k = to_kinematic(x);
+  const Metrics m = evaluate_metrics(k, s.vehicle, s.task);
+  if (const std::uint32_t flags = regularity_flags(m, s.limits))
+    bad(fmt::format("{}: the initial state is outside the regular set: {}", what,
+                    describe_regularity(flags, m, s.limits)));
+  const Inputs u = compute_inputs(s.sim.law, k, {s.vehicle, s.task, s.gains});
+  if (!(std::isfinite(u.f) && u.tau.allFinite()))
+    bad(fmt::format("{}: the law's inputs at the initial state are not finite (f = {}); check the "
+                    "vehicle's magnitudes", what, u.f));
 }
 
 }  // namespace sightline

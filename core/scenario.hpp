@@ -60,7 +60,12 @@ Scenario parse_scenario_yaml(const std::string& text, const std::string& source_
 // Checks everything parse-independent: positive mass/inertia/dt, finite numbers, gains
 // that are non-negative and not too stiff for dt, orbit feasibility. Throws ConfigError.
 void validate(const Scenario& s);
-// Gains: finite, >= 0, and k dt <= kMaxGainTimesDt (RK4 stays stable and accurate).
+// Supported magnitude of vehicle.mass, vehicle.gravity and each vehicle.inertia entry (SI).
+constexpr double kMinVehicleValue = 1e-9, kMaxVehicleValue = 1e9;
+// The period at which the input changes: dt, or the control period in sampled-data mode.
+double control_step(const SimSettings& sim);
+// Gains: finite, >= 0, and k * step <= kMaxGainTimesDt, step = control_step() (RK4, and the
+// zero-order hold in sampled-data mode, stay stable and accurate).
 constexpr double kMaxGainTimesDt = 0.5;
 std::optional<std::string> gains_problem(const Gains& g, double dt);
 std::optional<std::string> task_problem(const Task& t);

@@ -97,12 +97,21 @@ VcSolution<TaskT::kResiduals> solve_virtual_constraint(
     s.A.row(a) = mu(a).derivatives().template tail<M>().transpose();
   }
 
-  const Eigen::PartialPivLU<Eigen::Matrix<double, M, M>> lu(s.A);
-  const double det = lu.determinant();
-  if (!(std::isfinite(det) && det != 0.0)) return s;  // not transversal: cond stays infinite
+  // Solvability from the condition number (scale-free), not the determinant (which scales
+  // with 1/(m J2 J3) and under- or overflows on units alone). Unsolvable: NaN inputs, so a
+  // caller cannot fly on them by mistake (Simulation flags them as non-finite).
+  const Eigen::FullPivLU<Eigen::Matrix<double, M, M>> lu(s.A);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto unsolvable = [&] {
+    s.cond = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < M; ++j) detail::assign_input(s.u, TaskT::kInputs[j], nan);
+    return s;
+  };
+  if (!lu.isInvertible()) return unsolvable();  // rank-deficient: transversality fails
   const Eigen::Matrix<double, M, M> inv = lu.inverse();
   const auto norm1 = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
   s.cond = norm1(s.A) * norm1(inv);
+  if (!std::isfinite(s.cond)) return unsolvable();
   const Eigen::Matrix<double, M, 1> u = lu.solve(-s.G - k.cwiseProduct(s.mu));
   for (int j = 0; j < M; ++j) detail::assign_input(s.u, TaskT::kInputs[j], u(j));
   return s;

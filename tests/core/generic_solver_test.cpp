@@ -67,12 +67,31 @@ TEST(GenericSolver, ReportsLossOfTransversalityWhenTheThrustAxisIsHorizontal) {
   const auto s = solve_virtual_constraint(PointingAltitudeTask{task}, x, vp, Vec3::Zero());
   EXPECT_FALSE(s.solvable());
   EXPECT_TRUE(std::isinf(s.cond));
-  EXPECT_TRUE(std::isfinite(s.u.f)) << "no NaN leaks out of a singular solve";
+  // No silent zero thrust: unsolvable means NaN inputs, which the Simulation refuses to fly.
+  EXPECT_TRUE(std::isnan(s.u.f) && std::isnan(s.u.tau.y()) && std::isnan(s.u.tau.z()));
   // Near the singularity the condition number blows up like 1/|s3|.
   x.R = Eigen::AngleAxisd(M_PI / 2 - 1e-4, Vec3::UnitY()).toRotationMatrix();
   const auto near = solve_virtual_constraint(PointingAltitudeTask{task}, x, vp, Vec3::Zero());
   EXPECT_TRUE(near.solvable());
   EXPECT_GT(near.cond, 1e4);
+}
+
+// The solvability decision is scale-free: a vehicle in tiny units is as solvable as the paper's.
+TEST(GenericSolver, SolvabilityDoesNotDependOnUnits) {
+  VehicleParams tiny;
+  tiny.mass = 1e-110;
+  tiny.inertia = Vec3(1e-110, 1e-110, 3e-110);
+  const Task task;
+  std::mt19937_64 rng(11);
+  const KinematicState<double> x = to_kinematic(test::random_regular_state(rng, task));
+  const LawContext c{tiny, task, Gains{1, 2, 3}};
+  double cond = 0;
+  const Inputs g = vnhc_generic(x, c, &cond);
+  const Inputs closed = vnhc_closed_form(x, c);
+  ASSERT_TRUE(std::isfinite(cond));
+  EXPECT_NEAR(g.f / closed.f, 1.0, 1e-12);
+  EXPECT_NEAR(g.tau.y() / closed.tau.y(), 1.0, 1e-10);
+  EXPECT_NEAR(g.tau.z() / closed.tau.z(), 1.0, 1e-10);
 }
 
 // A second task written only against the solver's interface: hold altitude and stop all

@@ -132,6 +132,37 @@ TEST(Runner, PauseHoldsAndSingleStepAdvancesExactly) {
   EXPECT_TRUE(eventually([&] { return r.steps() > held + 20; }));
 }
 
+TEST(Runner, StepRequestsWhileRunningAreNotReplayedLater) {
+  RunnerOptions o;
+  o.realtime = true;
+  Runner r(builtin_scenario("orbit"), o);
+  r.start();
+  ASSERT_TRUE(eventually([&] { return r.steps() > 10; }));
+  ASSERT_TRUE(r.submit({1, StepOnce{500}}).accepted);  // ignored: not paused
+  ASSERT_TRUE(r.submit({2, Pause{}}).accepted);
+  ASSERT_TRUE(eventually([&] { return snapshot_of(r).status.paused; }));
+  const std::uint64_t held = r.steps();
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(r.steps(), held);
+}
+
+TEST(Runner, ZeroDurationTakesNoStep) {
+  Scenario sc = builtin_scenario("orbit");
+  sc.sim.duration = 0;
+  RunnerOptions o;
+  o.stop_at_duration = true;
+  Runner r(sc, o);
+  r.start();
+  r.wait_finished();
+  EXPECT_EQ(r.steps(), 0u);
+}
+
+TEST(Runner, RejectsANonFiniteSpeedUpFront) {
+  RunnerOptions o;
+  o.speed = std::nan("");
+  EXPECT_THROW(Runner(builtin_scenario("orbit"), o), ConfigError);
+}
+
 TEST(Runner, StopsAtTheRegularSetBoundaryAndResetRecovers) {
   Scenario sc = builtin_scenario("orbit");
   sc.task = {Vec3(0, 0, 0.58), 0.58};

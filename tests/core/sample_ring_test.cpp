@@ -30,6 +30,19 @@ TEST(SampleRing, AReaderThatFallsBehindLosesTheOldestAndCountsThem) {
   EXPECT_EQ(ring.read(c, out), 0u);
 }
 
+TEST(SampleRing, LargeReadsCrossChunksInOrder) {
+  SampleRing ring(5000);
+  SampleRing::Cursor c = ring.cursor();
+  for (std::uint64_t i = 0; i < 3000; ++i) ring.push(numbered(i));
+  std::vector<Sample> out;
+  EXPECT_EQ(ring.read(c, out, 1000), 1000u);  // several kReadChunk chunks
+  EXPECT_EQ(ring.read(c, out), 2000u);
+  ASSERT_EQ(out.size(), 3000u);
+  for (std::uint64_t i = 0; i < 3000; ++i) ASSERT_EQ(out[i].seq, i);
+  EXPECT_EQ(c.lost, 0u);
+  EXPECT_EQ(ring.dropped_in_staging(), 0u);
+}
+
 TEST(SampleRing, CursorsAreIndependent) {
   SampleRing ring(100);
   SampleRing::Cursor a = ring.cursor();

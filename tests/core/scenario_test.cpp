@@ -118,7 +118,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"regularity: {min_rho: -1}", {"regularity.min_rho", "-1"}},
         BadCase{"sim: {dt: [1, 2]}", {"sim.dt", "number"}},
         BadCase{"[1, 2, 3]", {"mapping"}},
-        BadCase{"vehicle: {mass: 1", {"YAML"}}),
+        BadCase{"vehicle: {mass: 1", {"YAML"}},
+        BadCase{"vehicle: {[1, 2]: 1}", {"vehicle", "plain names"}},
+        BadCase{"vehicle: {mass: 1, mass: -5}", {"vehicle.mass", "twice"}},
+        BadCase{"gains: {k_z: 1}\n---\ngains: {k_z: 2}\n", {"2 YAML documents"}},
+        BadCase{"initial: {position: [0, 0, 0]}", {"initial", "regular set", "rho"}},
+        BadCase{"initial: {quaternion: [0.70710678, 0, 0.70710678, 0]}", {"initial", "regular set", "e3'b3"}},
+        BadCase{"initial: {orbit: {angle_deg: 1e308}}", {"initial.orbit", "non-finite"}},
+        BadCase{"vehicle: {gravity: 1e308}", {"vehicle.gravity", "1e+308", "supported range"}},
+        BadCase{"vehicle: {mass: 1e-320}", {"vehicle.mass", "supported range"}},
+        BadCase{"sim: {control_period: 0.0015}", {"sim.control_period", "0.0015", "whole number"}},
+        BadCase{"sim: {control_period: 1e300}", {"sim.control_period", "whole number"}},
+        BadCase{"gains: {k_z: 500}\nsim: {control_period: 0.05}", {"gains.k_z", "too stiff", "0.05"}}),
     [](const auto& info) {
       std::string name = std::to_string(info.index) + "_";
       for (char ch : std::string(info.param.yaml)) name += std::isalnum((unsigned char)ch) ? ch : '_';

@@ -151,7 +151,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadArgs{"--scenario nowhere", "nowhere"}, BadArgs{"--scenario /no/such.yaml", "/no/such.yaml"},
                       BadArgs{"--csv-every 0", "--csv-every"}, BadArgs{"--bogus", "--bogus"},
                       BadArgs{"--csv /no/such/dir/x.csv", "/no/such/dir/x.csv"},
-                      BadArgs{"--control-period 0.00001", "control_period"}),
+                      BadArgs{"--control-period 0.00001", "control_period"},
+                      BadArgs{"--control-period 0.0015", "whole number"},
+                      BadArgs{"--realtime --speed nan", "--speed"},
+                      BadArgs{"--k-z 500 --control-period 0.05", "too stiff"}),
     [](const auto& info) {
       std::string name = std::to_string(info.index) + "_";
       for (char ch : std::string(info.param.args)) name += std::isalnum((unsigned char)ch) ? ch : '_';
@@ -164,6 +167,29 @@ TEST(SimCli, HelpExplainsEveryFlag) {
   for (const char* flag : {"--scenario", "--law", "--k-z", "--k-yaw", "--k-pitch", "--dt", "--duration",
                            "--csv", "--csv-every", "--realtime", "--control-period", "Exit status"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+}
+
+TEST(SimCli, AWriteFailureMidRunExits1) {
+  const Result r = run_sim("-q --csv /dev/full");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("/dev/full"), std::string::npos) << r.err;
+}
+
+TEST(SimCli, RealtimeZeroDurationWritesOnlyTheInitialState) {
+  const Result r = run_sim("--realtime --duration 0 -q --csv -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2);  // header + t = 0
+}
+
+// At 1000x the CSV thread drains ~10^6 samples/s; it must not lose a row (readers give way
+// to the sim thread, so its staging area never overflows).
+TEST(SimCli, FastRealtimeRunLosesNoRow) {
+  const fs::path csv = temp_dir() / "fast.csv";
+  const Result r = run_sim("--realtime --speed 1000 --duration 15 -q --csv " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = read_csv(csv);
+  ASSERT_EQ(rows.size(), 15001u);
+  for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_NEAR(rows[i][0], double(i) * 1e-3, 1e-9);
 }
 
 TEST(SimCli, RealtimeRunWritesEveryRow) {
