@@ -27,7 +27,7 @@ unset ASAN_OPTIONS UBSAN_OPTIONS
 
 echo "== ThreadSanitizer (label tsan)"
 "$root/scripts/build.sh" "$root/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DSIGHTLINE_SANITIZE=thread -DSIGHTLINE_WITH_BENCH=OFF -DSIGHTLINE_WITH_GUI=OFF
+  -DSIGHTLINE_SANITIZE=thread -DSIGHTLINE_WITH_BENCH=OFF
 tlogs="$root/build-tsan/sanitizer-logs"; rm -rf "$tlogs"; mkdir -p "$tlogs"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:log_path=$tlogs/tsan${SIGHTLINE_TSAN_SUPPRESSIONS:+:suppressions=$SIGHTLINE_TSAN_SUPPRESSIONS}"
 (cd "$root/build-tsan" && ctest -j "$jobs" -L tsan --timeout 600)

@@ -7,10 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#ifdef SIGHTLINE_SANITIZER_BUILD
-#include <dlfcn.h>
-#include <link.h>
-#endif
+#include "app/gui/pin_libraries.hpp"
 
 namespace sightline::gui {
 
@@ -22,22 +19,6 @@ std::runtime_error egl_error(const char* what) {
   return std::runtime_error(std::string("headless rendering: ") + what + buf);
 }
 
-#ifdef SIGHTLINE_SANITIZER_BUILD
-// Sanitizer builds: pin every loaded Mesa DRI driver so eglTerminate cannot unload it (ASan
-// otherwise reports an unmatchable leak per eglInitialize/eglTerminate cycle).
-void pin_dri_drivers() {
-  dl_iterate_phdr(
-      [](dl_phdr_info* info, std::size_t, void*) {
-        const char* name = info->dlpi_name;
-        const std::size_t n = name ? std::strlen(name) : 0;
-        if (n > 7 && std::strcmp(name + n - 7, "_dri.so") == 0)
-          dlopen(name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
-        return 0;
-      },
-      nullptr);
-}
-#endif
-
 }  // namespace
 
 EglContext::EglContext() {
@@ -47,7 +28,7 @@ EglContext::EglContext() {
   if (!eglInitialize(display, &major, &minor)) throw egl_error("eglInitialize");
   display_ = display;
 #ifdef SIGHTLINE_SANITIZER_BUILD
-  pin_dri_drivers();
+  pin_loaded_libraries("_dri.so");
 #endif
   if (!eglBindAPI(EGL_OPENGL_API)) throw egl_error("eglBindAPI(EGL_OPENGL_API)");
   const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,

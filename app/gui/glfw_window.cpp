@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "app/gui/gl_context.hpp"
+#include "app/gui/pin_libraries.hpp"
 
 namespace sightline::gui {
 
@@ -27,6 +28,9 @@ GlfwWindow::GlfwWindow(int width, int height, const std::string& title) {
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(1);
+#ifdef SIGHTLINE_SANITIZER_BUILD
+  pin_loaded_libraries("");  // GLX's DRI driver and GLFW's X11 helpers, loaded by now
+#endif
 }
 
 GlfwWindow::~GlfwWindow() {
