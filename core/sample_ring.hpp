@@ -16,7 +16,9 @@ namespace sightline {
 
 class SampleRing {
  public:
-  explicit SampleRing(std::size_t capacity, std::size_t staging = 1024);
+  // staging: samples the writer can hold while a reader has the lock (8192: 8 ms at the
+  // fastest real-time rate, 1000x; minutes at 1x).
+  explicit SampleRing(std::size_t capacity, std::size_t staging = 8192);
 
   // Writer (the sim thread only). Never blocks; if the staging area overflows while
   // readers hold the lock, the oldest staged sample is dropped (every reader sees the gap).

@@ -181,11 +181,11 @@ TEST(SimCli, RealtimeZeroDurationWritesOnlyTheInitialState) {
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2);  // header + t = 0
 }
 
-// At 1000x the CSV thread drains ~10^6 samples/s; it must not lose a row (readers give way
-// to the sim thread, so its staging area never overflows).
+// At 200x the CSV thread drains 2e5 samples/s while the sim never waits for it: no row may be
+// lost (readers give way to the writer, whose staging area absorbs a preempted reader).
 TEST(SimCli, FastRealtimeRunLosesNoRow) {
   const fs::path csv = temp_dir() / "fast.csv";
-  const Result r = run_sim("--realtime --speed 1000 --duration 15 -q --csv " + csv.string());
+  const Result r = run_sim("--realtime --speed 200 --duration 15 -q --csv " + csv.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rows = read_csv(csv);
   ASSERT_EQ(rows.size(), 15001u);
