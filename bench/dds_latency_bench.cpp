@@ -8,7 +8,7 @@
 //   lateness - p99 of the real-time Runner's step start vs its deadline (RunnerStatus), with DDS
 //              off and with DDS on (SimBridge + a reliable subscriber) over the same duration.
 // Usage: dds_latency_bench [--seconds S] [--domain N] [--poll-us US] [latency|lateness|all]
-//   --poll-us: DdsOptions::publish_poll for the latency runs (default 100)
+//   --poll-us: DdsOptions::publish_poll for the latency runs (default: the DdsOptions default, 100)
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -69,7 +69,7 @@ struct ArrivalListener : fdds::DataReaderListener {
   sightline::wire::VehicleState msg;
 };
 
-long g_poll_us = 100;
+long g_poll_us = long(sightline::net::DdsOptions{}.publish_poll.count());
 
 void latency(const char* label, const std::string& profile, int domain, double seconds) {
   const std::size_t steps = std::size_t(seconds * 1000);

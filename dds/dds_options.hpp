@@ -18,7 +18,8 @@ struct DdsOptions {
   // default when empty) or "sightline_participant_udp" (UDPv4 only).
   std::string participant_profile;
   // Sim side: how long the publisher thread sleeps when the ring holds nothing new. Bounds the
-  // added step-to-wire latency; the sim thread never waits on it either way.
+  // added step-to-wire latency (measured step-to-callback median: 100 us -> 135-190 us at ~12%
+  // of a core for a 1 kHz sim; 20 us -> 95-145 us at ~27%); the sim thread never waits on it.
   std::chrono::microseconds publish_poll{100};
 };
 
