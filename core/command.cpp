@@ -51,6 +51,22 @@ struct Checker {
 
 }  // namespace
 
+bool apply_to_simulation(Simulation& sim, const CommandBody& c) {
+  struct Visitor {
+    Simulation& sim;
+    bool operator()(const SetGains& c) { return sim.set_gains(c.gains), true; }
+    bool operator()(const SetTask& c) { return sim.set_task(c.task), true; }
+    bool operator()(const SetLaw& c) { return sim.set_law(c.law), true; }
+    bool operator()(const ApplyKick& c) { return sim.apply_kick(c.kick), true; }
+    bool operator()(const ResetScenario& c) { return sim.reset(c.scenario), true; }
+    bool operator()(const Pause&) { return false; }
+    bool operator()(const Resume&) { return false; }
+    bool operator()(const StepOnce&) { return false; }
+    bool operator()(const SetSpeed&) { return false; }
+  };
+  return std::visit(Visitor{sim}, c);
+}
+
 std::optional<std::string> command_problem(const CommandBody& c, double dt) {
   return std::visit(Checker{dt}, c);
 }

@@ -43,6 +43,12 @@ inline constexpr double kMaxKickSpeed = 10.0;   // m/s
 inline constexpr double kMaxKickAngle = 1.0;    // rad
 inline constexpr std::uint32_t kMaxStepCount = 1000000;
 
+// Applies the commands that change the simulation itself (gains, task, law, kick, reset) and
+// returns true; returns false, changing nothing, for the pacing commands (pause, resume, step,
+// speed), which belong to whoever drives the clock. A reset throws ConfigError if its
+// scenario fails validation.
+bool apply_to_simulation(Simulation& sim, const CommandBody& c);
+
 // Why `c` cannot be applied to a simulation whose control step (control_step()) is `step`;
 // nullopt if it can.
 std::optional<std::string> command_problem(const CommandBody& c, double step);

@@ -72,38 +72,28 @@ void Runner::drain_commands() {
 }
 
 void Runner::apply(const CommandBody& body) {
-  struct Visitor {
-    Runner& r;
-    void operator()(const SetGains& c) { r.sim_.set_gains(c.gains); }
-    void operator()(const SetTask& c) { r.sim_.set_task(c.task); }
-    void operator()(const ResetScenario& c) {
-      r.sim_.reset(c.scenario);
-      r.ring_.push(r.sim_.sample());
-      r.pending_steps_ = 0;
-      r.control_step_.store(control_step(c.scenario.sim), std::memory_order_relaxed);
-      r.status_.limits = c.scenario.limits;
-      r.reanchor_ = true;
+  if (apply_to_simulation(sim_, body)) {
+    if (std::holds_alternative<ResetScenario>(body)) {
+      ring_.push(sim_.sample());  // the new initial state is sample 0 of the new run
+      pending_steps_ = 0;
+      control_step_.store(control_step(sim_.scenario().sim), std::memory_order_relaxed);
+      status_.limits = sim_.scenario().limits;
+      reanchor_ = true;
     }
-    void operator()(const SetLaw& c) { r.sim_.set_law(c.law); }
-    void operator()(const Pause&) {
-      r.status_.paused = true;
-      r.pending_steps_ = 0;
-    }
-    void operator()(const Resume&) {
-      r.status_.paused = false;
-      r.pending_steps_ = 0;
-      r.reanchor_ = true;
-    }
-    void operator()(const StepOnce& c) {  // only meaningful while paused; ignored while running
-      if (r.status_.paused) r.pending_steps_ = std::min<std::uint64_t>(r.pending_steps_ + c.count, kMaxStepCount);
-    }
-    void operator()(const SetSpeed& c) {
-      r.status_.speed = c.speed;
-      r.reanchor_ = true;
-    }
-    void operator()(const ApplyKick& c) { r.sim_.apply_kick(c.kick); }
-  };
-  std::visit(Visitor{*this}, body);
+    return;
+  }
+  // Pacing: the clock is the Runner's.
+  if (std::holds_alternative<Pause>(body) || std::holds_alternative<Resume>(body)) {
+    status_.paused = std::holds_alternative<Pause>(body);
+    pending_steps_ = 0;
+    reanchor_ = true;
+  } else if (const auto* step = std::get_if<StepOnce>(&body)) {
+    // Only meaningful while paused; ignored while running (it is never replayed later).
+    if (status_.paused) pending_steps_ = std::min<std::uint64_t>(pending_steps_ + step->count, kMaxStepCount);
+  } else if (const auto* speed = std::get_if<SetSpeed>(&body)) {
+    status_.speed = speed->speed;
+    reanchor_ = true;
+  }
 }
 
 void Runner::publish() {

@@ -91,7 +91,7 @@ LinkStatus SteppedLink::status() const {
 std::uint64_t SteppedLink::submit(const CommandBody& body) {
   const std::uint64_t id = next_id_++;
   CommandAck ack{id, false, {}};
-  if (auto problem = command_problem(body, sim_.scenario().sim.dt)) {
+  if (auto problem = command_problem(body, control_step(sim_.scenario().sim))) {
     ack.reason = *problem;
   } else {
     try {
@@ -108,23 +108,23 @@ std::uint64_t SteppedLink::submit(const CommandBody& body) {
 std::vector<CommandAck> SteppedLink::take_acks() { return std::exchange(acks_, {}); }
 
 void SteppedLink::apply(const CommandBody& body) {
-  struct Visitor {
-    SteppedLink& l;
-    void operator()(const SetGains& c) { l.sim_.set_gains(c.gains); }
-    void operator()(const SetTask& c) { l.sim_.set_task(c.task); }
-    void operator()(const ResetScenario& c) {
-      l.sim_.reset(c.scenario);
-      l.carry_ = 0;
-      l.fresh_.push_back(l.sim_.sample());
+  if (apply_to_simulation(sim_, body)) {
+    if (std::holds_alternative<ResetScenario>(body)) {
+      carry_ = 0;
+      pending_steps_ = 0;
+      fresh_.push_back(sim_.sample());
     }
-    void operator()(const SetLaw& c) { l.sim_.set_law(c.law); }
-    void operator()(const Pause&) { l.paused_ = true; }
-    void operator()(const Resume&) { l.paused_ = false; }
-    void operator()(const StepOnce& c) { l.pending_steps_ += c.count; }
-    void operator()(const SetSpeed& c) { l.speed_ = c.speed; }
-    void operator()(const ApplyKick& c) { l.sim_.apply_kick(c.kick); }
-  };
-  std::visit(Visitor{*this}, body);
+    return;
+  }
+  // Pacing: this link's clock is the frame counter.
+  if (std::holds_alternative<Pause>(body) || std::holds_alternative<Resume>(body)) {
+    paused_ = std::holds_alternative<Pause>(body);
+    pending_steps_ = 0;
+  } else if (const auto* step = std::get_if<StepOnce>(&body)) {
+    if (paused_) pending_steps_ += step->count;  // only while paused, as in the Runner
+  } else if (const auto* speed = std::get_if<SetSpeed>(&body)) {
+    speed_ = speed->speed;
+  }
 }
 
 }  // namespace sightline::gui
