@@ -1,5 +1,5 @@
 # Flags shared by the simulator and the GUI.
-add_library(sightline_app_options STATIC sim_options.cpp)
+add_library(sightline_app_options STATIC sim_options.cpp shutdown.cpp)
 target_link_libraries(sightline_app_options PUBLIC sightline_core CLI11::CLI11 PRIVATE sightline_warnings)
 
 add_executable(sightline-sim sightline_sim.cpp)

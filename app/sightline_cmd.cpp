@@ -9,7 +9,6 @@
 // gains/task, no state to fill it from) within --timeout, 2 bad arguments.
 #include <algorithm>
 #include <cmath>
-#include <thread>
 #include <iostream>
 #include <optional>
 #include <vector>
@@ -18,13 +17,7 @@
 
 #include "app/sim_options.hpp"
 #include "dds/remote_vehicle.hpp"
-#include "dds/shutdown.hpp"
-
-namespace {
-
-constexpr int kExitRefused = 4, kExitNoAck = 5, kExitError = 1;
-
-}  // namespace
+#include "app/shutdown.hpp"
 
 int main(int argc, char** argv) {
   using namespace sightline;
@@ -32,12 +25,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1, 1);
   net::DdsOptions dds;
   double timeout = 5.0;
-  app.add_option("--domain", dds.domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
-  app.add_option("--vehicle", dds.vehicle_id, "vehicle_id of the sim to command")->capture_default_str();
+  app::add_dds_flags(app, dds, "vehicle_id of the sim to command");
   app.add_option("--timeout", timeout, "seconds to wait for the acknowledgement")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--qos", dds.qos_file, "QoS profile file (default: the built-in dds/sightline_qos.xml)");
 
   std::optional<double> k_z, k_yaw, k_pitch, altitude;
   std::vector<double> target;
@@ -52,7 +43,8 @@ int main(int argc, char** argv) {
   task->add_option("--altitude", altitude, "altitude z0 [m]");
   task->add_option("--target", target, "target position X,Y,Z [m] (world)")->delimiter(',')->expected(3);
   auto* reset = app.add_subcommand("reset", "reset to a scenario (built-in name, or a YAML file in the sim's directory)");
-  reset->add_option("scenario", scenario, "orbit | vertical-kick | FILE.yaml")->required();
+  reset->add_option("scenario", scenario, builtin_scenario_list() + " | FILE.yaml (relative to the sim's directory)")
+      ->required();
   auto* pause = app.add_subcommand("pause", "pause the sim");
   auto* resume = app.add_subcommand("resume", "resume the sim");
   auto* step = app.add_subcommand("step", "while paused: advance N steps");
@@ -60,7 +52,7 @@ int main(int argc, char** argv) {
   auto* speedc = app.add_subcommand("speed", "set the real-time multiplier");
   speedc->add_option("factor", speed, "speed multiplier")->required();
   auto* lawc = app.add_subcommand("law", "switch the control law");
-  lawc->add_option("name", law, "vnhc | vnhc-generic")->required();
+  lawc->add_option("name", law, law_list())->required();
   std::vector<double> kick_dv, kick_angle;
   auto* kick = app.add_subcommand("kick", "perturb the flying vehicle off the manifold (watch the residuals recover)");
   kick->add_option("--dv", kick_dv, "velocity change DX,DY,DZ [m/s] (world)")->delimiter(',')->expected(3);
@@ -83,11 +75,11 @@ int main(int argc, char** argv) {
   }
   std::optional<LawKind> law_kind;
   if (*lawc && !(law_kind = parse_law(law))) {
-    std::cerr << fmt::format("sightline-cmd: law: unknown law '{}' (vnhc, vnhc-generic)\n", law);
+    std::cerr << fmt::format("sightline-cmd: law: unknown law '{}' ({})\n", law, law_list());
     return app::kExitBadInput;
   }
 
-  net::install_shutdown_signals();
+  app::install_shutdown_signals();
   const auto wait = std::chrono::milliseconds(std::llround(timeout * 1000));
   try {
     const auto deadline = std::chrono::steady_clock::now() + wait;
@@ -102,32 +94,12 @@ int main(int argc, char** argv) {
     CommandBody body;
     const bool partial = (*gains && (!k_z || !k_yaw || !k_pitch)) || (*task && (!altitude || target.empty()));
     std::optional<Sample> current;
-    if (partial) {
-      // The first samples are the writer's TRANSIENT_LOCAL history (up to a second old): let the
-      // burst finish (20 ms without a new sample, as when the sim is paused) or, with a live
-      // 1 kHz stream, take the newest after 300 ms.
-      if (remote.wait_for_state(remaining())) {
-        using Clock = std::chrono::steady_clock;
-        const auto first = Clock::now();
-        auto last_change = first;
-        std::uint64_t seen = remote.received();
-        while (Clock::now() - last_change < std::chrono::milliseconds(20) &&
-               Clock::now() - first < std::chrono::milliseconds(300) && Clock::now() < deadline) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(2));
-          if (const std::uint64_t n = remote.received(); n != seen) {
-            seen = n;
-            last_change = Clock::now();
-          }
-        }
-        current = remote.latest();
-      }
-      if (!current) {
-        std::cerr << fmt::format(
-            "sightline-cmd: no state from '{}' on domain {} within {} s to fill the omitted values; "
-            "give all of them\n",
-            dds.vehicle_id, dds.domain, timeout);
-        return kExitNoAck;
-      }
+    if (partial && !(current = remote.settled_latest(remaining()))) {
+      std::cerr << fmt::format(
+          "sightline-cmd: no state from '{}' on domain {} within {} s to fill the omitted values; "
+          "give all of them\n",
+          dds.vehicle_id, dds.domain, timeout);
+      return app::kExitNoAck;
     }
     if (*gains) {
       Gains g = current ? current->gains : Gains{};
@@ -141,9 +113,7 @@ int main(int argc, char** argv) {
       if (!target.empty()) t.target = Vec3(target[0], target[1], target[2]);
       body = SetTask{t};
     } else if (*reset) {
-      ResetScenario r;
-      r.scenario.name = scenario;  // the sim resolves the name (load_scenario)
-      body = r;
+      body = ResetNamed{scenario};  // the sim resolves the name
     } else if (*pause) {
       body = Pause{};
     } else if (*resume) {
@@ -165,16 +135,16 @@ int main(int argc, char** argv) {
     if (!ack) {
       std::cerr << fmt::format("sightline-cmd: {}: no acknowledgement from '{}' on domain {} within {} s\n",
                                command_name(body), dds.vehicle_id, dds.domain, timeout);
-      return kExitNoAck;
+      return app::kExitNoAck;
     }
     if (ack->accepted) {
       fmt::print("accepted: {} (command {})\n", command_name(body), ack->id);
       return app::kExitOk;
     }
     fmt::print("refused: {} (command {}): {}\n", command_name(body), ack->id, ack->reason);
-    return kExitRefused;
+    return app::kExitRefused;
   } catch (const std::exception& e) {
     std::cerr << "sightline-cmd: " << e.what() << "\n";
-    return kExitError;
+    return app::kExitIoError;
   }
 }

@@ -1,8 +1,11 @@
 // sightline-echo: subscribes to sightline/state and prints the samples of one vehicle.
 //   human-readable lines by default; --csv PATH|- writes the columns of sightline-sim --csv
 //   (core/csv.hpp), so the two files compare row by row.
-// Exit: 0 ok (--count reached, or SIGINT/SIGTERM), 2 bad arguments, 5 --timeout passed before
-// --count samples arrived.
+// Every sample is kept: the echo reads with a lossless cursor, so a slow echo slows the stream
+// (reliable flow control) instead of losing samples. --count and the CSV count logged samples
+// (Start and Step); status updates (Update) are printed in the text mode only.
+// Exit: 0 ok (--count reached, or SIGINT/SIGTERM), 1 runtime error, 2 bad arguments, 5 --timeout
+// passed before --count samples arrived.
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -13,19 +16,18 @@
 #include "app/sim_options.hpp"
 #include "core/csv.hpp"
 #include "dds/remote_vehicle.hpp"
-#include "dds/shutdown.hpp"
+#include "app/shutdown.hpp"
 
 namespace {
 
-constexpr int kExitTimeout = 5;
 
 void print_human(const sightline::Sample& s) {
   fmt::print(
-      "t={:.3f} seq={} p=({:.4f},{:.4f},{:.4f}) v=({:.4f},{:.4f},{:.4f}) rho={:.4f} s3={:.4f} e_pt={:.3e} "
-      "e_z={:.3e} mu=({:.3e},{:.3e},{:.3e}) f={:.4f} gains=({},{},{}) {}\n",
-      s.t, s.seq, s.x.p.x(), s.x.p.y(), s.x.p.z(), s.x.v.x(), s.x.v.y(), s.x.v.z(), s.m.rho, s.m.s3, s.m.e_pt,
+      "{}t={:.3f} seq={} p=({:.4f},{:.4f},{:.4f}) v=({:.4f},{:.4f},{:.4f}) rho={:.4f} s3={:.4f} e_pt={:.3e} "
+      "e_z={:.3e} mu=({:.3e},{:.3e},{:.3e}) f={:.4f} gains=({},{},{}) {}{}\n",
+      s.kind == sightline::SampleKind::Update ? "update " : "", s.t, s.seq, s.x.p.x(), s.x.p.y(), s.x.p.z(), s.x.v.x(), s.x.v.y(), s.x.v.z(), s.m.rho, s.m.s3, s.m.e_pt,
       s.m.e_z, s.m.mu_z, s.m.mu_yaw, s.m.mu_pitch, s.u.f, s.gains.k_z, s.gains.k_yaw, s.gains.k_pitch,
-      s.regular() ? "regular" : "IRREGULAR");
+      s.regular() ? "regular" : "IRREGULAR", s.paused ? " paused" : "");
 }
 
 }  // namespace
@@ -37,64 +39,61 @@ int main(int argc, char** argv) {
   std::uint64_t count = 0;
   double timeout = 0;
   std::optional<std::string> csv;
-  app.add_option("--domain", dds.domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
-  app.add_option("--vehicle", dds.vehicle_id, "vehicle_id to follow (empty: all)")->capture_default_str();
+  app::add_dds_flags(app, dds, "vehicle_id to follow (empty string: all vehicles)");
   app.add_option("--count", count, "exit after N samples (0: run until SIGINT/SIGTERM)")->capture_default_str();
   app.add_option("--timeout", timeout, "give up after S seconds (exit 5 if --count was not reached; 0: never)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--csv", csv, "write sightline-sim's CSV columns to PATH ('-': stdout) instead of text lines");
-  app.add_option("--qos", dds.qos_file, "QoS profile file (default: the built-in dds/sightline_qos.xml)");
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
 
-  net::install_shutdown_signals();
+  app::install_shutdown_signals();
   try {
     std::optional<CsvWriter> writer;
     if (csv) writer.emplace(*csv);
     net::RemoteVehicle remote(dds);
-    const SampleRing& ring = remote.samples();
-    SampleRing::Cursor cursor = ring.cursor(false);
+    SampleRing& ring = remote.samples();
+    SampleRing::Cursor cursor = ring.lossless_cursor();
     std::vector<Sample> batch;
     std::uint64_t printed = 0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                                  std::chrono::duration<double>(timeout));
     int code = app::kExitOk;
-    // Fast DDS 2.9 discovery stall workaround (docs/dds.md, "Known issues"): while nothing has
-    // matched or arrived, start over with a fresh participant every 2 s.
-    auto rediscover_at = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-    while (!net::shutdown_requested()) {
-      if (remote.received() == 0 && !remote.state_writer_matched() && std::chrono::steady_clock::now() >= rediscover_at) {
-        remote.rediscover();
-        rediscover_at = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-      }
+    while (!app::shutdown_requested()) {
+      remote.keep_discovering();  // the Fast DDS 2.9 discovery stall (docs/dds.md, "Known issues")
       batch.clear();
       ring.read(cursor, batch, 4096);
       for (const Sample& s : batch) {
         if (count && printed >= count) break;
         if (writer) {
-          if (row_is_finite(s)) writer->write(s);  // sightline-sim never writes non-finite rows
+          // sightline-sim writes the logged samples and never a non-finite row.
+          if (s.logged() && row_is_finite(s)) writer->write(s);
         } else {
           print_human(s);
         }
-        ++printed;
+        if (s.logged()) ++printed;
       }
       if (!writer) std::fflush(stdout);
       if (count && printed >= count) break;
       if (timeout > 0 && std::chrono::steady_clock::now() >= deadline) {
         if (count) {
           std::cerr << fmt::format("sightline-echo: timeout: {} of {} samples after {} s\n", printed, count, timeout);
-          code = kExitTimeout;
+          code = app::kExitNoAck;
         }
         break;
       }
-      if (batch.empty()) net::sleep_unless_shutdown(std::chrono::milliseconds(5));
+      if (batch.empty()) app::sleep_unless_shutdown(std::chrono::milliseconds(5));
     }
+    ring.release(cursor);
     if (writer) writer->flush();
+    if (remote.undecodable())
+      std::cerr << fmt::format("sightline-echo: warning: {} samples could not be decoded (last: {})\n",
+                               remote.undecodable(), remote.last_problem());
     if (cursor.lost)
       std::cerr << fmt::format("sightline-echo: {} samples lost (the reader fell behind)\n", cursor.lost);
     return code;
   } catch (const std::exception& e) {
     std::cerr << "sightline-echo: " << e.what() << "\n";
-    return 1;
+    return app::kExitIoError;
   }
 }

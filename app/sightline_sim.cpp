@@ -1,15 +1,15 @@
 // sightline-sim: headless simulation of the pointing-altitude law (DESIGN.md Sec. 3).
-//   batch (default): the loop runs on this thread as fast as it can and writes every
-//                    logged row itself, so no row can be lost;
-//   --realtime:      a Runner paces the sim on its own thread; a CSV thread drains the
-//                    sample ring (the sim never waits for the disk).
-// Exit: 0 ok, 2 bad arguments or scenario, 3 the run left the regular set.
+// One driver for both modes: a Runner (core/runner.hpp) owns the sim thread; this thread drains
+// the sample ring into the CSV with a lossless cursor.
+//   batch (default): as fast as possible; the sim waits for the CSV writer and, with --dds, for
+//                    the DDS publisher and its reliable readers, so no row or sample is lost;
+//   --realtime:      paced against the wall clock; the sim never waits for anyone.
+// Exit: 0 ok, 1 I/O failure, 2 bad arguments or scenario, 3 the run left the regular set.
 #include <unistd.h>
 
-#include <atomic>
-#include <cmath>
+#include <algorithm>
 #include <chrono>
-#include <csignal>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -18,6 +18,7 @@
 
 #include <fmt/format.h>
 
+#include "app/shutdown.hpp"
 #include "app/sim_options.hpp"
 #include "core/csv.hpp"
 #include "core/runner.hpp"
@@ -30,11 +31,6 @@ namespace {
 using namespace sightline;
 using Clock = std::chrono::steady_clock;
 
-constexpr int kExitIoError = 1;  // the CSV could not be written (or, never seen, lost rows)
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_signal(int) { g_interrupted.store(true); }
-
 struct Options {
   app::ScenarioOptions scenario;
   std::string csv;
@@ -43,11 +39,9 @@ struct Options {
   double speed = 1.0;
   bool quiet = false;
   bool dds = false;
-  int domain = 0;
-  std::string vehicle_id = "sim0";
-  bool allow_remote_commands = false;
-  unsigned publish_every = 1;
-  std::string qos_file;
+  net::DdsOptions net;
+  int wait_readers = 0;
+  double wait_readers_timeout = 10.0;
 };
 
 // Peaks over the run, for the closing summary.
@@ -108,114 +102,84 @@ class Progress {
   Clock::time_point last_ = Clock::now();
 };
 
-#ifdef SIGHTLINE_HAVE_DDS
-std::unique_ptr<net::SimBridge> make_bridge(const Options& o, const SampleRing& ring, Runner* runner) {
-  if (!o.dds) return nullptr;
-  net::DdsOptions d;
-  d.domain = o.domain;
-  d.vehicle_id = o.vehicle_id;
-  d.allow_remote_commands = o.allow_remote_commands;
-  d.publish_every = o.publish_every;
-  d.qos_file = o.qos_file;
-  return std::make_unique<net::SimBridge>(ring, runner, d);
-}
-#endif
-
-// Batch: this thread is the sim thread and writes its own rows.
-int run_batch(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string& stop_reason) {
-  Simulation sim(std::move(sc));
-  RowFilter rows(csv, o.csv_every);
-  Progress progress(!o.quiet);
-  const std::uint64_t n = sim.total_steps();
-  const double total = sim.scenario().sim.duration;
-#ifdef SIGHTLINE_HAVE_DDS
-  std::unique_ptr<SampleRing> ring = o.dds ? std::make_unique<SampleRing>(1 << 16) : nullptr;
-  if (ring) ring->push(sim.sample());
-  auto bridge = ring ? make_bridge(o, *ring, nullptr) : nullptr;
-#endif
-  rows.offer(sim.sample(), sum);
-  int code = app::kExitOk;
-  while (sim.steps() < n) {
-    if (g_interrupted.load(std::memory_order_relaxed)) {
-      stop_reason = "interrupted";
-      break;
-    }
-    const bool ok = sim.step();
-    if (ok) {
-      rows.offer(sim.sample(), sum);
-#ifdef SIGHTLINE_HAVE_DDS
-      if (ring) ring->push(sim.sample());
-#endif
-    }
-    if (!ok || !sim.sample().regular()) {
-      stop_reason = describe_regularity(sim.sample().regularity, sim.sample().m, sim.scenario().limits);
-      code = app::kExitIrregular;
-      break;
-    }
-    if ((sim.steps() & 1023) == 0) progress.update(sim.time(), total);
-  }
-  progress.done();
-  rows.finish();
-  sum.steps = sim.steps();
-#ifdef SIGHTLINE_HAVE_DDS
-  if (bridge) {
-    ring->flush();
-    bridge->finish();
-  }
-#endif
-  return code;
-}
-
-// Real time: the Runner owns the sim thread; this thread drains the ring into the CSV.
-int run_realtime(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string& stop_reason) {
+// Runs the scenario on a Runner and logs its samples. Returns the exit code.
+int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string& stop_reason) {
   RunnerOptions ro;
-  ro.realtime = true;
+  ro.realtime = o.realtime;
   ro.speed = o.speed;
   ro.stop_at_duration = true;
+  if (!o.realtime) {  // the sim waits for its lossless readers: a small ring is enough (and quick to map)
+    ro.ring_capacity = 4096;
+    ro.ring_staging = 256;
+  }
   const double total = sc.sim.duration;
   Runner runner(std::move(sc), ro);
-  SampleRing::Cursor cursor = runner.samples().cursor();
+  SampleRing::Cursor cursor = runner.samples().lossless_cursor();
 #ifdef SIGHTLINE_HAVE_DDS
-  auto bridge = make_bridge(o, runner.samples(), &runner);
+  std::unique_ptr<net::SimBridge> bridge;
+  if (o.dds) {
+    bridge = std::make_unique<net::SimBridge>(runner, o.net);
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(o.wait_readers_timeout));
+    while (o.wait_readers > 0 && !bridge->wait_for_readers(o.wait_readers, std::chrono::milliseconds(100))) {
+      if (app::shutdown_requested() || Clock::now() >= deadline) {
+        std::cerr << fmt::format("sightline-sim: --wait-readers: fewer than {} readers of sightline/state "
+                                 "on domain {} after {} s\n", o.wait_readers, o.net.domain, o.wait_readers_timeout);
+        return app::kExitIoError;
+      }
+    }
+  }
 #endif
   RowFilter rows(csv, o.csv_every);
   Progress progress(!o.quiet);
   std::vector<Sample> batch;
   batch.reserve(4096);
   runner.start();
-  Sample last;
+  Sample last = {};
   for (bool done = false; !done;) {
-    done = runner.finished();  // read before draining, so nothing published before it is missed
-    if (g_interrupted.load()) {
+    done = runner.finished();  // read before draining, so nothing written before it is missed
+    if (app::shutdown_requested()) {
       runner.stop();
       stop_reason = "interrupted";
       done = true;
     }
     batch.clear();
     while (runner.samples().read(cursor, batch, 4096) > 0) {
-      for (const Sample& s : batch) rows.offer(s, sum);
+      for (const Sample& s : batch)
+        if (s.logged()) rows.offer(s, sum);
       last = batch.back();
       batch.clear();
     }
     progress.update(last.t, total);
-    if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(o.realtime ? 5 : 1));
   }
   runner.stop();
+  runner.samples().release(cursor);
   progress.done();
   rows.finish();
-#ifdef SIGHTLINE_HAVE_DDS
-  if (bridge) bridge->finish();
-#endif
-  Snapshot snap;
-  runner.read_snapshot(snap);
-  sum.steps = snap.sample.seq;
-  if (cursor.lost > 0)  // never expected (the ring holds a minute); say so rather than hide it
+  sum.steps = last.seq;
+  int code = app::kExitOk;
+  if (cursor.lost > 0) {  // never expected (the ring holds a minute); say so rather than hide it
     std::cerr << fmt::format("sightline-sim: error: the CSV writer lost {} samples\n", cursor.lost);
-  if (!snap.sample.regular()) {
-    stop_reason = describe_regularity(snap.sample.regularity, snap.sample.m, snap.status.limits);
+    code = app::kExitIoError;
+  }
+#ifdef SIGHTLINE_HAVE_DDS
+  if (bridge) {
+    bridge->finish();
+    const net::BridgeStats st = bridge->stats();
+    if (st.lost > 0) {
+      std::cerr << fmt::format("sightline-sim: error: {} of {} samples did not reach sightline/state{}\n", st.lost,
+                               st.lost + st.published,
+                               o.realtime ? " (a reader fell behind; batch mode waits for readers)" : "");
+      if (!o.realtime) code = app::kExitIoError;
+    }
+  }
+#endif
+  if (!last.regular()) {
+    stop_reason = describe_regularity(last.regularity, last.m, last.limits);
     return app::kExitIrregular;
   }
-  return cursor.lost > 0 ? kExitIoError : app::kExitOk;
+  return code;
 }
 
 }  // namespace
@@ -225,8 +189,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "sightline-sim: simulate a quadrotor under the virtual-constraint pointing-altitude law\n"
       "(b1 locked on the line of sight to a target, altitude held) and write its CSV.\n"
-      "Exit status: 0 ok, 2 bad arguments or scenario, 3 the run left the regular set\n"
-      "(|e3'b3|, rho or cond(A) past their thresholds); the CSV up to that point is complete.",
+      "Exit status: 0 ok; 1 an I/O failure (the CSV or a closed pipe, DDS samples lost in batch\n"
+      "mode, no reader for --wait-readers); 2 bad arguments or scenario; 3 the run left the\n"
+      "regular set (|e3'b3|, rho or cond(A) past their thresholds): the CSV up to there is complete.",
       "sightline-sim"};
   app.get_formatter()->column_width(34);
   app::add_scenario_options(app, o.scenario);
@@ -241,16 +206,20 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", o.quiet, "no progress line and no summary");
 #ifdef SIGHTLINE_HAVE_DDS
   app.add_flag("--dds", o.dds, "publish every sample on DDS topic sightline/state while running");
-  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  app.add_option("--vehicle-id", o.vehicle_id, "DDS key of this vehicle")->capture_default_str();
-  app.add_flag("--allow-remote-commands", o.allow_remote_commands,
+  app::add_dds_flags(app, o.net, "DDS key of this vehicle (commands must name it)");
+  app.add_flag("--allow-remote-commands", o.net.allow_remote_commands,
                "accept validated commands from sightline/command (with --realtime); without it they are refused");
-  app.add_option("--publish-every", o.publish_every, "publish every N-th step")
+  app.add_option("--publish-every", o.net.publish_every, "publish every N-th step (1-1000000)")
       ->check(CLI::Range(1u, 1000000u))
       ->capture_default_str();
-  app.add_option("--qos", o.qos_file,
-                 "Fast DDS XML profile file to load instead of the built-in one (README, 'DDS')")
-      ->check(CLI::ExistingFile);
+  app.add_option("--wait-readers", o.wait_readers,
+                 "with --dds: wait (up to --wait-readers-timeout) for N readers of sightline/state "
+                 "before the first step, so a batch run's readers get every sample")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  app.add_option("--wait-readers-timeout", o.wait_readers_timeout, "seconds --wait-readers waits (exit 1 after)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 #endif
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
 
@@ -265,19 +234,17 @@ int main(int argc, char** argv) {
     return app::kExitBadInput;
   }
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  app::install_shutdown_signals();
   std::string stop_reason;
   Summary sum;
   int code = 0;
   const auto wall0 = Clock::now();
   try {
-    code = o.realtime ? run_realtime(o, sc, csv.get(), sum, stop_reason)
-                      : run_batch(o, sc, csv.get(), sum, stop_reason);
+    code = run(o, sc, csv.get(), sum, stop_reason);
     if (csv) csv->flush();
   } catch (const std::exception& e) {  // a write failed mid-run (disk full, closed pipe)
     std::cerr << "sightline-sim: " << e.what() << "\n";
-    return kExitIoError;
+    return app::kExitIoError;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
 

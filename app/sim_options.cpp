@@ -8,11 +8,11 @@
 namespace sightline::app {
 
 void add_scenario_options(CLI::App& app, ScenarioOptions& o) {
-  app.add_option("--scenario", o.scenario,
-                 "orbit | vertical-kick | PATH.yaml (schema: README, 'Scenario files')")
+  std::string builtins;
+  for (std::string_view b : kBuiltinScenarios) builtins += std::string(b) + " | ";
+  app.add_option("--scenario", o.scenario, builtins + "PATH.yaml (schema: README, 'Scenario files')")
       ->capture_default_str();
-  app.add_option("--law", o.law,
-                 "vnhc (closed form, default) | vnhc-generic (Sec. II.C solver, AutoDiff)");
+  app.add_option("--law", o.law, "control law: " + law_list() + " (default: the scenario's, vnhc)");
   app.add_option("--k-z", o.k_z, "altitude residual damping k_z >= 0 [1/s] (default: scenario, 0)");
   app.add_option("--k-yaw", o.k_yaw, "yaw residual damping k_yaw >= 0 [1/s] (default: scenario, 0)");
   app.add_option("--k-pitch", o.k_pitch, "pitch residual damping k_pitch >= 0 [1/s] (default: scenario, 0)");
@@ -31,7 +31,7 @@ Scenario resolve_scenario(const ScenarioOptions& o) {
   };
   if (o.law) {
     const auto law = parse_law(*o.law);
-    if (!law) throw ConfigError(fmt::format("--law: unknown law '{}' (vnhc, vnhc-generic)", *o.law));
+    if (!law) throw ConfigError(fmt::format("--law: unknown law '{}' ({})", *o.law, law_list()));
     s.sim.law = *law;
   }
   if (o.k_z) s.gains.k_z = finite("--k-z", *o.k_z);
@@ -42,6 +42,17 @@ Scenario resolve_scenario(const ScenarioOptions& o) {
   if (o.control_period) s.sim.control_period = finite("--control-period", *o.control_period);
   validate(s);
   return s;
+}
+
+void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle_help) {
+  app.add_option("--domain", o.domain, "DDS domain id (0-232)")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--vehicle-id,--vehicle", o.vehicle_id, vehicle_help)
+      ->check([](const std::string& v) {
+        return v.size() > 255 ? std::string("at most 255 characters travel over DDS") : std::string();
+      })
+      ->capture_default_str();
+  app.add_option("--qos", o.qos_file, "Fast DDS XML profile file to load instead of the built-in one")
+      ->check(CLI::ExistingFile);
 }
 
 std::optional<int> parse_or_exit(CLI::App& app, int argc, char** argv) {

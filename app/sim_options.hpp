@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/scenario.hpp"
+#include "dds/dds_options.hpp"
 
 namespace sightline::app {
 
@@ -24,8 +25,17 @@ void add_scenario_options(CLI::App& app, ScenarioOptions& o);
 // Loads the scenario and applies the flags; throws ConfigError naming the flag and value.
 Scenario resolve_scenario(const ScenarioOptions& o);
 
-// Exit codes of DESIGN.md Sec. 3.
-inline constexpr int kExitOk = 0, kExitBadInput = 2, kExitIrregular = 3;
+// Exit codes of every Sightline executable (DESIGN.md Sec. 3); each program uses a subset.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitIoError = 1;    // a file, pipe or DDS participant failed at run time
+inline constexpr int kExitBadInput = 2;   // bad arguments or scenario (the message names them)
+inline constexpr int kExitIrregular = 3;  // the run left the regular set
+inline constexpr int kExitRefused = 4;    // sightline-cmd: the sim refused the command
+inline constexpr int kExitNoAck = 5;      // sightline-cmd: no ack / echo: --timeout passed
+
+// The flags every DDS tool shares: --domain, --vehicle-id (alias --vehicle), --qos. `vehicle_help`
+// says what the id means for this tool.
+void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle_help);
 
 // Parses argv; returns an exit code if the program should stop now (--help: 0, errors: 2).
 std::optional<int> parse_or_exit(CLI::App& app, int argc, char** argv);

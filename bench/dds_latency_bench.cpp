@@ -5,7 +5,7 @@
 //              max and losses. Publisher and subscriber are separate participants in this process
 //              with intra-process delivery off (dds/sightline_qos.xml), so samples cross the
 //              transport exactly as between processes, and both ends read one steady_clock.
-//   lateness - p99 of the real-time Runner's step start vs its deadline (RunnerStatus), with DDS
+//   lateness - p99 of the real-time Runner's step start vs its deadline (Sample::lateness_p99), with DDS
 //              off and with DDS on (SimBridge + a reliable subscriber) over the same duration.
 // Usage: dds_latency_bench [--seconds S] [--domain N] [--poll-us US] [latency|lateness|all]
 //   --poll-us: DdsOptions::publish_poll for the latency runs (default: the DdsOptions default, 100)
@@ -86,7 +86,7 @@ void latency(const char* label, const std::string& profile, int domain, double s
   fdds::DataReader* reader = sub.reader(sub.state_topic, "sightline_state_reader", &listener,
                                         fdds::StatusMask::data_available());
   (void)reader;
-  SimBridge bridge(ring, nullptr, o);
+  SimBridge bridge(ring, o);
   // Warm-up: wait (bounded) for the match by sending a sample that is not measured.
   Sample s;
   s.seq = steps;  // warm-up samples use the slot after the measured range
@@ -123,7 +123,7 @@ void latency(const char* label, const std::string& profile, int domain, double s
               g_poll_us, st.n, st.median_us, st.p99_us, st.max_us, lost);
 }
 
-// Runs a real-time Runner for `seconds`, sampling RunnerStatus::lateness_p99 (last 1024 steps)
+// Runs a real-time Runner for `seconds`, sampling Sample::lateness_p99 (last 1024 steps)
 // every 0.5 s; returns the largest value seen after the first second.
 double lateness_run(bool with_dds, int domain, double seconds) {
   Runner runner(load_scenario("orbit"), RunnerOptions{});
@@ -134,17 +134,19 @@ double lateness_run(bool with_dds, int domain, double seconds) {
     o.domain = domain;
     o.vehicle_id = "bench-lateness";
     sub = std::make_unique<RemoteVehicle>(o);
-    bridge = std::make_unique<SimBridge>(runner.samples(), &runner, o);
+    bridge = std::make_unique<SimBridge>(runner, o);
   }
   runner.start();
   double worst = 0;
-  Snapshot snap;
+  SampleRing::Cursor latest = runner.samples().cursor(true);
+  std::vector<Sample> batch;
   const auto end = Clock::now() + std::chrono::duration<double>(seconds);
   const auto warm = Clock::now() + std::chrono::seconds(1);
   while (Clock::now() < end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    runner.read_snapshot(snap);
-    if (Clock::now() > warm) worst = std::max(worst, snap.status.lateness_p99);
+    batch.clear();
+    runner.samples().read(latest, batch);
+    if (!batch.empty() && Clock::now() > warm) worst = std::max(worst, batch.back().lateness_p99);
   }
   runner.stop();
   if (bridge) {

@@ -7,6 +7,7 @@ add_library(sightline_core STATIC
   runner.cpp
   sample_ring.cpp
   scenario.cpp
+  session.cpp
   simulation.cpp
 )
 target_include_directories(sightline_core PUBLIC ${PROJECT_SOURCE_DIR})

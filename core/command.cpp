@@ -1,15 +1,32 @@
 #include "core/command.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include <fmt/format.h>
 
 namespace sightline {
 
 std::string_view command_name(const CommandBody& body) {
-  static constexpr std::string_view names[] = {"set-gains", "set-task", "reset", "set-law", "pause",
-                                               "resume",    "step",     "speed", "kick"};
+  static constexpr std::string_view names[] = {"set-gains", "set-task", "reset", "reset", "set-law",
+                                               "pause",     "resume",   "step",  "speed", "kick"};
+  static_assert(std::size(names) == std::variant_size_v<CommandBody>);
   return names[body.index()];
+}
+
+Scenario resolve_named_reset(const std::string& name) {
+  if (name.empty()) throw ConfigError("reset: empty scenario name");
+  if (is_builtin_scenario(name)) return builtin_scenario(name);
+  const std::filesystem::path p(name);
+  bool escapes = p.is_absolute() || name.find('\\') != std::string::npos;
+  for (const auto& part : p)
+    if (part == "..") escapes = true;
+  if (escapes)
+    throw ConfigError(fmt::format(
+        "reset: scenario '{}' refused: a reset names a built-in ({}) or a YAML file relative to the "
+        "sim's working directory, without '..'",
+        name, builtin_scenario_list()));
+  return load_scenario(name);
 }
 
 namespace {
@@ -22,6 +39,14 @@ struct Checker {
     try {
       validate(c.scenario);
     } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return std::nullopt;
+  }
+  std::optional<std::string> operator()(const ResetNamed& c) const {
+    try {
+      resolve_named_reset(c.name);
+    } catch (const std::exception& e) {  // ConfigError, or a YAML/IO error
       return e.what();
     }
     return std::nullopt;
@@ -50,22 +75,6 @@ struct Checker {
 };
 
 }  // namespace
-
-bool apply_to_simulation(Simulation& sim, const CommandBody& c) {
-  struct Visitor {
-    Simulation& sim;
-    bool operator()(const SetGains& c) { return sim.set_gains(c.gains), true; }
-    bool operator()(const SetTask& c) { return sim.set_task(c.task), true; }
-    bool operator()(const SetLaw& c) { return sim.set_law(c.law), true; }
-    bool operator()(const ApplyKick& c) { return sim.apply_kick(c.kick), true; }
-    bool operator()(const ResetScenario& c) { return sim.reset(c.scenario), true; }
-    bool operator()(const Pause&) { return false; }
-    bool operator()(const Resume&) { return false; }
-    bool operator()(const StepOnce&) { return false; }
-    bool operator()(const SetSpeed&) { return false; }
-  };
-  return std::visit(Visitor{sim}, c);
-}
 
 std::optional<std::string> command_problem(const CommandBody& c, double dt) {
   return std::visit(Checker{dt}, c);

@@ -8,13 +8,15 @@
 #include <string_view>
 #include <variant>
 
-#include "core/simulation.hpp"
+#include "core/scenario.hpp"
 
 namespace sightline {
 
 struct SetGains { Gains gains; };
 struct SetTask { Task task; };
-struct ResetScenario { Scenario scenario; };
+struct ResetScenario { Scenario scenario; };  // in-process: a whole scenario
+struct ResetNamed { std::string name; };      // travels: a built-in name or a YAML file under the
+                                              // sim's working directory (resolve_named_reset)
 struct SetLaw { LawKind law; };
 struct Pause {};
 struct Resume {};
@@ -22,14 +24,16 @@ struct StepOnce { std::uint32_t count = 1; };  // while paused: advance this man
 struct SetSpeed { double speed = 1.0; };       // real-time multiplier
 struct ApplyKick { Kick kick; };
 
-using CommandBody = std::variant<SetGains, SetTask, ResetScenario, SetLaw, Pause, Resume, StepOnce,
-                                 SetSpeed, ApplyKick>;
+using CommandBody = std::variant<SetGains, SetTask, ResetScenario, ResetNamed, SetLaw, Pause, Resume,
+                                 StepOnce, SetSpeed, ApplyKick>;
 
 struct Command {
   std::uint64_t id = 0;
   CommandBody body;
 };
 
+// The answer to one command: accepted means applied by the sim thread (a sample with
+// last_command_id == id follows); otherwise nothing changed and `reason` says why.
 struct CommandAck {
   std::uint64_t id = 0;
   bool accepted = false;
@@ -43,14 +47,13 @@ inline constexpr double kMaxKickSpeed = 10.0;   // m/s
 inline constexpr double kMaxKickAngle = 1.0;    // rad
 inline constexpr std::uint32_t kMaxStepCount = 1000000;
 
-// Applies the commands that change the simulation itself (gains, task, law, kick, reset) and
-// returns true; returns false, changing nothing, for the pacing commands (pause, resume, step,
-// speed), which belong to whoever drives the clock. A reset throws ConfigError if its
-// scenario fails validation.
-bool apply_to_simulation(Simulation& sim, const CommandBody& c);
-
 // Why `c` cannot be applied to a simulation whose control step (control_step()) is `step`;
-// nullopt if it can.
+// nullopt if it can. A ResetNamed is checked by resolving it (resolve_named_reset).
 std::optional<std::string> command_problem(const CommandBody& c, double step);
+
+// The scenario a ResetNamed names: a built-in, or a YAML file given relative to the sim's
+// working directory, without ".." (a remote peer does not choose arbitrary files on this host).
+// Throws ConfigError naming the problem.
+Scenario resolve_named_reset(const std::string& name);
 
 }  // namespace sightline

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/simulation.hpp"
+#include "core/sample.hpp"
 
 namespace sightline {
 

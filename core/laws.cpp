@@ -6,9 +6,15 @@
 namespace sightline {
 
 std::optional<LawKind> parse_law(std::string_view name) {
-  if (name == "vnhc") return LawKind::Vnhc;
-  if (name == "vnhc-generic") return LawKind::VnhcGeneric;
+  for (LawKind k : kAllLaws)
+    if (law_name(k) == name) return k;
   return std::nullopt;
+}
+
+std::string law_list() {
+  std::string out;
+  for (LawKind k : kAllLaws) out += (out.empty() ? "" : ", ") + std::string(law_name(k));
+  return out;
 }
 
 std::string_view law_name(LawKind law) {
@@ -35,9 +41,8 @@ Inputs vnhc_closed_form(const KinematicState<double>& x, const LawContext& c) {
   const double s2 = x.R(2, 1), s3 = x.R(2, 2);
   const double w1 = x.omega.x(), w2 = x.omega.y(), w3 = x.omega.z();
 
-  const double mu_z = x.v.z();
-  const double mu_yaw = w3 + v2 * inv_rho;
-  const double mu_pitch = w2 - v3 * inv_rho;
+  const Vec3 mu = PointingAltitudeTask{c.task}.residuals(x);  // (mu_z, mu_yaw, mu_pitch)
+  const double mu_z = mu(0), mu_yaw = mu(1), mu_pitch = mu(2);
 
   Inputs u;
   u.f = m * (g - c.gains.k_z * mu_z) / s3;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "core/model.hpp"
@@ -15,8 +16,10 @@ enum class LawKind {
   VnhcGeneric,  // the Sec. II.C solver on the same task (AutoDiff + linear solve)
 };
 
+inline constexpr LawKind kAllLaws[] = {LawKind::Vnhc, LawKind::VnhcGeneric};
 std::optional<LawKind> parse_law(std::string_view name);
 std::string_view law_name(LawKind law);
+std::string law_list();  // "vnhc, vnhc-generic": the one list messages and --help print
 
 struct LawContext {
   VehicleParams vehicle;

@@ -4,26 +4,28 @@
 
 #include <fmt/format.h>
 
+#include "core/pointing_task.hpp"
+
 namespace sightline {
 
-Metrics evaluate_metrics(const KinematicState<double>& x, const VehicleParams& vp, const Task& task) {
+Metrics evaluate_metrics(const KinematicState<double>& x, const VehicleParams&, const Task& task) {
   Metrics m;
+  const Vec3 mu = PointingAltitudeTask{task}.residuals(x);
+  m.mu_z = mu(0);
+  m.mu_yaw = mu(1);
+  m.mu_pitch = mu(2);
   const Vec3 d = x.p - task.target;
   m.rho = d.norm();
-  const Vec3 p_hat = d / m.rho;
-  m.e_pt = (x.R.col(0) + p_hat).norm();
+  m.e_pt = (x.R.col(0) + d / m.rho).norm();
   m.e_z = std::abs(x.p.z() - task.altitude);
-  m.mu_z = x.v.z();
-  m.mu_yaw = x.omega.z() + x.R.col(1).dot(x.v) / m.rho;
-  m.mu_pitch = x.omega.y() - x.R.col(2).dot(x.v) / m.rho;
   m.s3 = x.R(2, 2);
-  // A(x) in closed form: rows mu_z, mu_yaw, mu_pitch; columns f, tau2, tau3.
-  const double a00 = m.s3 / vp.mass, a12 = 1.0 / vp.inertia.z();
-  const double a20 = -1.0 / (vp.mass * m.rho), a21 = 1.0 / vp.inertia.y();
-  // |A|_1 |A^-1|_1 with A^-1 = [[1/a00,0,0], [-a20/(a00 a21),0,1/a21], [0,1/a12,0]].
-  const double norm_a = std::max({std::abs(a00) + std::abs(a20), std::abs(a21), std::abs(a12)});
-  const double norm_inv = std::max({std::abs(1.0 / a00) + std::abs(a20 / (a00 * a21)),
-                                    std::abs(1.0 / a12), std::abs(1.0 / a21)});
+  // A(x) in closed form with its columns in the inputs' natural units (f/m, tau2/J2, tau3/J3),
+  // so the figure does not depend on the vehicle's units (DESIGN.md Sec. 2a):
+  //   rows mu_z, mu_yaw, mu_pitch; columns f, tau2, tau3
+  //   A = [[s3, 0, 0], [0, 0, 1], [-1/rho, 1, 0]],  A^-1 = [[1/s3, 0, 0], [1/(s3 rho), 0, 1], [0, 1, 0]]
+  const double inv_rho = 1.0 / m.rho, inv_s3 = 1.0 / m.s3;
+  const double norm_a = std::max(std::abs(m.s3) + inv_rho, 1.0);
+  const double norm_inv = std::max(std::abs(inv_s3) * (1.0 + inv_rho), 1.0);
   m.cond = norm_a * norm_inv;
   return m;
 }

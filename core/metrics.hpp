@@ -16,9 +16,10 @@ struct Metrics {
   double mu_pitch = 0;  // Omega2 - v3/rho
   double rho = 0;       // |p - p*|
   double s3 = 0;        // e3'b3
-  double cond = 0;      // 1-norm condition number of A(x), the transversality monitor
+  double cond = 0;      // 1-norm condition number of A(x), columns in natural units (f/m, tau/J)
 };
 
+// The residuals are those of PointingAltitudeTask (core/pointing_task.hpp), written once there.
 Metrics evaluate_metrics(const KinematicState<double>& x, const VehicleParams& vp, const Task& task);
 
 // Thresholds of the regular set, where the law is well defined and well conditioned.

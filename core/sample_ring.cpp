@@ -1,6 +1,8 @@
 #include "core/sample_ring.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <stdexcept>
 #include <thread>
 
 namespace sightline {
@@ -22,6 +24,40 @@ void SampleRing::push(const Sample& s) {
   std::unique_lock lock(mutex_, std::try_to_lock);
   if (lock) move_staged_in();
   writer_locked_out_.store(!lock, std::memory_order_relaxed);
+}
+
+void SampleRing::push_waiting(const Sample& s, const std::atomic<bool>& abandon) {
+  for (;;) {
+    // Staged samples go in first (waiting for the lock: a batch run has no deadline), so the
+    // lossless readers can reach everything before it and the wait below ends.
+    if (staged_ > 0 || gap_ > 0) flush();
+    const std::uint64_t pos = written_.load(std::memory_order_acquire);  // where this sample goes
+    std::uint64_t slowest = kFree;
+    for (const auto& next : lossless_next_) slowest = std::min(slowest, next.load(std::memory_order_acquire));
+    if (slowest == kFree || pos < slowest + slots_.size() || abandon.load(std::memory_order_relaxed)) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+  push(s);
+}
+
+SampleRing::Cursor SampleRing::lossless_cursor() {
+  std::lock_guard lock(mutex_);
+  Cursor c;
+  c.next = head_ > slots_.size() ? head_ - slots_.size() : 0;
+  for (int i = 0; i < kMaxLossless; ++i) {
+    std::uint64_t expected = kFree;
+    if (lossless_next_[i].compare_exchange_strong(expected, c.next)) {
+      c.lossless_slot = i;
+      return c;
+    }
+  }
+  throw std::length_error("SampleRing: no free lossless cursor");
+}
+
+void SampleRing::release(Cursor& c) {
+  if (c.lossless_slot < 0) return;
+  lossless_next_[c.lossless_slot].store(kFree, std::memory_order_release);
+  c.lossless_slot = -1;
 }
 
 void SampleRing::flush() {
@@ -81,6 +117,7 @@ std::size_t SampleRing::read(Cursor& c, std::vector<Sample>& out, std::size_t ma
       ++n;
     }
     more = c.next < end;
+    if (c.lossless_slot >= 0) lossless_next_[c.lossless_slot].store(c.next, std::memory_order_release);
   }
   c.read += n;
   return n;

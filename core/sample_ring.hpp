@@ -3,6 +3,8 @@
 // reader holds it, keeps the sample in a small staging area that is moved in on the next
 // successful try. Each consumer owns a Cursor; a consumer that falls behind the ring's
 // capacity loses the oldest samples and the Cursor counts them.
+// Batch runs have no deadline, so there the writer may wait instead: push_waiting() holds a
+// sample back while a *lossless* cursor (lossless_cursor()) would lose it.
 #pragma once
 
 #include <atomic>
@@ -10,7 +12,7 @@
 #include <mutex>
 #include <vector>
 
-#include "core/simulation.hpp"
+#include "core/sample.hpp"
 
 namespace sightline {
 
@@ -23,6 +25,9 @@ class SampleRing {
   // Writer (the sim thread only). Never blocks; if the staging area overflows while
   // readers hold the lock, the oldest staged sample is dropped (every reader sees the gap).
   void push(const Sample& s);
+  // Writer: waits (polling) while a lossless cursor is a whole capacity behind, then pushes.
+  // Gives up waiting once `abandon` is set (the run is being stopped).
+  void push_waiting(const Sample& s, const std::atomic<bool>& abandon);
   // Writer: moves staged samples in, waiting for the lock (call once the sim has stopped).
   void flush();
 
@@ -30,9 +35,15 @@ class SampleRing {
     std::uint64_t next = 0;  // ring position of the next sample to read
     std::uint64_t lost = 0;  // samples this reader missed
     std::uint64_t read = 0;  // samples this reader received
+    int lossless_slot = -1;  // >= 0: push_waiting() waits for this reader
   };
   // A cursor that starts at the oldest sample still held (or at the newest, if `latest`).
   Cursor cursor(bool latest = false) const;
+  // A cursor from the oldest sample held, which push_waiting() never overruns. At most
+  // kMaxLossless at a time; release() it when done reading. Throws std::length_error if none is free.
+  Cursor lossless_cursor();
+  void release(Cursor& c);
+  static constexpr int kMaxLossless = 4;
 
   // Copies up to `max` unread samples into out (appending); returns how many. Readers give
   // way: the lock is released every kReadChunk samples and, if the writer's last try failed,
@@ -58,6 +69,9 @@ class SampleRing {
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> staging_dropped_{0};
   std::atomic<bool> writer_locked_out_{false};  // the writer's last try_lock failed
+  static constexpr std::uint64_t kFree = UINT64_MAX;
+  // Next position of each lossless cursor (kFree: slot unused); written by its reader.
+  mutable std::atomic<std::uint64_t> lossless_next_[kMaxLossless] = {kFree, kFree, kFree, kFree};
 };
 
 }  // namespace sightline

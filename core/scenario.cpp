@@ -51,6 +51,18 @@ State initial_state(const Scenario& s) {
   return std::get<State>(s.initial);
 }
 
+bool is_builtin_scenario(std::string_view name) {
+  for (std::string_view b : kBuiltinScenarios)
+    if (b == name) return true;
+  return false;
+}
+
+std::string builtin_scenario_list() {
+  std::string out;
+  for (std::string_view b : kBuiltinScenarios) out += (out.empty() ? "" : ", ") + std::string(b);
+  return out;
+}
+
 Scenario builtin_scenario(const std::string& name) {
   Scenario s;
   s.name = name;
@@ -60,8 +72,8 @@ Scenario builtin_scenario(const std::string& name) {
     return s;
   }
   throw ConfigError(fmt::format(
-      "scenario: unknown scenario '{}' (built-ins: orbit, vertical-kick; or a path to a .yaml file)",
-      name));
+      "scenario: unknown scenario '{}' (built-ins: {}; or a path to a .yaml file)", name,
+      builtin_scenario_list()));
 }
 
 namespace {
@@ -221,9 +233,9 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
     r.read(n, "sim", "duration", s.sim.duration);
     r.read(n, "sim", "control_period", s.sim.control_period);
     if (const YAML::Node l = n["law"]) {
-      if (!l.IsScalar()) r.fail("sim.law", "expected a law name (vnhc, vnhc-generic)");
+      if (!l.IsScalar()) r.fail("sim.law", fmt::format("expected a law name ({})", law_list()));
       const auto law = parse_law(l.Scalar());
-      if (!law) r.fail("sim.law", fmt::format("unknown law '{}' (vnhc, vnhc-generic)", l.Scalar()));
+      if (!law) r.fail("sim.law", fmt::format("unknown law '{}' ({})", l.Scalar(), law_list()));
       s.sim.law = *law;
     }
   }
@@ -244,7 +256,7 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
 }  // namespace
 
 Scenario load_scenario(const std::string& name_or_path) {
-  if (name_or_path == "orbit" || name_or_path == "vertical-kick") return builtin_scenario(name_or_path);
+  if (is_builtin_scenario(name_or_path)) return builtin_scenario(name_or_path);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(name_or_path, ec)) {
     if (name_or_path.ends_with(".yaml") || name_or_path.ends_with(".yml"))

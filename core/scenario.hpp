@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <string_view>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -52,7 +53,12 @@ double orbit_speed(const VehicleParams& vp, const Task& task);
 
 State initial_state(const Scenario& s);
 
-// "orbit", "vertical-kick", or a path to a YAML file.
+// The built-in scenarios, by name (the one list every executable and message uses).
+inline constexpr std::string_view kBuiltinScenarios[] = {"orbit", "vertical-kick"};
+bool is_builtin_scenario(std::string_view name);
+std::string builtin_scenario_list();  // "orbit, vertical-kick"
+
+// A built-in name, or a path to a YAML file.
 Scenario load_scenario(const std::string& name_or_path);
 Scenario builtin_scenario(const std::string& name);  // throws ConfigError if unknown
 Scenario parse_scenario_yaml(const std::string& text, const std::string& source_name);

@@ -37,6 +37,7 @@ void Simulation::refresh_sample() {
   s.gains = c.gains;
   s.task = c.task;
   s.law = scenario_.sim.law;
+  s.limits = scenario_.limits;
   s.regularity = regularity_flags(s.m, scenario_.limits);
   if (!(std::isfinite(s.u.f) && s.u.tau.allFinite())) s.regularity |= kNonFinite;
 }

@@ -6,29 +6,10 @@
 
 #include "core/integrator.hpp"
 #include "core/laws.hpp"
+#include "core/sample.hpp"
 #include "core/scenario.hpp"
 
 namespace sightline {
-
-// Everything one logged step says about the vehicle (a CSV row, a DDS sample, a plot point).
-struct Sample {
-  std::uint64_t seq = 0;  // step index since the last reset
-  double t = 0;
-  State x;
-  Inputs u;  // what the law commands at x (the held input in sampled-data mode)
-  Metrics m;
-  Gains gains;
-  Task task;
-  LawKind law = LawKind::Vnhc;
-  std::uint32_t regularity = kRegular;  // RegularityFlag bits
-  bool regular() const { return regularity == kRegular; }
-};
-
-// A deliberate off-manifold perturbation (the GUI's "kick").
-struct Kick {
-  Vec3 delta_v = Vec3::Zero();      // added to the world velocity
-  Vec3 delta_angle = Vec3::Zero();  // body-frame rotation vector applied to R
-};
 
 class Simulation {
  public:
@@ -40,7 +21,8 @@ class Simulation {
   std::uint64_t steps() const { return steps_; }
   std::uint64_t total_steps() const;  // duration / dt, rounded
 
-  // The sample at the current state. Also tells whether the state is regular.
+  // The sample at the current state (vehicle and settings; the session fills in its status).
+  // Also tells whether the state is regular.
   const Sample& sample() const { return sample_; }
 
   // Advances one dt. Returns false, leaving the state as it was, when the current state is

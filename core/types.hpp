@@ -47,4 +47,10 @@ struct Inputs {
   Vec3 tau = Vec3::Zero();
 };
 
+// A deliberate off-manifold perturbation (the GUI's and sightline-cmd's "kick").
+struct Kick {
+  Vec3 delta_v = Vec3::Zero();      // added to the world velocity
+  Vec3 delta_angle = Vec3::Zero();  // body-frame rotation vector applied to R
+};
+
 }  // namespace sightline

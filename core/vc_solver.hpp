@@ -27,7 +27,7 @@ struct VcSolution {
   Eigen::Matrix<double, M, 1> mu;
   Eigen::Matrix<double, M, 1> G;
   Eigen::Matrix<double, M, M> A;
-  double cond = std::numeric_limits<double>::infinity();  // 1-norm condition number of A
+  double cond = std::numeric_limits<double>::infinity();  // 1-norm cond of A, natural units
   bool solvable() const { return std::isfinite(cond); }
 };
 
@@ -53,6 +53,17 @@ inline Flat input_direction(InputChannel c, const KinematicState<double>& x,
     case InputChannel::Tau3: d(17) = 1.0 / vp.inertia.z(); break;
   }
   return d;
+}
+
+// The input that produces a unit acceleration along channel c: m for thrust, J_i for tau_i.
+inline double natural_unit(InputChannel c, const VehicleParams& vp) {
+  switch (c) {
+    case InputChannel::Thrust: return vp.mass;
+    case InputChannel::Tau1: return vp.inertia.x();
+    case InputChannel::Tau2: return vp.inertia.y();
+    case InputChannel::Tau3: return vp.inertia.z();
+  }
+  return 1.0;
 }
 
 inline void assign_input(Inputs& u, InputChannel c, double value) {
@@ -97,22 +108,27 @@ VcSolution<TaskT::kResiduals> solve_virtual_constraint(
     s.A.row(a) = mu(a).derivatives().template tail<M>().transpose();
   }
 
-  // Solvability from the condition number (scale-free), not the determinant (which scales
-  // with 1/(m J2 J3) and under- or overflows on units alone). Unsolvable: NaN inputs, so a
-  // caller cannot fly on them by mistake (Simulation flags them as non-finite).
-  const Eigen::FullPivLU<Eigen::Matrix<double, M, M>> lu(s.A);
+  // Solvability from the condition number, not the determinant (which scales with 1/(m J2 J3)
+  // and under- or overflows on units alone). The condition number is taken with A's columns in
+  // the inputs' natural units (f/m, tau_i/J_i), so it does not depend on the vehicle's units
+  // either (DESIGN.md Sec. 2a). Unsolvable: NaN inputs, so a caller cannot fly on them by
+  // mistake (Simulation flags them as non-finite).
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const auto unsolvable = [&] {
     s.cond = std::numeric_limits<double>::infinity();
     for (int j = 0; j < M; ++j) detail::assign_input(s.u, TaskT::kInputs[j], nan);
     return s;
   };
+  Eigen::Matrix<double, M, 1> unit;
+  for (int j = 0; j < M; ++j) unit(j) = detail::natural_unit(TaskT::kInputs[j], vp);
+  const Eigen::Matrix<double, M, M> scaled = s.A * unit.asDiagonal();
+  const Eigen::FullPivLU<Eigen::Matrix<double, M, M>> lu(scaled);
   if (!lu.isInvertible()) return unsolvable();  // rank-deficient: transversality fails
-  const Eigen::Matrix<double, M, M> inv = lu.inverse();
   const auto norm1 = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
-  s.cond = norm1(s.A) * norm1(inv);
+  s.cond = norm1(scaled) * norm1(Eigen::Matrix<double, M, M>(lu.inverse()));
   if (!std::isfinite(s.cond)) return unsolvable();
-  const Eigen::Matrix<double, M, 1> u = lu.solve(-s.G - k.cwiseProduct(s.mu));
+  // A = scaled diag(1/unit), so A u = r is solved as u = unit .* (scaled^-1 r).
+  const Eigen::Matrix<double, M, 1> u = unit.cwiseProduct(lu.solve(-s.G - k.cwiseProduct(s.mu)));
   for (int j = 0; j < M; ++j) detail::assign_input(s.u, TaskT::kInputs[j], u(j));
   return s;
 }

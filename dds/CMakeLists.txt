@@ -15,7 +15,6 @@ add_library(sightline_dds STATIC
   convert.cpp
   participant.cpp
   remote_vehicle.cpp
-  shutdown.cpp
   sim_bridge.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/qos_xml.cpp
 )

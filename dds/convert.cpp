@@ -44,7 +44,40 @@ std::optional<LawKind> law(wire::ControlLaw k) {
   return std::nullopt;
 }
 
+wire::RegularityLimits limits(const RegularityLimits& l) {
+  wire::RegularityLimits w;
+  w.min_abs_s3(l.min_abs_s3);
+  w.min_rho(l.min_rho);
+  w.max_cond(l.max_cond);
+  return w;
+}
+RegularityLimits limits(const wire::RegularityLimits& w) { return {w.min_abs_s3(), w.min_rho(), w.max_cond()}; }
+
+wire::SampleKind kind(SampleKind k) {
+  switch (k) {
+    case SampleKind::Start: return wire::SAMPLE_START;
+    case SampleKind::Step: return wire::SAMPLE_STEP;
+    case SampleKind::Update: return wire::SAMPLE_UPDATE;
+  }
+  return wire::SAMPLE_UPDATE;
+}
+std::optional<SampleKind> kind(wire::SampleKind k) {
+  switch (k) {
+    case wire::SAMPLE_START: return SampleKind::Start;
+    case wire::SAMPLE_STEP: return SampleKind::Step;
+    case wire::SAMPLE_UPDATE: return SampleKind::Update;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+std::string clip_for_wire(const std::string& s) {
+  if (s.size() <= kMaxWireString) return s;
+  std::size_t n = kMaxWireString - 3;
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;  // not inside a UTF-8 character
+  return s.substr(0, n) + "...";
+}
 
 void to_wire(const Sample& s, wire::VehicleState& w) {
   w.seq(s.seq);
@@ -72,9 +105,24 @@ void to_wire(const Sample& s, wire::VehicleState& w) {
   w.law(law(s.law));
   w.gains(gains(s.gains));
   w.task(task(s.task));
+  w.kind(kind(s.kind));
+  w.limits(limits(s.limits));
+  w.paused(s.paused);
+  w.speed(s.speed);
+  w.last_command_id(s.last_command_id);
+  w.stamp_ns(s.stamp_ns);
+  w.real_time_factor(s.real_time_factor);
+  w.lateness_p99(s.lateness_p99);
 }
 
-Sample from_wire(const wire::VehicleState& w) {
+std::optional<Sample> from_wire(const wire::VehicleState& w, std::string* problem) {
+  const std::optional<LawKind> l = law(w.law());
+  const std::optional<SampleKind> k = kind(w.kind());
+  if (!l || !k) {
+    *problem = !l ? fmt::format("unknown law {}", static_cast<std::uint32_t>(w.law()))
+                  : fmt::format("unknown sample kind {}", static_cast<std::uint32_t>(w.kind()));
+    return std::nullopt;
+  }
   Sample s;
   s.seq = w.seq();
   s.t = w.t();
@@ -94,10 +142,28 @@ Sample from_wire(const wire::VehicleState& w) {
   s.m.s3 = w.s3();
   s.m.cond = w.cond();
   s.regularity = w.regularity();
-  s.law = law(w.law()).value_or(LawKind::Vnhc);
+  s.law = *l;
   s.gains = gains(w.gains());
   s.task = task(w.task());
+  s.kind = *k;
+  s.limits = limits(w.limits());
+  s.paused = w.paused();
+  s.speed = w.speed();
+  s.last_command_id = w.last_command_id();
+  s.stamp_ns = w.stamp_ns();
+  s.real_time_factor = w.real_time_factor();
+  s.lateness_p99 = w.lateness_p99();
   return s;
+}
+
+std::optional<std::string> wire_problem(const CommandBody& body, const std::string& target_vehicle) {
+  if (target_vehicle.size() > kMaxWireString)
+    return fmt::format("vehicle id is {} characters long; at most {} travel over DDS", target_vehicle.size(), kMaxWireString);
+  if (std::holds_alternative<ResetScenario>(body))
+    return "reset: an in-process scenario does not travel over DDS; name a built-in or a YAML file on the sim's side";
+  if (const auto* r = std::get_if<ResetNamed>(&body); r && r->name.size() > kMaxWireString)
+    return fmt::format("reset: scenario name is {} characters long; at most {} travel over DDS", r->name.size(), kMaxWireString);
+  return std::nullopt;
 }
 
 wire::Command to_wire(const CommandBody& body, std::uint64_t id, const std::string& target_vehicle) {
@@ -114,9 +180,10 @@ wire::Command to_wire(const CommandBody& body, std::uint64_t id, const std::stri
       c.kind(wire::CMD_SET_TASK);
       c.task(task(b.task));
     }
-    void operator()(const ResetScenario& b) {
+    void operator()(const ResetScenario&) {}  // does not travel (wire_problem)
+    void operator()(const ResetNamed& b) {
       c.kind(wire::CMD_RESET_SCENARIO);
-      c.scenario(b.scenario.name);
+      c.scenario(b.name);
     }
     void operator()(const SetLaw& b) {
       c.kind(wire::CMD_SET_LAW);
@@ -146,26 +213,7 @@ std::optional<CommandBody> from_wire(const wire::Command& c, std::string* proble
   switch (c.kind()) {
     case wire::CMD_SET_GAINS: return SetGains{gains(c.gains())};
     case wire::CMD_SET_TASK: return SetTask{task(c.task())};
-    case wire::CMD_RESET_SCENARIO: {
-      const std::string& name = c.scenario();
-      if (name.empty()) {
-        *problem = "reset: empty scenario name";
-        return std::nullopt;
-      }
-      if (name.find_first_of("/\\") != std::string::npos || name.front() == '.') {
-        *problem = fmt::format(
-            "reset: scenario '{}' refused: over DDS only built-in names or a file in the sim's "
-            "working directory are accepted",
-            name);
-        return std::nullopt;
-      }
-      try {
-        return ResetScenario{load_scenario(name)};
-      } catch (const std::exception& e) {  // ConfigError, or a YAML/IO error
-        *problem = e.what();
-        return std::nullopt;
-      }
-    }
+    case wire::CMD_RESET_SCENARIO: return ResetNamed{c.scenario()};
     case wire::CMD_PAUSE: return Pause{};
     case wire::CMD_RESUME: return Resume{};
     case wire::CMD_STEP: return StepOnce{c.step_count()};

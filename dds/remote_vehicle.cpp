@@ -6,6 +6,7 @@
 #include <deque>
 #include <mutex>
 #include <random>
+#include <thread>
 #include <unordered_set>
 #include <vector>
 
@@ -66,7 +67,9 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
 
   void disconnect() {
     if (!part_) return;
+    abandon_.store(true, std::memory_order_release);  // a listener waiting for a lossless reader gives up
     part_->delete_endpoints();  // no listener call after this
+    abandon_.store(false, std::memory_order_release);
     part_.reset();
     state_writers_ = 0;
     ack_writers_ = 0;
@@ -79,6 +82,12 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   void rediscover() {
     disconnect();
     connect();
+    connected_at_ = std::chrono::steady_clock::now();
+  }
+
+  void keep_discovering() {
+    if (received_.load(std::memory_order_relaxed) > 0 || state_writers_.load(std::memory_order_relaxed) > 0) return;
+    if (std::chrono::steady_clock::now() - connected_at_ >= kRediscover) rediscover();
   }
 
   // --- listener callbacks ---------------------------------------------------------------------
@@ -88,8 +97,17 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     while (reader->take_next_sample(&state_msg_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       if (!opts_.vehicle_id.empty() && state_msg_.vehicle_id() != opts_.vehicle_id) continue;
-      latest_ = from_wire(state_msg_);
-      ring_.push(*latest_);
+      std::string problem;
+      std::optional<Sample> s = from_wire(state_msg_, &problem);
+      if (!s) {  // counted and reported, never shown as something it is not
+        undecodable_.fetch_add(1, std::memory_order_relaxed);
+        last_problem_ = std::move(problem);
+        continue;
+      }
+      latest_ = std::move(s);
+      // Waits only if the owner holds a lossless cursor (echo --count): the back-pressure then
+      // reaches the sim through reliable flow control instead of a lost sample.
+      ring_.push_waiting(*latest_, abandon_);
       ring_.flush();  // readers hold the ring's lock briefly; keeps written() current
       received_.fetch_add(1, std::memory_order_release);
     }
@@ -134,6 +152,10 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     {
       std::lock_guard lock(ack_mutex_);
       id = next_id_++;
+      if (auto problem = wire_problem(body, opts_.vehicle_id)) {  // refused here, never sent
+        acks_.push_back(Ack{CommandAck{id, false, *problem}, opts_.vehicle_id});
+        return id;
+      }
     }
     const auto now = std::chrono::steady_clock::now();
     pending_.push_back(Pending{to_wire(body, id, opts_.vehicle_id), now + kResend, now + kPendingLifetime});
@@ -148,8 +170,8 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
       while (!acks_.empty() && !result) {
         Ack a = std::move(acks_.front());
         acks_.pop_front();
-        if (a.responder != opts_.vehicle_id) continue;          // another sim refusing
-        if (!answered_.insert(a.ack.id).second) continue;      // duplicate (retransmission)
+        if (a.responder != opts_.vehicle_id) continue;  // another sim refusing
+        if (!mark_answered(a.ack.id)) continue;        // duplicate (retransmission)
         result = a.ack;
       }
       std::erase_if(pending_, [&](const Pending& p) { return answered_.count(p.cmd.command_id()) > 0; });
@@ -191,6 +213,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
       std::lock_guard lock(ack_mutex_);
       id = next_id_++;
     }
+    if (auto problem = wire_problem(body, opts_.vehicle_id)) return CommandAck{id, false, *problem};
     const wire::Command c = to_wire(body, id, opts_.vehicle_id);
     std::optional<CommandAck> foreign;  // a refusal from a sim that is not the target
     std::unordered_set<std::string> foreign_responders;
@@ -211,7 +234,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
         }
         if (it->responder == opts_.vehicle_id) {
           CommandAck a = it->ack;
-          answered_.insert(id);
+          mark_answered(id);
           acks_.erase(it);
           // Drop retransmission duplicates of this id.
           std::erase_if(acks_, [&](const Ack& x) { return x.ack.id == id; });
@@ -231,6 +254,39 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     }
   }
 
+  // ack_mutex_ held. Remembers the last kMaxAnswered answered ids (enough to drop the
+  // retransmission duplicates of recent commands; memory stays flat over a long session).
+  bool mark_answered(std::uint64_t id) {
+    if (!answered_.insert(id).second) return false;
+    answered_order_.push_back(id);
+    if (answered_order_.size() > kMaxAnswered) {
+      answered_.erase(answered_order_.front());
+      answered_order_.pop_front();
+    }
+    return true;
+  }
+
+  std::optional<Sample> settled_latest(std::chrono::milliseconds timeout) {
+    using Clock = std::chrono::steady_clock;
+    const auto deadline = Clock::now() + timeout;
+    if (!wait_for_state(timeout)) return std::nullopt;
+    // The first samples are the writer's TRANSIENT_LOCAL history (up to a second old): let the
+    // burst finish (20 ms without a new sample, as when the sim is paused) or, with a live
+    // 1 kHz stream, take the newest after 300 ms.
+    const auto first = Clock::now();
+    auto last_change = first;
+    std::uint64_t seen = received_.load(std::memory_order_acquire);
+    while (Clock::now() - last_change < std::chrono::milliseconds(20) &&
+           Clock::now() - first < std::chrono::milliseconds(300) && Clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      if (const std::uint64_t n = received_.load(std::memory_order_acquire); n != seen) {
+        seen = n;
+        last_change = Clock::now();
+      }
+    }
+    return latest();
+  }
+
   std::optional<Sample> latest() const {
     std::lock_guard lock(state_mutex_);
     return latest_;
@@ -242,6 +298,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   }
 
   static constexpr std::size_t kMaxAcks = 1024;
+  static constexpr std::size_t kMaxAnswered = 1024;
   static constexpr std::chrono::milliseconds kResend{250};
   static constexpr std::chrono::milliseconds kRediscover{1500};
   static constexpr std::chrono::milliseconds kForeignGrace{1000};
@@ -263,12 +320,15 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   fdds::DataWriter* command_writer_ = nullptr;
 
   std::atomic<int> state_writers_{0}, ack_writers_{0}, command_readers_{0};
-  std::atomic<std::uint64_t> received_{0};
+  std::atomic<std::uint64_t> received_{0}, undecodable_{0};
+  std::atomic<bool> abandon_{false};
+  std::chrono::steady_clock::time_point connected_at_ = std::chrono::steady_clock::now();
 
   mutable std::mutex state_mutex_;
   mutable std::condition_variable state_cv_;
   wire::VehicleState state_msg_;  // guarded by state_mutex_ (take buffer)
   std::optional<Sample> latest_;  // guarded by state_mutex_
+  std::string last_problem_;      // guarded by state_mutex_
 
   std::mutex ack_mutex_;
   std::condition_variable ack_cv_;
@@ -276,12 +336,23 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   std::uint64_t next_id_ = 0;           // guarded by ack_mutex_
   std::deque<Ack> acks_;                // guarded by ack_mutex_
   std::unordered_set<std::uint64_t> answered_;  // guarded by ack_mutex_
+  std::deque<std::uint64_t> answered_order_;    // guarded by ack_mutex_ (oldest first)
 };
 
 RemoteVehicle::RemoteVehicle(const DdsOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 RemoteVehicle::~RemoteVehicle() = default;
 
+SampleRing& RemoteVehicle::samples() { return impl_->ring_; }
 const SampleRing& RemoteVehicle::samples() const { return impl_->ring_; }
+void RemoteVehicle::keep_discovering() { impl_->keep_discovering(); }
+std::optional<Sample> RemoteVehicle::settled_latest(std::chrono::milliseconds timeout) {
+  return impl_->settled_latest(timeout);
+}
+std::uint64_t RemoteVehicle::undecodable() const { return impl_->undecodable_.load(std::memory_order_relaxed); }
+std::string RemoteVehicle::last_problem() const {
+  std::lock_guard lock(impl_->state_mutex_);
+  return impl_->last_problem_;
+}
 bool RemoteVehicle::state_writer_matched() const { return impl_->state_writers_.load(std::memory_order_relaxed) > 0; }
 std::uint64_t RemoteVehicle::send(const CommandBody& body) { return impl_->send(body); }
 std::optional<CommandAck> RemoteVehicle::poll_ack() { return impl_->poll_ack(); }

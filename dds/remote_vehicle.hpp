@@ -1,8 +1,8 @@
 // RemoteVehicle: the client side of DDS, for sightline-echo, sightline-cmd and the GUI's
 // --connect mode. Received sightline/state samples arrive in a SampleRing (the listener
 // thread is its single writer); commands go out on sightline/command and their acks come
-// back on sightline/command_ack. Over the wire, ResetScenario carries scenario.name only;
-// the receiving sim resolves it with load_scenario().
+// back on sightline/command_ack. A reset travels as ResetNamed (a name the sim resolves);
+// a command that cannot travel (dds/convert.hpp, wire_problem) is refused here, unsent.
 #pragma once
 
 #include <chrono>
@@ -25,6 +25,9 @@ class RemoteVehicle {
   RemoteVehicle(const RemoteVehicle&) = delete;
   RemoteVehicle& operator=(const RemoteVehicle&) = delete;
 
+  // Received samples of the followed vehicle(s). Take a lossless_cursor() to get every one: the
+  // listener then waits for it (and reliable flow control makes the sim's writer wait).
+  SampleRing& samples();
   const SampleRing& samples() const;
   bool state_writer_matched() const;
 
@@ -53,6 +56,14 @@ class RemoteVehicle {
   // wait_command_channel() and send_and_wait() do it by themselves every 1.5 s without a
   // channel. Not thread-safe against send()/poll_ack(): call from the owner's thread.
   void rediscover();
+  // Call regularly (owner's thread): rediscovers when nothing has matched or arrived for 1.5 s.
+  void keep_discovering();
+  // The newest sample once the TRANSIENT_LOCAL history burst has settled (sightline-cmd fills
+  // omitted values from it); nullopt if no state arrived within `timeout`.
+  std::optional<Sample> settled_latest(std::chrono::milliseconds timeout);
+  // Received states that could not be decoded (an unknown law or kind), and why the last one.
+  std::uint64_t undecodable() const;
+  std::string last_problem() const;
 
  private:
   struct Impl;

@@ -89,11 +89,45 @@
       </times>
     </data_writer>
 
+    <!-- sightline/state, sim side in batch mode (no --realtime): KEEP_ALL, so write() waits
+         (max_blocking_time, then the publisher retries) until every reliable reader has
+         acknowledged the oldest sample. A reader that is there gets every sample; the sim
+         waits for it instead of dropping samples. -->
+    <data_writer profile_name="sightline_state_writer_batch">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>1000</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times>
+        <heartbeatPeriod><nanosec>20000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+
     <!-- sightline/state, client side (sightline-echo, the GUI's connect mode). TRANSIENT_LOCAL
-         asks the (TRANSIENT_LOCAL) sim writer for its history on matching. -->
+         asks the (TRANSIENT_LOCAL) sim writer for its history on matching. KEEP_ALL: a sample
+         the listener has not taken yet is never overwritten (a full history makes the writer
+         resend later instead). -->
     <data_reader profile_name="sightline_state_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>32000</max_samples>
+          <max_instances>16</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -6,10 +6,13 @@
 #include <atomic>
 #include <deque>
 #include <mutex>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 #include <utility>
 #include <vector>
 
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -22,32 +25,65 @@ namespace sightline::net {
 
 // Threads:
 //   publisher thread (ours) - the only reader of `cursor_`, the only user of state_writer_ until
-//                             it is joined;
-//   Fast DDS listener thread(s) - on_data_available: decode, validate, Runner::submit, ack.
-//                             command_mutex_ serializes them (and guards recent_).
+//                             it is joined; writes the acks of commands the sim thread applied;
+//   Fast DDS listener thread(s) - on_data_available: decode, validate, Runner::submit, and the
+//                             ack of an immediate refusal.
+// command_mutex_ serializes both (and guards recent_).
 struct SimBridge::Impl : fdds::DataReaderListener {
-  Impl(const SampleRing& samples, Runner* runner, const DdsOptions& options)
-      : ring_(samples), runner_(runner), opts_(options), part_(options, "sim") {
-    if (opts_.publish_every == 0) opts_.publish_every = 1;
-    state_writer_ = part_.writer(part_.state_topic, "sightline_state_writer");
+  static constexpr int kOrigin = 1;  // our submissions to the Runner (Session::submit's origin)
+
+  Impl(SampleRing& ring, Runner* runner, const DdsOptions& options)
+      : ring_(ring), runner_(runner), opts_(options), lossless_(runner && !runner->realtime()), part_(options, "sim") {
+    if (opts_.publish_every == 0) throw std::runtime_error("publish_every must be at least 1");
+    if (opts_.vehicle_id.size() > kMaxWireString)
+      throw std::runtime_error(fmt::format("vehicle id longer than {} characters", kMaxWireString));
+    state_writer_ = part_.writer(part_.state_topic, lossless_ ? "sightline_state_writer_batch" : "sightline_state_writer");
     ack_writer_ = part_.writer(part_.ack_topic, "sightline_ack_writer");
     command_reader_ = part_.reader(part_.command_topic, "sightline_command_reader", this,
                                    fdds::StatusMask::data_available());
-    cursor_ = ring_.cursor(false);  // from the oldest sample held: sample 0 of a fresh Runner
+    // From the oldest sample held: sample 0 of a fresh Runner.
+    cursor_ = lossless_ ? ring_.lossless_cursor() : ring_.cursor(false);
     publisher_ = std::thread([this] { publish_loop(); });
   }
 
   ~Impl() override {
     stop_.store(true, std::memory_order_release);
     if (publisher_.joinable()) publisher_.join();
+    ring_.release(cursor_);
     part_.delete_endpoints();  // no listener call after this returns
+  }
+
+  bool wait_for_readers(int count, std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      fdds::PublicationMatchedStatus st;
+      state_writer_->get_publication_matched_status(st);
+      if (st.current_count >= count) return true;
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   }
 
   void finish() {
     finishing_.store(true, std::memory_order_release);
     if (publisher_.joinable()) publisher_.join();
+    ring_.release(cursor_);
     // Reliable subscribers get everything before the writer goes away.
-    state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(lossless_ ? 10 : 2, 0));
+  }
+
+  // Batch: a full writer history (KEEP_ALL) makes write() wait for the readers' acks; retry
+  // while someone is matched, so a reliable reader gets every sample.
+  bool write_state(wire::VehicleState& msg) {
+    for (;;) {
+      // (write(void*) answers a bool; this overload tells a timeout from an error.)
+      const ReturnCode_t rc = state_writer_->write(&msg, fdds::HANDLE_NIL);
+      if (rc == ReturnCode_t::RETCODE_OK) return true;
+      if (!lossless_ || stop_.load(std::memory_order_acquire)) return false;
+      fdds::PublicationMatchedStatus st;
+      state_writer_->get_publication_matched_status(st);
+      if (st.current_count == 0) return false;
+    }
   }
 
   void publish_loop() {
@@ -62,19 +98,32 @@ struct SimBridge::Impl : fdds::DataReaderListener {
       batch.clear();
       const std::size_t n = ring_.read(cursor_, batch, kBatch);
       for (const Sample& s : batch) {
-        if (s.seq % opts_.publish_every != 0) continue;
+        // Every status change is published; of the steps, every publish_every-th.
+        if (s.kind == SampleKind::Step && s.seq % opts_.publish_every != 0) continue;
         to_wire(s, msg);
-        if (state_writer_->write(&msg))
+        if (write_state(msg))
           published_.fetch_add(1, std::memory_order_relaxed);
         else
           write_failed_.fetch_add(1, std::memory_order_relaxed);
       }
       lost_.store(cursor_.lost + write_failed_.load(std::memory_order_relaxed), std::memory_order_relaxed);
-      if (n == 0) {
+      const bool acked = answer_applied();
+      if (n == 0 && !acked) {
         if (finishing) break;  // everything written before finish() has been published
         std::this_thread::sleep_for(opts_.publish_poll);
       }
     }
+    answer_applied();
+  }
+
+  // Acks for the commands the sim thread has applied or refused since the last call.
+  bool answer_applied() {
+    if (!runner_) return false;
+    std::vector<CommandAck> acks = runner_->take_acks(kOrigin);
+    if (acks.empty()) return false;
+    std::lock_guard lock(command_mutex_);
+    for (const CommandAck& a : acks) answer(a);
+    return true;
   }
 
   // --- commands ------------------------------------------------------------------------------
@@ -88,27 +137,36 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     }
   }
 
+  // command_mutex_ held.
   void handle(const wire::Command& cmd) {
-    // A retransmission (the sender did not see our ack yet): answer again, apply once.
+    // A retransmission (the sender did not see our ack yet): answer again, apply once. A command
+    // still waiting for the sim thread is answered when it is applied.
     for (const auto& [id, ack] : recent_) {
       if (id == cmd.command_id()) {
-        ack_writer_->write(const_cast<wire::CommandAck*>(&ack));
+        if (ack) ack_writer_->write(const_cast<wire::CommandAck*>(&*ack));
         return;
       }
     }
-    wire::CommandAck ack;
-    ack.command_id(cmd.command_id());
-    ack.vehicle_id(opts_.vehicle_id);
-    const CommandAck result = decide(cmd);
-    ack.accepted(result.accepted);
-    ack.reason(result.reason);
-    (result.accepted ? accepted_ : refused_).fetch_add(1, std::memory_order_relaxed);
-    recent_.emplace_back(cmd.command_id(), ack);
+    recent_.emplace_back(cmd.command_id(), std::nullopt);
     if (recent_.size() > kRecent) recent_.pop_front();
+    if (std::optional<CommandAck> refusal = decide(cmd)) answer(*refusal);
+  }
+
+  // command_mutex_ held. Writes the ack and remembers it for retransmissions.
+  void answer(const CommandAck& a) {
+    wire::CommandAck ack;
+    ack.command_id(a.id);
+    ack.vehicle_id(opts_.vehicle_id);
+    ack.accepted(a.accepted);
+    ack.reason(clip_for_wire(a.reason));  // a longer string would be dropped by the receiver
+    (a.accepted ? accepted_ : refused_).fetch_add(1, std::memory_order_relaxed);
+    for (auto& [id, stored] : recent_)
+      if (id == a.id) stored = ack;
     ack_writer_->write(&ack);
   }
 
-  CommandAck decide(const wire::Command& cmd) {
+  // An immediate refusal, or nullopt: submitted, the ack comes once the sim thread applied it.
+  std::optional<CommandAck> decide(const wire::Command& cmd) {
     CommandAck ack{cmd.command_id(), false, {}};
     if (cmd.target_vehicle() != opts_.vehicle_id) {
       ack.reason = fmt::format("unknown vehicle '{}' (this sim is '{}')", cmd.target_vehicle(), opts_.vehicle_id);
@@ -119,6 +177,10 @@ struct SimBridge::Impl : fdds::DataReaderListener {
       return ack;
     }
     if (!runner_) {
+      ack.reason = "this publisher has no simulation to command";
+      return ack;
+    }
+    if (!runner_->realtime()) {
       ack.reason = "this sim runs in batch mode and takes no commands (use --realtime)";
       return ack;
     }
@@ -128,8 +190,8 @@ struct SimBridge::Impl : fdds::DataReaderListener {
       ack.reason = std::move(problem);
       return ack;
     }
-    // Runner::submit runs command_problem (finite, >= 0, k dt <= 0.5, ranges) and queues.
-    return runner_->submit(Command{cmd.command_id(), std::move(*body)});
+    // Session::submit runs command_problem (finite, >= 0, k dt <= 0.5, ranges) and queues.
+    return runner_->submit(Command{cmd.command_id(), std::move(*body)}, kOrigin);
   }
 
   BridgeStats stats() const {
@@ -144,9 +206,10 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   static constexpr std::size_t kBatch = 256;
   static constexpr std::size_t kRecent = 256;
 
-  const SampleRing& ring_;
-  Runner* runner_;
+  SampleRing& ring_;
+  Runner* runner_;  // null: publish-only (tests)
   DdsOptions opts_;
+  const bool lossless_;
   Participant part_;
   fdds::DataWriter* state_writer_ = nullptr;
   fdds::DataWriter* ack_writer_ = nullptr;
@@ -158,16 +221,24 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   std::atomic<std::uint64_t> published_{0}, lost_{0}, write_failed_{0};
 
   std::mutex command_mutex_;
-  std::deque<std::pair<std::uint64_t, wire::CommandAck>> recent_;  // guarded by command_mutex_
+  // Ids seen lately and their ack (nullopt: submitted, not yet applied); guarded by command_mutex_.
+  std::deque<std::pair<std::uint64_t, std::optional<wire::CommandAck>>> recent_;
   std::atomic<std::uint64_t> accepted_{0}, refused_{0};
 };
 
-SimBridge::SimBridge(const SampleRing& samples, Runner* runner, const DdsOptions& options)
-    : impl_(std::make_unique<Impl>(samples, runner, options)) {}
+SimBridge::SimBridge(Runner& runner, const DdsOptions& options)
+    : impl_(std::make_unique<Impl>(runner.samples(), &runner, options)) {}
+
+SimBridge::SimBridge(SampleRing& samples, const DdsOptions& options)
+    : impl_(std::make_unique<Impl>(samples, nullptr, options)) {}
 
 SimBridge::~SimBridge() = default;
 
 void SimBridge::finish() { impl_->finish(); }
+
+bool SimBridge::wait_for_readers(int count, std::chrono::milliseconds timeout) {
+  return impl_->wait_for_readers(count, timeout);
+}
 
 BridgeStats SimBridge::stats() const { return impl_->stats(); }
 

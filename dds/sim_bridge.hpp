@@ -1,10 +1,15 @@
-// SimBridge: the sim side of DDS. A publisher thread drains a SampleRing (its own cursor,
-// so the sim never waits) onto sightline/state; a listener validates every Command on
-// sightline/command, forwards accepted ones to the Runner, and answers each with a
-// CommandAck. Without a Runner (batch runs) or without allow_remote_commands, every
-// command is refused with the reason.
+// SimBridge: the sim side of DDS. A publisher thread drains the Runner's SampleRing (its own
+// cursor) onto sightline/state and writes the acks of applied commands on
+// sightline/command_ack; a listener decodes and validates every Command on sightline/command
+// and submits it to the Runner (a refusal is answered at once). A batch Runner (realtime off)
+// or a sim without allow_remote_commands refuses every command with the reason.
+// Real time: the publisher never slows the sim (a reader that falls behind loses the oldest
+// samples, and stats().lost counts them). Batch: the publisher's cursor is lossless and the
+// state writer keeps every sample until each reliable reader has it, so the sim waits for the
+// readers instead of dropping samples.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 
@@ -22,12 +27,16 @@ struct BridgeStats {
 
 class SimBridge {
  public:
-  // `samples` and `runner` must outlive the bridge; runner may be null.
-  SimBridge(const SampleRing& samples, Runner* runner, const DdsOptions& options);
+  // `runner` must outlive the bridge. Throws std::runtime_error (participant, bad options).
+  SimBridge(Runner& runner, const DdsOptions& options);
+  // Publish-only, from a ring someone else fills (tests); every command is refused.
+  SimBridge(SampleRing& samples, const DdsOptions& options);
   ~SimBridge();  // stops threads, deletes entities, then the participant
   SimBridge(const SimBridge&) = delete;
   SimBridge& operator=(const SimBridge&) = delete;
 
+  // Waits until `count` readers match sightline/state; false if `timeout` passed first.
+  bool wait_for_readers(int count, std::chrono::milliseconds timeout);
   // Publish everything already in the ring, then stop the publisher thread.
   void finish();
   BridgeStats stats() const;

@@ -10,6 +10,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 #include "app/gui/gl.hpp"
 
@@ -56,10 +59,11 @@ UiContext::UiContext(GLFWwindow* window, float font_px) : windowed_(window != nu
   io.IniFilename = nullptr;  // fixed layout; nothing to remember between runs
   io.LogFilename = nullptr;
   apply_style();
-  if (std::filesystem::exists(kFontPath))
-    io.Fonts->AddFontFromFileTTF(kFontPath, font_px);
-  else
-    io.Fonts->AddFontDefault();
+  // No silent fallback: another font would change every layout and every golden image.
+  if (!std::filesystem::exists(kFontPath) || !io.Fonts->AddFontFromFileTTF(kFontPath, font_px)) {
+    ImGui::DestroyContext();
+    throw std::runtime_error(fmt::format("cannot load the GUI font {} (Debian package fonts-dejavu-core)", kFontPath));
+  }
   if (window) ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 }
@@ -101,6 +105,11 @@ GuiApp::GuiApp(VehicleLink& link, AppConfig config)
       current_(config_.scenario),
       seam_(LiveSettings{config_.scenario.gains, config_.scenario.task, config_.scenario.sim.law, 1.0, false}) {}
 
+double GuiApp::control_step_guess() const {
+  // A remote sim does not tell its dt; validation there still has the last word.
+  return config_.know_scenario ? control_step(current_.sim) : 1e-3;
+}
+
 GuiApp::~GuiApp() = default;
 
 double GuiApp::arc_radius() const {
@@ -112,12 +121,12 @@ double GuiApp::arc_radius() const {
 
 void GuiApp::ingest(const std::vector<Sample>& fresh) {
   for (const Sample& s : fresh) {
-    if (s.seq == 0 || s.seq < last_seq_ || s.t < history_.last_time()) {  // a reset: start over
+    if (!s.logged()) continue;  // a status update: no new point
+    if (s.kind == SampleKind::Start || s.t < history_.last_time()) {  // a reset: start over
       history_.clear();
       trail_head_ = 0;
       trail_last_t_ = -1;
     }
-    last_seq_ = s.seq;
     history_.push(s);
     if (trail_last_t_ < 0 || s.t - trail_last_t_ >= kTrailEvery - 1e-9) {
       trail_[trail_head_ % kTrailPoints] = s.x.p.cast<float>();
@@ -139,7 +148,7 @@ void GuiApp::frame(Framebuffer& fb, bool advance) {
   if (auto s = link_.poll(fresh_)) latest_ = *s;
   ingest(fresh_);
   status_ = link_.status();
-  if (latest_) seam_.observe(*latest_, status_);
+  if (latest_) seam_.observe(*latest_);
 
   const ImGuiIO& io = ImGui::GetIO();
   const float W = io.DisplaySize.x, H = io.DisplaySize.y, font = ImGui::GetFontSize();
@@ -234,10 +243,12 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
 
   ImGui::Separator();
   ImGui::TextUnformatted("Gains (residual damping, 1/s)");
-  const double kmin = 0.0, kmax = 50.0;
-  ImGui::SliderScalar("k_z", ImGuiDataType_Double, &e.gains.k_z, &kmin, &kmax, "%.2f");
-  ImGui::SliderScalar("k_yaw", ImGuiDataType_Double, &e.gains.k_yaw, &kmin, &kmax, "%.2f");
-  ImGui::SliderScalar("k_pitch", ImGuiDataType_Double, &e.gains.k_pitch, &kmin, &kmax, "%.2f");
+  // The range validation accepts: k * step <= kMaxGainTimesDt.
+  const double kmin = 0.0, kmax = kMaxGainTimesDt / control_step_guess();
+  const ImGuiSliderFlags log = ImGuiSliderFlags_Logarithmic;
+  ImGui::SliderScalar("k_z", ImGuiDataType_Double, &e.gains.k_z, &kmin, &kmax, "%.2f", log);
+  ImGui::SliderScalar("k_yaw", ImGuiDataType_Double, &e.gains.k_yaw, &kmin, &kmax, "%.2f", log);
+  ImGui::SliderScalar("k_pitch", ImGuiDataType_Double, &e.gains.k_pitch, &kmin, &kmax, "%.2f", log);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Ctrl+click a slider to type any value");
 
   ImGui::Separator();
@@ -250,10 +261,10 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
 
   ImGui::Separator();
   ImGui::TextUnformatted("Law");
-  int law = e.law == LawKind::Vnhc ? 0 : 1;
+  int law = int(std::find(std::begin(kAllLaws), std::end(kAllLaws), e.law) - std::begin(kAllLaws));
   ImGui::SetNextItemWidth(-1);
   if (ImGui::Combo("##law", &law, "vnhc (closed form)\0vnhc-generic (solver)\0"))
-    e.law = law == 0 ? LawKind::Vnhc : LawKind::VnhcGeneric;
+    e.law = kAllLaws[std::clamp(law, 0, int(std::size(kAllLaws)) - 1)];
 
   ImGui::Separator();
   ImGui::TextUnformatted("Scenario");
@@ -276,11 +287,8 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
         reset_to(config_.scenario);
       else if (config_.know_scenario)
         reset_to(load_scenario(scenario_choice_ == 1 ? "orbit" : scenario_choice_ == 2 ? "vertical-kick" : yaml_path_));
-      else {
-        Scenario s;  // the remote side resolves the name itself
-        s.name = scenario_choice_ == 1 ? "orbit" : scenario_choice_ == 2 ? "vertical-kick" : yaml_path_;
-        seam_.send(link_, ResetScenario{s});
-      }
+      else  // the remote sim resolves the name (a built-in, or a file relative to its directory)
+        seam_.send(link_, ResetNamed{scenario_choice_ == 1 ? "orbit" : scenario_choice_ == 2 ? "vertical-kick" : yaml_path_});
     } catch (const ConfigError& err) {
       seam_.set_notice(Notice{std::string("Scenario refused: ") + err.what(), true});
     }
@@ -304,7 +312,7 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
   ImGui::SameLine();
   ImGui::SetNextItemWidth(-1);
   ImGui::SliderInt("##steps", &step_count_, 1, 1000, "%d steps");
-  const double smin = 0.05, smax = 20.0;
+  const double smin = kMinSpeed, smax = kMaxSpeed;  // the range validation accepts
   ImGui::SliderScalar("speed", ImGuiDataType_Double, &e.speed, &smin, &smax, "%.2fx", ImGuiSliderFlags_Logarithmic);
 
   ImGui::Separator();
@@ -364,8 +372,9 @@ void GuiApp::plots_panel(float x, float y, float w, float h) {
   const PlotSeries torques[] = {{"tau2", kTau2, col(colors::b2)}, {"tau3", kTau3, col(colors::b3)}};
   const PlotSeries regularity[] = {{"|e3'b3|", kS3, IM_COL32(200, 160, 255, 255)},
                                    {"rho [m]", kRho, IM_COL32(255, 210, 90, 255)}};
-  const PlotThreshold limits[] = {{status_.limits.min_abs_s3, IM_COL32(200, 160, 255, 200), "min |e3'b3|"},
-                                  {status_.limits.min_rho, IM_COL32(255, 210, 90, 200), "min rho"}};
+  const RegularityLimits lim = latest_ ? latest_->limits : RegularityLimits{};
+  const PlotThreshold limits[] = {{lim.min_abs_s3, IM_COL32(200, 160, 255, 200), "min |e3'b3|"},
+                                  {lim.min_rho, IM_COL32(255, 210, 90, 200), "min rho"}};
   o.title = "Task errors";
   o.unit = "";
   o.min_span = 1e-3;
@@ -400,16 +409,21 @@ void GuiApp::status_bar(float x, float y, float w, float h) {
     const Sample& s = *latest_;
     ImGui::Text("t = %.3f s", s.t);
     ImGui::SameLine(0, 18);
-    if (!status_.realtime)
+    if (status_.stepped)
       ImGui::TextDisabled("stepped (fixed sim time per frame)");
-    else if (config_.deterministic || !status_.has_timing)
+    else if (config_.deterministic || !(s.real_time_factor > 0))
       ImGui::TextDisabled(status_.connected ? "real time" : "real time, no publisher matched");
     else
-      ImGui::Text("RTF %.2f  |  step lateness p99 %.3f ms", status_.real_time_factor, status_.lateness_p99 * 1e3);
+      ImGui::Text("RTF %.2f  |  step lateness p99 %.3f ms", s.real_time_factor, s.lateness_p99 * 1e3);
     ImGui::SameLine(0, 18);
-    ImGui::Text("%s%s  x%.2f", status_.paused ? "PAUSED" : "running", "", status_.speed);
+    ImGui::Text("%s  x%.2f", s.paused ? "PAUSED" : "running", s.speed);
     ImGui::SameLine(0, 18);
     ImGui::Text("%s", std::string(law_name(s.law)).c_str());
+    if (status_.undecodable > 0) {
+      ImGui::SameLine(0, 18);
+      ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "%llu states not decoded (%s)",
+                         static_cast<unsigned long long>(status_.undecodable), status_.problem.c_str());
+    }
     if (status_.lost > 0) {
       ImGui::SameLine(0, 18);
       ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "lost %llu samples", static_cast<unsigned long long>(status_.lost));
@@ -432,16 +446,14 @@ void GuiApp::banner(const Viewport& vp) {
   ImGui::Begin("Regularity", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::PushTextWrapPos(0);
   ImGui::TextUnformatted("The run left the regular set; the law is not defined here and the simulation has stopped.");
-  const std::string why = describe_regularity(latest_->regularity, latest_->m, status_.limits);
+  const std::string why = describe_regularity(latest_->regularity, latest_->m, latest_->limits);
   ImGui::TextColored(ImVec4(1, 0.85f, 0.8f, 1), "%s", why.c_str());
   ImGui::PopTextWrapPos();
   if (ImGui::Button("Reset scenario")) {
     if (config_.know_scenario) {
       reset_to(current_);
     } else {
-      Scenario s;
-      s.name = "orbit";
-      seam_.send(link_, ResetScenario{s});
+      seam_.send(link_, ResetNamed{"orbit"});
     }
   }
   ImGui::End();

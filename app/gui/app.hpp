@@ -48,7 +48,7 @@ class UiContext {
 
 struct AppConfig {
   Scenario scenario;             // what "Reset" restarts (the resolved command-line scenario)
-  std::string scenario_label;    // as given on the command line
+  std::string scenario_label;    // the scenario's name (never a path: images must not depend on the checkout)
   bool deterministic = false;    // no wall-clock readings anywhere in the frame
   std::size_t history_capacity = 60000;  // 60 s at 1 kHz
   bool know_scenario = true;     // false for --connect: the scenario lives in the other process
@@ -89,6 +89,7 @@ class GuiApp {
   void keyboard_shortcuts();
   void reset_to(const Scenario& s);
   double arc_radius() const;
+  double control_step_guess() const;
 
   VehicleLink& link_;
   AppConfig config_;
@@ -102,7 +103,6 @@ class GuiApp {
   std::vector<Vec3f> trail_ordered_;
   std::vector<Sample> fresh_;
   std::optional<Sample> latest_;
-  std::uint64_t last_seq_ = 0;
   Scenario current_;               // the scenario last reset to (when known)
   ControlSeam seam_;
   LinkStatus status_;

@@ -8,34 +8,6 @@ namespace sightline::gui {
 
 namespace {
 bool same_task(const Task& a, const Task& b) { return a.altitude == b.altitude && a.target == b.target; }
-
-template <class T>
-bool same(const T& a, const T& b) {
-  if constexpr (std::is_same_v<T, Task>)
-    return same_task(a, b);
-  else
-    return a == b;
-}
-
-// Adopts `now` into applied/edited when the sim's value changed and is not one we sent.
-template <class Tracked, class T>
-void adopt(Tracked& tr, const T& now, T& applied, T& edited) {
-  if (tr.seen && same(*tr.seen, now)) return;
-  tr.seen = now;
-  if (same(now, applied)) {
-    tr.sent.clear();  // the sim agrees with us again
-    return;
-  }
-  for (const T& s : tr.sent)
-    if (same(s, now)) return;  // one of our earlier edits landing late
-  applied = edited = now;
-}
-
-template <class Tracked, class T>
-void remember(Tracked& tr, const T& v) {
-  if (tr.sent.size() >= 32) tr.sent.erase(tr.sent.begin());
-  tr.sent.push_back(v);
-}
 }  // namespace
 
 std::vector<CommandBody> commands_for_edits(const LiveSettings& applied, const LiveSettings& edited) {
@@ -60,38 +32,51 @@ Kick make_kick(double vertical_speed, double nudge_deg, int axis) {
   return k;
 }
 
-void ControlSeam::observe(const Sample& s, const LinkStatus& st) {
-  adopt(gains_, s.gains, applied_.gains, edited.gains);
-  adopt(task_, s.task, applied_.task, edited.task);
-  adopt(law_, s.law, applied_.law, edited.law);
-  adopt(speed_, st.speed, applied_.speed, edited.speed);
-  adopt(paused_, st.paused, applied_.paused, edited.paused);
+LiveSettings settings_of(const Sample& s) { return {s.gains, s.task, s.law, s.speed, s.paused}; }
+
+void ControlSeam::observe(const Sample& s) {
+  if (awaiting_) {
+    if (s.last_command_id == *awaiting_ || (awaiting_budget_ >= 0 && --awaiting_budget_ < 0)) {
+      awaiting_.reset();
+    } else {
+      return;  // older than our last command: its settings are not news
+    }
+  }
+  applied_ = edited = settings_of(s);
+}
+
+std::uint64_t ControlSeam::submit(VehicleLink& link, CommandBody body) {
+  const std::uint64_t id = link.submit(body);
+  pending_.emplace(id, std::make_pair(std::move(body), applied_));
+  while (pending_.size() > kMaxPending) pending_.erase(pending_.begin());
+  awaiting_ = id;
+  awaiting_budget_ = -1;
+  return id;
 }
 
 void ControlSeam::sync(VehicleLink& link) {
   for (CommandBody& body : commands_for_edits(applied_, edited)) {
     const LiveSettings before = applied_;
-    const std::uint64_t id = link.submit(body);
     // Optimistic: the edit counts as applied unless its acknowledgement says otherwise.
     std::visit(
         [&](const auto& c) {
           using T = std::decay_t<decltype(c)>;
-          if constexpr (std::is_same_v<T, SetGains>) remember(gains_, applied_.gains = c.gains);
-          if constexpr (std::is_same_v<T, SetTask>) remember(task_, applied_.task = c.task);
-          if constexpr (std::is_same_v<T, SetLaw>) remember(law_, applied_.law = c.law);
-          if constexpr (std::is_same_v<T, SetSpeed>) remember(speed_, applied_.speed = c.speed);
-          if constexpr (std::is_same_v<T, Pause>) remember(paused_, applied_.paused = true);
-          if constexpr (std::is_same_v<T, Resume>) remember(paused_, applied_.paused = false);
+          if constexpr (std::is_same_v<T, SetGains>) applied_.gains = c.gains;
+          if constexpr (std::is_same_v<T, SetTask>) applied_.task = c.task;
+          if constexpr (std::is_same_v<T, SetLaw>) applied_.law = c.law;
+          if constexpr (std::is_same_v<T, SetSpeed>) applied_.speed = c.speed;
+          if constexpr (std::is_same_v<T, Pause>) applied_.paused = true;
+          if constexpr (std::is_same_v<T, Resume>) applied_.paused = false;
         },
         body);
-    pending_.emplace(id, std::make_pair(std::move(body), before));
+    const std::uint64_t id = submit(link, std::move(body));
+    pending_.at(id).second = before;
   }
   handle_acks(link);
 }
 
 std::uint64_t ControlSeam::send(VehicleLink& link, const CommandBody& body) {
-  const std::uint64_t id = link.submit(body);
-  pending_.emplace(id, std::make_pair(body, applied_));
+  const std::uint64_t id = submit(link, body);
   handle_acks(link);
   return id;
 }
@@ -102,7 +87,8 @@ void ControlSeam::handle_acks(VehicleLink& link) {
     if (it == pending_.end()) continue;
     const auto& [body, before] = it->second;
     if (!ack.accepted) {
-      // Refused: the sim kept its previous value; so does the widget.
+      // Refused: the sim kept its previous value; so does the widget (and the next sample,
+      // no longer held back, confirms it).
       std::visit(
           [&](const auto& c) {
             using T = std::decay_t<decltype(c)>;
@@ -114,9 +100,11 @@ void ControlSeam::handle_acks(VehicleLink& link) {
               applied_.paused = edited.paused = before.paused;
           },
           body);
+      if (awaiting_ == ack.id) awaiting_.reset();
       notice_ = Notice{std::string(command_name(body)) + " refused: " + ack.reason, true};
-    } else if (notice_ && notice_->error) {
-      notice_.reset();
+    } else {
+      if (awaiting_ == ack.id) awaiting_budget_ = kAwaitSamples;
+      if (notice_ && notice_->error) notice_.reset();
     }
     pending_.erase(it);
   }

@@ -1,7 +1,9 @@
 // The UI-to-command seam. Widgets edit a shadow copy of the live settings (as MuJoCo's
 // simulate keeps ctrl_ and ctrl_prev_); once per frame only what changed is turned into
-// Commands and sent through the VehicleLink, which validates them. An edit that is refused
-// snaps back to the sim's value and its reason is shown. Nothing here touches ImGui.
+// Commands and sent through the VehicleLink, which validates them. The sim's own settings
+// come back in every Sample: the seam adopts them, except from samples older than its last
+// command (last_command_id tells). An edit that is refused snaps back to the sim's value and
+// its reason is shown. Nothing here touches ImGui.
 #pragma once
 
 #include <cstdint>
@@ -37,6 +39,9 @@ struct Notice {
   bool error = false;
 };
 
+// The live settings a sample reports.
+LiveSettings settings_of(const Sample& s);
+
 class ControlSeam {
  public:
   explicit ControlSeam(const LiveSettings& initial = {}) : edited(initial), applied_(initial) {}
@@ -45,12 +50,12 @@ class ControlSeam {
   LiveSettings edited;
   const LiveSettings& applied() const { return applied_; }
 
-  // Adopts settings that changed on the sim's side (a reset, another client) from the newest
-  // sample, unless the change is one this seam sent.
-  void observe(const Sample& s, const LinkStatus& st);
+  // Adopts the sim's settings from the newest sample (a reset, another client, a refusal),
+  // unless the sample predates the last command this seam sent.
+  void observe(const Sample& s);
 
   // Sends a command for every edit since the last sync and processes acknowledgements:
-  // accepted edits become applied, refused ones snap back and leave a Notice.
+  // accepted edits stay, refused ones snap back and leave a Notice.
   void sync(VehicleLink& link);
 
   // One-off actions (reset, kick, step): sent now; a refusal leaves a Notice.
@@ -59,24 +64,23 @@ class ControlSeam {
   const std::optional<Notice>& notice() const { return notice_; }
   void set_notice(Notice n) { notice_ = std::move(n); }
   void clear_notice() { notice_.reset(); }
+  std::size_t pending() const { return pending_.size(); }
+
+  // Commands kept for their acknowledgement (older ones are forgotten: a remote sim that never
+  // answers must not grow the GUI's memory).
+  static constexpr std::size_t kMaxPending = 256;
+  // After its accepted ack, a command's sample is awaited for at most this many samples (another
+  // client's command applied in the same batch can hide it).
+  static constexpr int kAwaitSamples = 200;
 
  private:
+  std::uint64_t submit(VehicleLink& link, CommandBody body);
   void handle_acks(VehicleLink& link);
 
   LiveSettings applied_;
   std::map<std::uint64_t, std::pair<CommandBody, LiveSettings>> pending_;  // id -> (command, applied before)
-  // What the sim reported last, and what this seam sent since the sim last agreed with it
-  // (so that our own edits landing a frame late are not mistaken for outside changes).
-  template <class T>
-  struct Tracked {
-    std::optional<T> seen;
-    std::vector<T> sent;
-  };
-  Tracked<Gains> gains_;
-  Tracked<Task> task_;
-  Tracked<LawKind> law_;
-  Tracked<double> speed_;
-  Tracked<bool> paused_;
+  std::optional<std::uint64_t> awaiting_;  // our last command, until a sample reflects it
+  int awaiting_budget_ = -1;               // samples left once its ack said "accepted" (-1: no ack yet)
   std::optional<Notice> notice_;
 };
 

@@ -5,11 +5,13 @@
 
 namespace sightline::gui {
 
-History::History(std::size_t capacity) : t_(std::max<std::size_t>(capacity, 2)) {
+History::History(std::size_t capacity, double span)
+    : t_(std::max<std::size_t>(capacity, 2)), min_interval_(span / double(t_.size())) {
   for (auto& c : ch_) c.assign(t_.size(), 0.0f);
 }
 
 void History::push(const Sample& s) {
+  if (size_ > 0 && s.t - last_time() < min_interval_ * (1 - 1e-9)) return;  // finer than the span allows
   std::size_t k;
   if (size_ < t_.size()) {
     k = slot(size_);

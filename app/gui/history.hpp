@@ -1,12 +1,14 @@
 // Bounded plot history (DESIGN.md Sec. 4: 60 s at 1 kHz): a ring of the plotted channels as
-// floats plus the sample times, oldest first by index. Memory is fixed at construction.
+// floats plus the sample times, oldest first by index. Memory is fixed at construction, and so
+// is the span: samples closer than span/capacity to the last kept one are skipped, so the
+// window holds `span` seconds at any dt (every sample at dt >= 1 ms with the defaults).
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <vector>
 
-#include "core/simulation.hpp"
+#include "core/sample.hpp"
 
 namespace sightline::gui {
 
@@ -26,7 +28,7 @@ enum Channel : int {
 
 class History {
  public:
-  explicit History(std::size_t capacity = 60000);
+  explicit History(std::size_t capacity = 60000, double span = 60.0);
 
   void push(const Sample& s);
   void clear();
@@ -46,6 +48,7 @@ class History {
   std::vector<double> t_;
   std::array<std::vector<float>, kChannelCount> ch_;
   std::size_t start_ = 0, size_ = 0;
+  double min_interval_;
 };
 
 }  // namespace sightline::gui

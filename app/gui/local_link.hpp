@@ -1,7 +1,7 @@
-// In-process vehicle links (see vehicle_link.hpp).
+// In-process vehicle links (see vehicle_link.hpp). Both drive the one Session of
+// core/session.hpp; they differ only in their clock.
 #pragma once
 
-#include <deque>
 #include <memory>
 
 #include "app/gui/vehicle_link.hpp"
@@ -9,9 +9,8 @@
 
 namespace sightline::gui {
 
-// Interactive mode: the Runner paces the sim in real time on its own thread. The GUI reads the
-// latest-value snapshot and drains the sample ring with its own cursor; commands go through
-// Runner::submit, which validates them (a refusal comes back with its reason).
+// Interactive mode: the Runner paces the sim in real time on its own thread. The GUI drains the
+// sample ring with its own cursor; commands go through Runner::submit.
 class RunnerLink final : public VehicleLink {
  public:
   RunnerLink(const Scenario& scenario, double speed = 1.0, bool start_paused = false);
@@ -27,14 +26,14 @@ class RunnerLink final : public VehicleLink {
  private:
   std::unique_ptr<Runner> runner_;
   SampleRing::Cursor cursor_;
-  Snapshot snapshot_;
+  std::optional<Sample> latest_;
   std::uint64_t next_id_ = 1;
-  std::vector<CommandAck> acks_;
+  std::vector<CommandAck> refused_;  // refused on submit, handed out by take_acks()
 };
 
-// Deterministic mode: owns a Simulation and advances it by round(sim_time_per_frame * speed / dt)
-// steps per frame (the fractional part carries over), on the calling thread. Commands are
-// validated with the same core check the Runner uses (command_problem) and applied between frames.
+// Deterministic mode: a Session on the calling thread whose clock is the frame counter times
+// sim_time_per_frame (the same pacing code as the Runner's wall clock). Commands submitted
+// during a frame are applied at the start of the next.
 class SteppedLink final : public VehicleLink {
  public:
   SteppedLink(const Scenario& scenario, double sim_time_per_frame);
@@ -45,21 +44,16 @@ class SteppedLink final : public VehicleLink {
   std::uint64_t submit(const CommandBody& body) override;
   std::vector<CommandAck> take_acks() override;
 
-  const Simulation& simulation() const { return sim_; }
-  void set_sim_time_per_frame(double s) { sim_time_per_frame_ = s; }
+  const Session& session() const { return session_; }
 
  private:
-  void apply(const CommandBody& body);
-
-  Simulation sim_;
+  Session session_;
   double sim_time_per_frame_;
-  double carry_ = 0;  // fractional steps owed
-  bool paused_ = false;
-  double speed_ = 1.0;
-  std::uint32_t pending_steps_ = 0;
-  std::vector<Sample> fresh_;
+  double clock_ = 0;  // frames so far times sim_time_per_frame
+  SampleRing::Cursor cursor_;
+  std::optional<Sample> latest_;
   std::uint64_t next_id_ = 1;
-  std::vector<CommandAck> acks_;
+  std::vector<CommandAck> refused_;
 };
 
 }  // namespace sightline::gui

@@ -33,8 +33,6 @@ struct GuiOptions {
   std::string size = "1280x720";
   double sim_time_per_frame = 1.0 / 60.0;
   bool connect = false;
-  int domain = 0;
-  std::string vehicle = "sim0";
 };
 
 float font_for(int height) { return height <= 400 ? 13.0f : height <= 800 ? 15.0f : 17.0f; }
@@ -88,8 +86,8 @@ int main(int argc, char** argv) {
                  "headless: simulated seconds per frame (deterministic stepping)")
       ->capture_default_str();
   cli.add_flag("--connect", o.connect, "show a sim running in another process over DDS");
-  cli.add_option("--domain", o.domain, "DDS domain for --connect")->capture_default_str();
-  cli.add_option("--vehicle", o.vehicle, "vehicle id to follow with --connect")->capture_default_str();
+  net::DdsOptions dds;
+  app::add_dds_flags(cli, dds, "vehicle id to follow and command with --connect");
   if (auto code = app::parse_or_exit(cli, argc, argv)) return *code;
 
   int width = 0, height = 0;
@@ -132,19 +130,14 @@ int main(int argc, char** argv) {
 
   AppConfig config;
   config.scenario = scenario;
-  config.scenario_label = so.scenario;
+  config.scenario_label = scenario.name;  // "collision" for scenarios/collision.yaml: no checkout path in any image
   config.deterministic = o.headless;
   config.know_scenario = !o.connect;
-  // 60 s of history at the scenario's step (60000 samples at the default 1 kHz).
-  config.history_capacity = std::size_t(std::clamp(60.0 / scenario.sim.dt, 1000.0, 600000.0));
 
   try {
     std::unique_ptr<VehicleLink> link;
 #ifdef SIGHTLINE_GUI_HAVE_DDS
     if (o.connect) {
-      net::DdsOptions dds;
-      dds.domain = o.domain;
-      dds.vehicle_id = o.vehicle;
       link = std::make_unique<RemoteLink>(dds);
     }
 #endif

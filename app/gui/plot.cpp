@@ -164,14 +164,21 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
   }
 
   // Curves: raw points when sparse, else the min and max of each pixel column in time order.
+  // ImGui's thick polyline turns a (nearly) zero-length segment into a spike at its miter, so
+  // points within half a pixel of the previous one are dropped, and a column whose min and max
+  // are less than a pixel apart is one point: a constant signal draws a flat line.
   static thread_local std::vector<ImVec2> pts;
+  const auto add = [&](float x, float y) {
+    if (!pts.empty() && std::abs(pts.back().x - x) < 0.5f && std::abs(pts.back().y - y) < 0.5f) return;
+    pts.emplace_back(x, y);
+  };
   const int columns = int(fw);
   for (const PlotSeries& s : series) {
     pts.clear();
     if (hi - lo <= std::size_t(2 * columns)) {
       for (std::size_t i = lo; i < hi; ++i) {
         const double y = transform(history.value(s.channel, i), o.log_abs);
-        if (std::isfinite(y)) pts.emplace_back(to_x(history.time(i)), to_y(y));
+        if (std::isfinite(y)) add(to_x(history.time(i)), to_y(y));
       }
     } else {
       int col = -1;
@@ -180,12 +187,15 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
       const auto flush = [&] {
         if (col < 0) return;
         const float x = fmin.x + float(col) + 0.5f;
-        if (imn <= imx) {
-          pts.emplace_back(x, to_y(mn));
-          if (imx != imn) pts.emplace_back(x, to_y(mx));
+        const float ymn = to_y(mn), ymx = to_y(mx);
+        if (std::abs(ymn - ymx) < 1.0f) {
+          add(x, 0.5f * (ymn + ymx));
+        } else if (imn <= imx) {
+          add(x, ymn);
+          add(x, ymx);
         } else {
-          pts.emplace_back(x, to_y(mx));
-          pts.emplace_back(x, to_y(mn));
+          add(x, ymx);
+          add(x, ymn);
         }
       };
       for (std::size_t i = lo; i < hi; ++i) {

@@ -10,6 +10,7 @@ RemoteLink::RemoteLink(const net::DdsOptions& options)
 }
 
 std::optional<Sample> RemoteLink::poll(std::vector<Sample>& fresh) {
+  remote_->keep_discovering();  // the Fast DDS 2.9 discovery stall (docs/dds.md, "Known issues")
   const std::size_t before = fresh.size();
   remote_->samples().read(cursor_, fresh);
   if (fresh.size() > before) latest_ = fresh.back();
@@ -19,20 +20,14 @@ std::optional<Sample> RemoteLink::poll(std::vector<Sample>& fresh) {
 LinkStatus RemoteLink::status() const {
   LinkStatus s;
   s.source = "remote " + options_.vehicle_id + " @ domain " + std::to_string(options_.domain);
-  s.paused = paused_;
-  s.speed = speed_;
-  s.realtime = true;
   s.lost = cursor_.lost;
   s.connected = remote_->state_writer_matched();
+  s.undecodable = remote_->undecodable();
+  if (s.undecodable) s.problem = remote_->last_problem();
   return s;
 }
 
-std::uint64_t RemoteLink::submit(const CommandBody& body) {
-  if (std::holds_alternative<Pause>(body)) paused_ = true;
-  if (std::holds_alternative<Resume>(body)) paused_ = false;
-  if (const auto* sp = std::get_if<SetSpeed>(&body)) speed_ = sp->speed;
-  return remote_->send(body);
-}
+std::uint64_t RemoteLink::submit(const CommandBody& body) { return remote_->send(body); }
 
 std::vector<CommandAck> RemoteLink::take_acks() {
   std::vector<CommandAck> out;

@@ -1,6 +1,7 @@
 // --connect: a sim running in another process, over DDS (dds/remote_vehicle.hpp). Samples come
-// from the subscriber's ring, commands go out on sightline/command and their acknowledgements
-// (accepted, or why not) come back asynchronously. Built only with SIGHTLINE_WITH_DDS.
+// from the subscriber's ring and carry the remote session's status; commands go out on
+// sightline/command and their acknowledgements come back asynchronously. Built only with
+// SIGHTLINE_WITH_DDS.
 #pragma once
 
 #include <memory>
@@ -24,8 +25,6 @@ class RemoteLink final : public VehicleLink {
   std::unique_ptr<net::RemoteVehicle> remote_;
   SampleRing::Cursor cursor_;
   std::optional<Sample> latest_;
-  bool paused_ = false;  // as last commanded from here (the state topic does not carry it)
-  double speed_ = 1.0;
 };
 
 }  // namespace sightline::gui

@@ -1,10 +1,9 @@
-// SampleRing and LatestValue: the hand-offs out of the sim thread.
+// SampleRing: the hand-off out of the sim thread.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <thread>
 
-#include "core/latest_value.hpp"
 #include "core/sample_ring.hpp"
 
 namespace sightline {
@@ -95,34 +94,44 @@ TEST(SampleRing, ConcurrentSlowReaderSeesAnOrderedStreamAndCountsTheRest) {
   EXPECT_EQ(ring.written(), kN);
 }
 
-TEST(LatestValue, ReaderSeesMonotoneValuesAndTheLastOne) {
-  LatestValue<Sample> v;
-  std::atomic<bool> done{false};
-  std::uint64_t regressions = 0, reads = 0;
-  std::atomic<std::uint64_t> reader_progress{0};
+// Batch runs: push_waiting() never overruns a lossless cursor, however slow its reader.
+TEST(SampleRing, ALosslessReaderGetsEverySampleInOrder) {
+  SampleRing ring(64, 8);
+  SampleRing::Cursor c = ring.lossless_cursor();
+  constexpr std::uint64_t kN = 20000;
+  std::atomic<bool> never{false};
+  std::uint64_t got = 0, out_of_order = 0;
   std::thread reader([&] {
-    Sample s;
-    std::uint64_t prev = 0;
-    while (!done.load()) {
-      if (v.read(s)) {
-        ++reads;
-        reader_progress.store(reads, std::memory_order_relaxed);
-        if (s.seq < prev || s.t != double(s.seq)) ++regressions;  // torn or stale
-        prev = s.seq;
-      }
+    std::vector<Sample> out;
+    while (got < kN) {
+      out.clear();
+      ring.read(c, out, 7);  // small, slow reads: the writer must wait for them
+      for (const Sample& s : out) out_of_order += s.seq != got++;
+      if (got % 1000 < 7) std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   });
-  // Publish at least 200000 values, and keep going (bounded) until the reader has had a turn.
-  std::uint64_t i = 1;
-  for (; i <= 200000 || (reader_progress.load(std::memory_order_relaxed) == 0 && i <= 200000000); ++i) v.publish(numbered(i));
-  const std::uint64_t last = i - 1;
-  done.store(true);
+  for (std::uint64_t i = 0; i < kN; ++i) ring.push_waiting(numbered(i), never);
+  ring.flush();
   reader.join();
-  Sample s;
-  v.read(s);
-  EXPECT_EQ(s.seq, last);
-  EXPECT_EQ(regressions, 0u);
-  EXPECT_GT(reads, 0u);
+  EXPECT_EQ(got, kN);
+  EXPECT_EQ(out_of_order, 0u);
+  EXPECT_EQ(c.lost, 0u);
+  ring.release(c);
+  // Released: the writer no longer waits for it.
+  for (std::uint64_t i = 0; i < 1000; ++i) ring.push_waiting(numbered(kN + i), never);
+  EXPECT_EQ(ring.written(), kN + 1000);
+}
+
+TEST(SampleRing, AnAbandonedWaitStopsWaiting) {
+  SampleRing ring(4, 4);
+  SampleRing::Cursor c = ring.lossless_cursor();  // never reads
+  std::atomic<bool> abandon{true};
+  for (std::uint64_t i = 0; i < 100; ++i) ring.push_waiting(numbered(i), abandon);
+  ring.flush();
+  std::vector<Sample> out;
+  ring.read(c, out);
+  EXPECT_EQ(c.lost, 96u);
+  EXPECT_EQ(out.size(), 4u);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -23,14 +25,18 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 
 class DdsCommands : public ::testing::Test {
  protected:
-  void start(bool allow_remote, bool with_runner = true, int domain_offset = 10) {
+  // batch: a batch-mode Runner (realtime off; started paused, it only has to refuse).
+  void start(bool allow_remote, bool realtime = true, int domain_offset = 10) {
     opts_.domain = test::unique_domain(domain_offset);
     opts_.vehicle_id = test::unique_vehicle("cmd");
     opts_.allow_remote_commands = allow_remote;
     Scenario s = load_scenario("orbit");
     s.gains = initial_;
-    runner_ = std::make_unique<Runner>(s, RunnerOptions{});
-    bridge_ = std::make_unique<SimBridge>(runner_->samples(), with_runner ? runner_.get() : nullptr, opts_);
+    RunnerOptions ro;
+    ro.realtime = realtime;
+    ro.start_paused = !realtime;
+    runner_ = std::make_unique<Runner>(s, ro);
+    bridge_ = std::make_unique<SimBridge>(*runner_, opts_);
     remote_ = std::make_unique<RemoteVehicle>(opts_);
     runner_->start();
     ASSERT_TRUE(remote_->wait_for_state(kAckTimeout));
@@ -98,8 +104,7 @@ TEST_F(DdsCommands, InvalidCommandsAreRefusedWithAReason) {
     CommandBody body;
     const char* reason_part;
   };
-  ResetScenario unknown;
-  unknown.scenario.name = "no-such-scenario";
+  const ResetNamed unknown{"no-such-scenario"};
   const std::vector<Case> cases = {
       {SetGains{Gains{nan, 1, 1}}, "k_z"},
       {SetGains{Gains{1, -1, 1}}, "k_yaw"},
@@ -107,6 +112,8 @@ TEST_F(DdsCommands, InvalidCommandsAreRefusedWithAReason) {
       {SetSpeed{std::numeric_limits<double>::infinity()}, "speed"},
       {StepOnce{0}, "step.count"},
       {unknown, "unknown scenario 'no-such-scenario'"},
+      {ResetNamed{"/etc/hostname"}, "without '..'"},
+      {ResetNamed{"../x.yaml"}, "without '..'"},
   };
   for (const Case& c : cases) {
     const CommandAck ack = send(c.body);
@@ -132,14 +139,14 @@ TEST_F(DdsCommands, UnknownVehicleIsRefused) {
 
 TEST_F(DdsCommands, WithoutAllowRemoteCommandsEverythingIsRefused) {
   start(false, true, 14);
-  ResetScenario reset;
-  reset.scenario.name = "orbit";
+  const ResetNamed reset{"orbit"};
   for (const CommandBody& b : std::vector<CommandBody>{SetGains{Gains{1, 1, 1}}, Pause{}, SetSpeed{2}, reset}) {
     const CommandAck ack = send(b);
     EXPECT_FALSE(ack.accepted) << command_name(b);
     EXPECT_TRUE(contains(ack.reason, "--allow-remote-commands")) << ack.reason;
   }
   expect_still_flying_with(initial_);
+  EXPECT_FALSE(remote_->latest()->paused) << "a refused pause leaves the sim running, and the state says so";
 }
 
 TEST_F(DdsCommands, BatchModeRefusesCommands) {
@@ -152,9 +159,7 @@ TEST_F(DdsCommands, BatchModeRefusesCommands) {
 TEST_F(DdsCommands, ResetByNameRestartsTheScenario) {
   start(true, true, 16);
   ASSERT_TRUE(wait_state([](const Sample& s) { return s.seq >= 200; }));
-  ResetScenario reset;
-  reset.scenario.name = "vertical-kick";
-  const CommandAck ack = send(reset);
+  const CommandAck ack = send(ResetNamed{"vertical-kick"});
   ASSERT_TRUE(ack.accepted) << ack.reason;
   // vertical-kick starts with mu_z = e3'v = 0.2 at seq 0 and resets the gains to its own (0).
   const auto s = wait_state([](const Sample& x) { return x.seq < 100 && std::abs(x.m.mu_z) > 0.1; });
@@ -162,9 +167,43 @@ TEST_F(DdsCommands, ResetByNameRestartsTheScenario) {
   EXPECT_EQ(s->gains, Gains{});
 }
 
+// A YAML file given relative to the sim's working directory travels (the GUI's default path).
+TEST_F(DdsCommands, ResetToARelativeYamlFile) {
+  start(true, true, 20);
+  const std::string file = opts_.vehicle_id + ".yaml";
+  {
+    std::ofstream f(file);
+    f << "gains: {k_z: 2.5}\ninitial: {orbit: {radius: 0.7}}\n";
+  }
+  const CommandAck ack = send(ResetNamed{file});
+  std::filesystem::remove(file);
+  ASSERT_TRUE(ack.accepted) << ack.reason;
+  const auto s = wait_state([](const Sample& x) { return x.gains.k_z == 2.5; });
+  ASSERT_TRUE(s);
+  EXPECT_NEAR(std::hypot(s->x.p.x(), s->x.p.y()), 0.7, 1e-3);
+}
+
+// Strings longer than Fast DDS's bound would be dropped unseen by the receiver: a command is
+// refused at the sender, a long reason is clipped so that its ack still arrives.
+TEST_F(DdsCommands, StringsBeyondTheWireBoundAreRefusedOrClipped) {
+  start(true, true, 21);
+  const CommandAck huge = send(ResetNamed{std::string(1 << 20, 'a')});
+  EXPECT_FALSE(huge.accepted);
+  EXPECT_TRUE(contains(huge.reason, "at most 255")) << huge.reason;
+  const CommandAck long_reason = send(ResetNamed{std::string(250, 'b')});  // sent; its refusal is long
+  EXPECT_FALSE(long_reason.accepted);
+  EXPECT_TRUE(contains(long_reason.reason, "unknown scenario")) << long_reason.reason;
+  EXPECT_LE(long_reason.reason.size(), 255u);
+  EXPECT_EQ(long_reason.reason.substr(long_reason.reason.size() - 3), "...");
+}
+
 TEST_F(DdsCommands, PauseStepResumeAndPollAck) {
   start(true, true, 17);
   ASSERT_TRUE(send(Pause{}).accepted);
+  // The ack means applied: the state the sim publishes next says paused, with this command's id.
+  const auto paused = wait_state([](const Sample& x) { return x.paused; });
+  ASSERT_TRUE(paused);
+  EXPECT_NE(paused->last_command_id, 0u);
   // Asynchronous API: send() + poll_ack().
   const std::uint64_t id = remote_->send(StepOnce{5});
   std::optional<CommandAck> polled;
@@ -197,7 +236,7 @@ TEST_F(DdsCommands, TheTargetSimAnswersAmongSeveral) {
   DdsOptions o2 = opts_;
   o2.vehicle_id = opts_.vehicle_id + "-b";
   Runner runner2(load_scenario("orbit"), RunnerOptions{});
-  SimBridge bridge2(runner2.samples(), &runner2, o2);
+  SimBridge bridge2(runner2, o2);
   runner2.start();
   RemoteVehicle remote2(o2);
   ASSERT_TRUE(test::wait_until([&] { return remote2.command_channel_ready(); }, kAckTimeout));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include "core/runner.hpp"
@@ -32,6 +33,14 @@ Sample distinctive_sample(std::uint64_t seq) {
   s.task = Task{Vec3(0.5, -0.5, 0.05), 0.61};
   s.law = LawKind::VnhcGeneric;
   s.regularity = kS3Low | kCondHigh;
+  s.limits = RegularityLimits{0.0625, 0.03125, 12345.5};
+  s.kind = seq % 2 ? SampleKind::Step : SampleKind::Update;
+  s.paused = true;
+  s.speed = 2.75;
+  s.last_command_id = (std::uint64_t(1) << 62) + seq;
+  s.stamp_ns = 1765700000123456789LL;
+  s.real_time_factor = 1.0 / 7.0;
+  s.lateness_p99 = 3.0e-5;
   return s;
 }
 
@@ -57,13 +66,36 @@ void expect_same(const Sample& a, const Sample& b) {
   EXPECT_EQ(a.task.altitude, b.task.altitude);
   EXPECT_EQ(a.law, b.law);
   EXPECT_EQ(a.regularity, b.regularity);
+  EXPECT_EQ(a.limits.min_abs_s3, b.limits.min_abs_s3);
+  EXPECT_EQ(a.limits.min_rho, b.limits.min_rho);
+  EXPECT_EQ(a.limits.max_cond, b.limits.max_cond);
+  EXPECT_EQ(a.kind, b.kind);
+  EXPECT_EQ(a.paused, b.paused);
+  EXPECT_EQ(a.speed, b.speed);
+  EXPECT_EQ(a.last_command_id, b.last_command_id);
+  EXPECT_EQ(a.stamp_ns, b.stamp_ns);
+  EXPECT_EQ(a.real_time_factor, b.real_time_factor);
+  EXPECT_EQ(a.lateness_p99, b.lateness_p99);
 }
 
 TEST(DdsConvert, StateRoundTripKeepsEveryField) {
   const Sample s = distinctive_sample(42);
   wire::VehicleState w;
   to_wire(s, w);
-  expect_same(s, from_wire(w));
+  std::string problem;
+  const std::optional<Sample> back = from_wire(w, &problem);
+  ASSERT_TRUE(back) << problem;
+  expect_same(s, *back);
+}
+
+// No silent fallback: a law this build does not know is not shown as vnhc.
+TEST(DdsConvert, AnUnknownLawOnTheWireIsRefusedNotGuessed) {
+  wire::VehicleState w;
+  to_wire(distinctive_sample(1), w);
+  w.law(static_cast<wire::ControlLaw>(57));
+  std::string problem;
+  EXPECT_FALSE(from_wire(w, &problem).has_value());
+  EXPECT_NE(problem.find("unknown law 57"), std::string::npos) << problem;
 }
 
 TEST(DdsConvert, CommandsRoundTrip) {
@@ -77,6 +109,7 @@ TEST(DdsConvert, CommandsRoundTrip) {
                                 SetLaw{LawKind::VnhcGeneric},
                                 ApplyKick{Kick{Vec3(0.1, 0, 0), Vec3(0, 0.2, 0)}}};
   for (const CommandBody& b : bodies) {
+    ASSERT_FALSE(wire_problem(b, "v"));
     const wire::Command w = to_wire(b, 99, "v");
     EXPECT_EQ(w.command_id(), 99u);
     EXPECT_EQ(w.target_vehicle(), "v");
@@ -89,18 +122,15 @@ TEST(DdsConvert, CommandsRoundTrip) {
   const auto k = std::get<StepOnce>(*from_wire(to_wire(StepOnce{17}, 1, "v"), &problem));
   EXPECT_EQ(k.count, 17u);
 
-  ResetScenario r;
-  r.scenario.name = "vertical-kick";
-  const auto reset = from_wire(to_wire(r, 1, "v"), &problem);
+  // A reset travels as its name; the sim's Session resolves it (core tests cover that).
+  const auto reset = from_wire(to_wire(ResetNamed{"vertical-kick"}, 1, "v"), &problem);
   ASSERT_TRUE(reset) << problem;
-  EXPECT_EQ(std::get<ResetScenario>(*reset).scenario.name, "vertical-kick");
-
-  r.scenario.name = "no-such-scenario";
-  EXPECT_FALSE(from_wire(to_wire(r, 1, "v"), &problem));
-  EXPECT_NE(problem.find("unknown scenario 'no-such-scenario'"), std::string::npos) << problem;
-  r.scenario.name = "/etc/passwd";
-  EXPECT_FALSE(from_wire(to_wire(r, 1, "v"), &problem));
-  EXPECT_NE(problem.find("refused"), std::string::npos) << problem;
+  EXPECT_EQ(std::get<ResetNamed>(*reset).name, "vertical-kick");
+  // What cannot travel is refused before it is sent.
+  EXPECT_TRUE(wire_problem(ResetScenario{builtin_scenario("orbit")}, "v").has_value());
+  EXPECT_NE(wire_problem(ResetNamed{std::string(256, 'x')}, "v").value_or("").find("at most 255"), std::string::npos);
+  EXPECT_FALSE(wire_problem(ResetNamed{std::string(255, 'x')}, "v").has_value());
+  EXPECT_TRUE(wire_problem(Pause{}, std::string(300, 'v')).has_value());
 
   wire::Command bad = to_wire(Pause{}, 1, "v");
   bad.kind(static_cast<wire::CommandKind>(77));
@@ -119,7 +149,7 @@ TEST(DdsPubSub, EveryFieldSurvivesTheWire) {
   ring.flush();
 
   RemoteVehicle remote(o);
-  SimBridge bridge(ring, nullptr, o);
+  SimBridge bridge(ring, o);
   ASSERT_TRUE(test::wait_until([&] { return remote.received() >= sent.size(); }, milliseconds(10000)))
       << "received " << remote.received();
   std::vector<Sample> got;
@@ -139,10 +169,14 @@ TEST(DdsPubSub, PublishEveryNthStep) {
   o.vehicle_id = test::unique_vehicle("every");
   o.publish_every = 10;
   SampleRing ring(256);
-  for (std::uint64_t i = 0; i < 100; ++i) ring.push(distinctive_sample(i));
+  for (std::uint64_t i = 0; i < 100; ++i) {
+    Sample x = distinctive_sample(i);
+    x.kind = SampleKind::Step;  // status updates are always published; steps every 10th
+    ring.push(x);
+  }
   ring.flush();
   RemoteVehicle remote(o);
-  SimBridge bridge(ring, nullptr, o);
+  SimBridge bridge(ring, o);
   ASSERT_TRUE(test::wait_until([&] { return remote.received() >= 10; }, milliseconds(10000)));
   bridge.finish();
   std::vector<Sample> got;
@@ -161,7 +195,7 @@ TEST(DdsPubSub, ReliableSubscriberLosesNothingAt1kHz) {
   ro.realtime = true;  // paced at dt = 1 ms: 1 kHz
   Runner runner(s, ro);
   RemoteVehicle remote(o);
-  SimBridge bridge(runner.samples(), &runner, o);
+  SimBridge bridge(runner, o);
   runner.start();
   constexpr std::uint64_t kSteps = 3000;  // 3 s at 1 kHz
   ASSERT_TRUE(test::wait_until([&] { return runner.steps() >= kSteps; }, milliseconds(30000)));
@@ -181,6 +215,41 @@ TEST(DdsPubSub, ReliableSubscriberLosesNothingAt1kHz) {
     ASSERT_EQ(got[i].seq, i) << "gap or reorder at " << i;
     ASSERT_TRUE(got[i].regular());
   }
+}
+
+// Bug: batch --dds lost most samples to a reader that could not keep up, and exited 0. In batch
+// mode the sim now waits for its reliable readers: a slow one still gets every sample.
+TEST(DdsPubSub, BatchModeDeliversEverySampleToASlowReliableReader) {
+  DdsOptions o;
+  o.domain = test::unique_domain(4);
+  o.vehicle_id = test::unique_vehicle("batch");
+  Scenario s = load_scenario("orbit");
+  s.sim.dt = 0.0002;
+  s.sim.duration = 3.0;  // 15001 samples, published as fast as the readers take them
+  RunnerOptions ro;
+  ro.realtime = false;
+  ro.stop_at_duration = true;
+  Runner runner(s, ro);
+  RemoteVehicle remote(o);
+  SampleRing::Cursor c = remote.samples().lossless_cursor();
+  SimBridge bridge(runner, o);
+  ASSERT_TRUE(bridge.wait_for_readers(1, milliseconds(10000)));
+  runner.start();
+  std::vector<Sample> got, chunk;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (got.size() < 15001 && std::chrono::steady_clock::now() < deadline) {
+    chunk.clear();
+    remote.samples().read(c, chunk, 500);
+    got.insert(got.end(), chunk.begin(), chunk.end());
+    std::this_thread::sleep_for(milliseconds(2));  // a slow reader: ~250 samples per ms at most
+  }
+  runner.wait_finished();
+  bridge.finish();
+  remote.samples().release(c);
+  EXPECT_EQ(bridge.stats().lost, 0u);
+  EXPECT_EQ(c.lost, 0u);
+  ASSERT_EQ(got.size(), 15001u);
+  for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i].seq, i) << "gap or reorder";
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include "app/sim_options.hpp"
 #include "core/csv.hpp"
 #include "core/runner.hpp"
-#include "dds/shutdown.hpp"
+#include "app/shutdown.hpp"
 #include "dds/sim_bridge.hpp"
 
 int main(int argc, char** argv) {
@@ -24,15 +24,13 @@ int main(int argc, char** argv) {
   bool realtime = true, with_dds = true;  // accepted for command-line compatibility with sightline-sim
   app.add_flag("--realtime", realtime);
   app.add_flag("--dds", with_dds);
-  app.add_option("--domain", dds.domain);
-  app.add_option("--vehicle-id", dds.vehicle_id);
+  app::add_dds_flags(app, dds, "vehicle id");
   app.add_flag("--allow-remote-commands", dds.allow_remote_commands);
   app.add_option("--publish-every", dds.publish_every);
   app.add_option("--duration", duration);
   app.add_option("--csv", csv);
-  app.add_option("--qos", dds.qos_file);
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
-  net::install_shutdown_signals();
+  app::install_shutdown_signals();
 
   Scenario s = load_scenario("orbit");
   s.sim.duration = duration;
@@ -49,14 +47,14 @@ int main(int argc, char** argv) {
     runner.samples().read(cursor, batch);
     if (writer)
       for (const Sample& x : batch)
-        if (row_is_finite(x)) writer->write(x);
+        if (x.logged() && row_is_finite(x)) writer->write(x);
   };
   {
-    net::SimBridge bridge(runner.samples(), &runner, dds);
+    net::SimBridge bridge(runner, dds);
     runner.start();
-    while (!runner.finished() && !net::shutdown_requested()) {
+    while (!runner.finished() && !app::shutdown_requested()) {
       drain();
-      net::sleep_unless_shutdown(std::chrono::milliseconds(5));
+      app::sleep_unless_shutdown(std::chrono::milliseconds(5));
     }
     runner.stop();
     drain();

@@ -86,8 +86,8 @@ endif()
 if(TARGET sightline_dds)
   add_executable(gui_remote_tests test_remote.cpp)
   target_link_libraries(gui_remote_tests PRIVATE sightline_gui sightline_dds GTest::gtest_main sightline_warnings)
-  add_test(NAME gui.RemoteLink.ShowsARemoteSimAndSendsValidatedGainCommands COMMAND gui_remote_tests)
-  set_tests_properties(gui.RemoteLink.ShowsARemoteSimAndSendsValidatedGainCommands PROPERTIES LABELS "gui;dds" TIMEOUT 120)
+  add_test(NAME gui.RemoteLink COMMAND gui_remote_tests)
+  set_tests_properties(gui.RemoteLink PROPERTIES LABELS "gui;dds" TIMEOUT 120)
 endif()
 
 # ThreadSanitizer builds: single-threaded llvmpipe for every GUI test that renders (see above).

@@ -50,6 +50,18 @@ TEST(MakeKick, VerticalSpeedAndNudgeAboutTheChosenAxis) {
 
 namespace {
 LiveSettings settings_of(const Scenario& s) { return {s.gains, s.task, s.sim.law, 1.0, false}; }
+
+// One GUI frame as GuiApp runs it: advance, poll, adopt the sim's settings, send the edits.
+Sample frame(VehicleLink& link, ControlSeam& seam) {
+  link.advance_frame();
+  std::vector<Sample> fresh;
+  const Sample latest = *link.poll(fresh);
+  seam.observe(latest);
+  seam.sync(link);
+  return latest;
+}
+
+const Gains& sim_gains(const SteppedLink& link) { return link.session().simulation().scenario().gains; }
 }  // namespace
 
 TEST(ControlSeam, AcceptedGainEditReachesTheSimulation) {
@@ -58,8 +70,11 @@ TEST(ControlSeam, AcceptedGainEditReachesTheSimulation) {
   ControlSeam seam(settings_of(s));
   seam.edited.gains.k_z = 5.0;
   seam.sync(link);
-  EXPECT_EQ(link.simulation().scenario().gains.k_z, 5.0);
+  const Sample next = frame(link, seam);  // applied at the start of the next frame
+  EXPECT_EQ(sim_gains(link).k_z, 5.0);
+  EXPECT_EQ(next.gains.k_z, 5.0);
   EXPECT_EQ(seam.applied().gains.k_z, 5.0);
+  EXPECT_EQ(seam.edited.gains.k_z, 5.0);
   EXPECT_FALSE(seam.notice().has_value());
 }
 
@@ -69,28 +84,33 @@ TEST(ControlSeam, RefusedGainSnapsBackWithTheReason) {
   ControlSeam seam(settings_of(s));
   seam.edited.gains.k_z = 5.0;
   seam.sync(link);
+  frame(link, seam);
 
   seam.edited.gains.k_z = -1.0;  // negative damping: refused by core validation
   seam.sync(link);
-  EXPECT_EQ(link.simulation().scenario().gains.k_z, 5.0);
+  frame(link, seam);
+  EXPECT_EQ(sim_gains(link).k_z, 5.0);
   EXPECT_EQ(seam.edited.gains.k_z, 5.0);
   EXPECT_EQ(seam.applied().gains.k_z, 5.0);
   ASSERT_TRUE(seam.notice().has_value());
   EXPECT_TRUE(seam.notice()->error);
   EXPECT_NE(seam.notice()->text.find("refused"), std::string::npos);
-  EXPECT_GT(seam.notice()->text.size(), std::string("SetGains refused: ").size());
+  EXPECT_NE(seam.notice()->text.find("k_z"), std::string::npos) << seam.notice()->text;
 
   // Too stiff for dt: k dt > kMaxGainTimesDt.
   seam.edited.gains.k_yaw = 2.0 * kMaxGainTimesDt / s.sim.dt;
   seam.sync(link);
-  EXPECT_EQ(link.simulation().scenario().gains.k_yaw, 0.0);
+  frame(link, seam);
+  EXPECT_EQ(sim_gains(link).k_yaw, 0.0);
   EXPECT_EQ(seam.edited.gains.k_yaw, 0.0);
   ASSERT_TRUE(seam.notice().has_value());
 
   // The next accepted edit clears the message.
   seam.edited.gains.k_yaw = 1.0;
   seam.sync(link);
-  EXPECT_EQ(link.simulation().scenario().gains.k_yaw, 1.0);
+  frame(link, seam);
+  frame(link, seam);
+  EXPECT_EQ(sim_gains(link).k_yaw, 1.0);
   EXPECT_FALSE(seam.notice().has_value());
 }
 
@@ -100,7 +120,8 @@ TEST(ControlSeam, RefusedSpeedAndKickCarryReasons) {
   ControlSeam seam(settings_of(s));
   seam.edited.speed = 1e6;
   seam.sync(link);
-  EXPECT_EQ(link.status().speed, 1.0);
+  const Sample after = frame(link, seam);
+  EXPECT_EQ(after.speed, 1.0);
   EXPECT_EQ(seam.edited.speed, 1.0);
   ASSERT_TRUE(seam.notice().has_value());
 
@@ -113,16 +134,45 @@ TEST(ControlSeam, AdoptsChangesMadeOnTheSimSide) {
   Scenario s = load_scenario("orbit");
   SteppedLink link(s, 1.0 / 60);
   ControlSeam seam(settings_of(s));
-  std::vector<Sample> fresh;
-  seam.observe(*link.poll(fresh), link.status());
+  frame(link, seam);
   // Someone else (a reset to a scenario with other gains) changes the sim.
   Scenario other = s;
   other.gains.k_z = 3.0;
   link.submit(ResetScenario{other});
-  link.take_acks();
-  seam.observe(*link.poll(fresh), link.status());
+  frame(link, seam);
   EXPECT_EQ(seam.edited.gains.k_z, 3.0);
   EXPECT_TRUE(commands_for_edits(seam.applied(), seam.edited).empty());
+}
+
+// Samples that predate our last command do not undo the edit (the old heuristic list of sent
+// values is gone: last_command_id tells).
+TEST(ControlSeam, IgnoresSamplesOlderThanItsLastCommand) {
+  Scenario s = load_scenario("orbit");
+  SteppedLink link(s, 1.0 / 60);
+  ControlSeam seam(settings_of(s));
+  std::vector<Sample> fresh;
+  const Sample before = *link.poll(fresh);
+  seam.edited.gains.k_pitch = 2.0;
+  seam.sync(link);
+  seam.observe(before);  // an old sample: k_pitch 0
+  EXPECT_EQ(seam.edited.gains.k_pitch, 2.0);
+  const Sample after = frame(link, seam);
+  EXPECT_EQ(after.gains.k_pitch, 2.0);
+  EXPECT_EQ(seam.edited.gains.k_pitch, 2.0);
+  EXPECT_EQ(seam.pending(), 0u);
+}
+
+TEST(ControlSeam, PendingCommandsStayBoundedWhenNoAckComes) {
+  struct Silent final : VehicleLink {  // a remote that never answers
+    std::uint64_t next = 1;
+    std::optional<Sample> poll(std::vector<Sample>&) override { return Sample{}; }
+    LinkStatus status() const override { return {}; }
+    std::uint64_t submit(const CommandBody&) override { return next++; }
+    std::vector<CommandAck> take_acks() override { return {}; }
+  } link;
+  ControlSeam seam;
+  for (int i = 0; i < 10000; ++i) seam.send(link, StepOnce{1});
+  EXPECT_EQ(seam.pending(), ControlSeam::kMaxPending);
 }
 
 TEST(ControlSeam, RunnerLinkValidatesToo) {
@@ -135,8 +185,7 @@ TEST(ControlSeam, RunnerLinkValidatesToo) {
   ASSERT_TRUE(seam.notice().has_value());
   seam.edited.gains.k_pitch = 4.0;
   seam.sync(link);
-  EXPECT_FALSE(seam.notice().has_value());
-  // The sim thread applies it between steps; wait (bounded) until its snapshot shows it.
+  // The sim thread applies it between steps; wait (bounded) until a sample shows it.
   std::vector<Sample> fresh;
   bool seen = false;
   for (int i = 0; i < 2000 && !seen; ++i) {
@@ -144,26 +193,33 @@ TEST(ControlSeam, RunnerLinkValidatesToo) {
     if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   EXPECT_TRUE(seen);
+  for (int i = 0; i < 2000 && seam.notice(); ++i) {
+    seam.sync(link);  // the ack arrives after the sim thread applied it
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_FALSE(seam.notice().has_value());
 }
 
 TEST(SteppedLink, AdvancesAFixedNumberOfStepsPerFrame) {
   const Scenario s = load_scenario("orbit");
   SteppedLink link(s, 1.0 / 60);
   for (int i = 0; i < 60; ++i) link.advance_frame();
-  EXPECT_EQ(link.simulation().steps(), 1000u);  // 60 frames of 1/60 s at dt = 1 ms
+  EXPECT_EQ(link.session().steps(), 1000u);  // 60 frames of 1/60 s at dt = 1 ms
   std::vector<Sample> fresh;
   link.poll(fresh);
   EXPECT_EQ(fresh.size(), 1001u);  // the initial sample and one per step
   link.submit(Pause{});
   link.advance_frame();
-  EXPECT_EQ(link.simulation().steps(), 1000u);
+  EXPECT_EQ(link.session().steps(), 1000u);
   link.submit(StepOnce{7});
   link.advance_frame();
-  EXPECT_EQ(link.simulation().steps(), 1007u);
+  EXPECT_EQ(link.session().steps(), 1007u);
+  fresh.clear();
+  EXPECT_TRUE(link.poll(fresh)->paused);
 }
 
 TEST(History, BoundedAndOrdered) {
-  History h(100);
+  History h(100, 1.0);  // 10 ms resolution
   Sample s;
   for (int i = 0; i < 250; ++i) {
     s.t = 0.01 * i;
@@ -178,6 +234,19 @@ TEST(History, BoundedAndOrdered) {
   EXPECT_EQ(h.lower_bound(-1.0), 0u);
   h.clear();
   EXPECT_EQ(h.size(), 0u);
+}
+
+// Bug: the history's capacity was fixed from the initial dt; a reset to a finer dt shrank the
+// 60 s window. It now keeps 60 s at any dt by skipping samples finer than 1 ms.
+TEST(History, KeepsItsSpanAtAFinerStep) {
+  History h(600, 60.0);  // 0.1 s resolution
+  Sample s;
+  for (int i = 0; i <= 60000; ++i) {  // 60 s at dt = 1 ms
+    s.t = 0.001 * i;
+    h.push(s);
+  }
+  EXPECT_EQ(h.size(), 600u);
+  EXPECT_NEAR(h.last_time() - h.time(0), 59.9, 1e-9);
 }
 
 TEST(History, StoresAbsoluteS3AndTheTwoTorques) {

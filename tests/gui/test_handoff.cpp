@@ -26,8 +26,9 @@ TEST(GuiRunnerHandoff, ReadsSnapshotAndRingWhileTheSimRuns) {
     fresh.clear();
     const auto latest = link.poll(fresh);
     ASSERT_TRUE(latest.has_value());
-    seam.observe(*latest, link.status());
+    seam.observe(*latest);
     for (const Sample& x : fresh) {
+      if (!x.logged()) continue;  // status updates repeat the step they follow
       if (received > 0 && x.seq <= last_seq) ordered = false;
       last_seq = x.seq;
       history.push(x);
@@ -43,7 +44,6 @@ TEST(GuiRunnerHandoff, ReadsSnapshotAndRingWhileTheSimRuns) {
   EXPECT_TRUE(ordered);
   EXPECT_EQ(history.size(), std::min<std::size_t>(received, 60000));
   EXPECT_FALSE(seam.notice().has_value());
-  const LinkStatus st = link.status();
-  EXPECT_TRUE(st.realtime);
-  EXPECT_EQ(st.speed, 20.0);
+  EXPECT_FALSE(link.status().stepped);
+  EXPECT_EQ(link.poll(fresh)->speed, 20.0);
 }

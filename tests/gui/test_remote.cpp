@@ -4,6 +4,8 @@
 // bounded by iteration counts.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <thread>
 
@@ -15,7 +17,8 @@ using namespace sightline;
 using namespace sightline::gui;
 
 namespace {
-constexpr int kDomain = 73;
+// A domain of this process's own, so concurrent test runs never cross-talk ([10, 230)).
+int test_domain(int offset) { return 10 + int((unsigned(getpid()) * 7u + 101u + unsigned(offset)) % 220u); }
 
 template <class Pred>
 bool wait_for(Pred pred, int max_iterations = 3000) {  // up to ~30 s on a loaded machine
@@ -33,13 +36,15 @@ TEST(RemoteLink, ShowsARemoteSimAndSendsValidatedGainCommands) {
   ro.realtime = true;
   Runner runner(s, ro);
   net::DdsOptions sim_side;
-  sim_side.domain = kDomain;
+  sim_side.domain = test_domain(0);
+  sim_side.vehicle_id = "gui-remote-" + std::to_string(getpid());
   sim_side.allow_remote_commands = true;
-  net::SimBridge bridge(runner.samples(), &runner, sim_side);
+  net::SimBridge bridge(runner, sim_side);
   runner.start();
 
   net::DdsOptions gui_side;
-  gui_side.domain = kDomain;
+  gui_side.domain = sim_side.domain;
+  gui_side.vehicle_id = sim_side.vehicle_id;
   RemoteLink link(gui_side);
   ControlSeam seam({s.gains, s.task, s.sim.law, 1.0, false});
   std::vector<Sample> fresh;
@@ -49,7 +54,7 @@ TEST(RemoteLink, ShowsARemoteSimAndSendsValidatedGainCommands) {
     return fresh.size() > 10;
   })) << "no samples over DDS";
   EXPECT_TRUE(link.status().connected);
-  seam.observe(*latest, link.status());
+  seam.observe(*latest);
 
   seam.edited.gains.k_z = 4.0;
   seam.sync(link);
@@ -70,5 +75,51 @@ TEST(RemoteLink, ShowsARemoteSimAndSendsValidatedGainCommands) {
   EXPECT_EQ(seam.edited.gains.k_z, 4.0);
   latest = link.poll(fresh);
   EXPECT_EQ(latest->gains.k_z, 4.0);
+
+  // Pause: the remote sim's own state says paused (not what the GUI sent).
+  seam.edited.paused = true;
+  seam.sync(link);
+  ASSERT_TRUE(wait_for([&] {
+    seam.sync(link);
+    latest = link.poll(fresh);
+    if (latest) seam.observe(*latest);
+    return latest->paused;
+  })) << "the remote never reported paused";
+  EXPECT_TRUE(seam.applied().paused);
+  runner.stop();
+}
+
+// Bug: a refused Pause left the status line "PAUSED" forever. The sample is the truth now.
+TEST(RemoteLink, ARefusedPauseLeavesTheRemoteRunningAndTheGuiSaysSo) {
+  RunnerOptions ro;
+  ro.realtime = true;
+  Runner runner(load_scenario("orbit"), ro);
+  net::DdsOptions sim_side;
+  sim_side.domain = test_domain(1);
+  sim_side.vehicle_id = "gui-refuse-" + std::to_string(getpid());
+  sim_side.allow_remote_commands = false;  // every command is refused
+  net::SimBridge bridge(runner, sim_side);
+  runner.start();
+  RemoteLink link(sim_side);
+  ControlSeam seam;
+  std::vector<Sample> fresh;
+  std::optional<Sample> latest;
+  ASSERT_TRUE(wait_for([&] { return (latest = link.poll(fresh)).has_value(); }));
+  seam.observe(*latest);
+  seam.edited.paused = true;
+  seam.sync(link);
+  ASSERT_TRUE(wait_for([&] {
+    seam.sync(link);
+    return seam.notice().has_value();
+  }));
+  EXPECT_NE(seam.notice()->text.find("--allow-remote-commands"), std::string::npos) << seam.notice()->text;
+  const std::uint64_t seq = link.poll(fresh)->seq;
+  ASSERT_TRUE(wait_for([&] {
+    latest = link.poll(fresh);
+    seam.observe(*latest);
+    return latest->seq > seq + 50;
+  }));
+  EXPECT_FALSE(latest->paused);
+  EXPECT_FALSE(seam.edited.paused) << "the widget shows the remote's truth";
   runner.stop();
 }

@@ -6,11 +6,17 @@
 #include <imgui.h>
 
 #include <cmath>
+#include <map>
+#include <vector>
 #include <memory>
 
 #include "app/gui/app.hpp"
 #include "app/gui/gl_context.hpp"
+#include "app/gui/gl.hpp"
 #include "app/gui/local_link.hpp"
+#include "app/gui/plot.hpp"
+
+#include <backends/imgui_impl_opengl3.h>
 
 using namespace sightline;
 using namespace sightline::gui;
@@ -182,6 +188,59 @@ TEST(GuiFrame, PlotsContainTheirCurves) {
   const History& h = g.app->history();
   EXPECT_GT(std::abs(h.value(kMuZ, 0)), 10 * std::abs(h.value(kMuZ, h.size() - 1)));
   EXPECT_FALSE(rep.banner);
+}
+
+// Bug: the min/max decimation emitted coincident points and ImGui's thick polyline drew each
+// (nearly) zero-length segment as a spike, so a constant signal showed vertical ticks. A signal
+// that is constant but for its last bits (tau2 at 13 N m, as in a live run) must draw a flat line.
+TEST(PlotWidget, AConstantSignalDrawsAFlatLine) {
+  UiContext ui(nullptr, 13.0f);
+  Framebuffer fb(kW, kH);
+  History h(60000);
+  Sample s;
+  for (int i = 0; i <= 10000; ++i) {  // 10 s at 1 kHz into a ~500-pixel plot: decimated
+    s.t = 0.001 * i;
+    s.u.tau.y() = i % 3 == 0 ? 13.0 : std::nextafter(13.0f, 14.0f);
+    h.push(s);
+  }
+  const ImU32 color = IM_COL32(80, 220, 120, 255);
+  const PlotSeries series[] = {{"tau2", kTau2, color}};
+  PlotResult r;
+  for (int frame = 0; frame < 3; ++frame) {
+    ui.new_frame(kW, kH, 1.0 / 60, true);
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(float(kW), float(kH)));
+    ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
+    PlotOptions o;
+    o.t_end = 10.0;
+    o.window = 10.0;
+    o.height = 300;
+    o.min_span = 20;  // a y range set by a livelier curve: the last-bit steps are far below a pixel
+    r = plot_widget("flat", h, series, {}, o);
+    ImGui::End();
+    fb.bind();
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  }
+  const Image img = fb.read();
+  // A flat line looks the same in every pixel column: the same rows, the same shades. Spikes
+  // and the jagged pattern they make change the profile from column to column.
+  std::map<std::vector<int>, int> profiles;
+  int columns = 0;
+  for (int x = int(r.frame_min.x) + 4; x < int(r.frame_max.x) - 4; ++x, ++columns) {
+    std::vector<int> profile;  // (row, green level / 16) of every pixel the curve touches
+    for (int y = int(r.frame_min.y) + 1; y < int(r.frame_max.y) - 1; ++y) {
+      const std::uint8_t* p = img.at(x, y);
+      if (p[1] > 60 && p[1] > p[0] + 30) profile.insert(profile.end(), {y, p[1] / 16});
+    }
+    ++profiles[profile];
+  }
+  int most = 0;
+  for (const auto& [profile, n] : profiles) most = std::max(most, n);
+  ASSERT_GT(columns, 400);
+  EXPECT_GE(most, columns * 95 / 100) << profiles.size() << " different column profiles";
 }
 
 TEST(GuiFrame, BannerWhenTheRunLeavesTheRegularSet) {

@@ -1,11 +1,11 @@
-#include "dds/shutdown.hpp"
+#include "app/shutdown.hpp"
 
 #include <signal.h>
 
 #include <atomic>
 #include <thread>
 
-namespace sightline::net {
+namespace sightline::app {
 namespace {
 
 std::atomic<bool> g_shutdown{false};
@@ -35,4 +35,4 @@ void sleep_unless_shutdown(std::chrono::milliseconds d) {
   }
 }
 
-}  // namespace sightline::net
+}  // namespace sightline::app

@@ -4,7 +4,7 @@
 
 #include <chrono>
 
-namespace sightline::net {
+namespace sightline::app {
 
 // Installs handlers for SIGINT and SIGTERM that only set a flag. Idempotent.
 void install_shutdown_signals();
@@ -12,4 +12,4 @@ bool shutdown_requested();
 // Sleeps for `d`, or less if a shutdown signal arrives.
 void sleep_unless_shutdown(std::chrono::milliseconds d);
 
-}  // namespace sightline::net
+}  // namespace sightline::app

@@ -1,0 +1,49 @@
+// Sample: everything one step says about the vehicle and the session that flies it. It is the
+// one output of the sim thread: a CSV row, a DDS VehicleState, a plot point and the status line
+// are all read from it, so a viewer (local or remote) shows the same truth.
+#pragma once
+
+#include <cstdint>
+
+#include "core/laws.hpp"
+#include "core/metrics.hpp"
+
+namespace sightline {
+
+// Why a sample was emitted. Consumers that log steps (CSV, plots) take Start and Step;
+// Update only refreshes the status (a command applied while no step was taken, e.g. paused).
+enum class SampleKind : std::uint8_t {
+  Start,   // the initial state of a run (seq 0): at construction and after every reset
+  Step,    // the state after one physics step
+  Update,  // same state as the previous sample, settings or status changed
+};
+
+struct Sample {
+  // The vehicle.
+  std::uint64_t seq = 0;  // step index since the last reset
+  double t = 0;           // sim time since the last reset [s]
+  State x;
+  Inputs u;  // what the law commands at x (the held input in sampled-data mode)
+  Metrics m;
+  std::uint32_t regularity = kRegular;  // RegularityFlag bits
+
+  // The settings in force.
+  LawKind law = LawKind::Vnhc;
+  Gains gains;
+  Task task;
+  RegularityLimits limits;
+
+  // The session.
+  SampleKind kind = SampleKind::Start;
+  bool paused = false;
+  double speed = 1.0;                 // real-time multiplier
+  std::uint64_t last_command_id = 0;  // id of the last command applied (0: none yet)
+  std::int64_t stamp_ns = 0;          // CLOCK_REALTIME when the sample was produced
+  double real_time_factor = 0;        // sim time / clock time over the last ~0.5 s (0: unknown)
+  double lateness_p99 = 0;            // s, step start vs its deadline, real-time steps only
+
+  bool regular() const { return regularity == kRegular; }
+  bool logged() const { return kind != SampleKind::Update; }  // a CSV row / plot point
+};
+
+}  // namespace sightline
