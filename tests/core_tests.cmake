@@ -2,6 +2,7 @@
 # tsan: the CI also runs it under ThreadSanitizer),
 # one that drives sightline-sim as a user would.
 add_executable(core_math_tests
+  core/csv_test.cpp
   core/damping_test.cpp
   core/erratum_test.cpp
   core/generic_solver_test.cpp

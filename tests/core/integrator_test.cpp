@@ -40,21 +40,6 @@ TEST(Integrator, RotationStaysOnSO3OverAMillionSteps) {
   EXPECT_LT((momentum(x) - h0).norm(), 1e-8 * h0.norm());
 }
 
-// What the test above guards against: plain RK4 on the nine entries of R drifts off SO(3).
-TEST(Integrator, PlainRk4OnMatrixEntriesWouldDrift) {
-  const Vec3 w(3.0, -2.0, 5.0);
-  Mat3 hat;
-  hat << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-  Mat3 R = Mat3::Identity();
-  const double h = 1e-3;
-  for (int i = 0; i < 100000; ++i) {
-    const Mat3 k1 = R * hat, k2 = (R + 0.5 * h * k1) * hat, k3 = (R + 0.5 * h * k2) * hat,
-               k4 = (R + h * k3) * hat;
-    R += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  }
-  EXPECT_GT((R.transpose() * R - Mat3::Identity()).norm(), 1e-10);
-}
-
 double final_position_error(double dt, double control_period) {
   // Off the manifold with damping, so the law's feedback matters; compared with dt/16.
   const auto run = [](double h, double period) {

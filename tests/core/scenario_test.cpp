@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <cmath>
 
 #include <string>
 
+#include "core/laws.hpp"
 #include "core/scenario.hpp"
 
 namespace sightline {
@@ -45,16 +47,69 @@ regularity: {min_abs_s3: 0.1, min_rho: 0.2, max_cond: 1000}
 )", "full.yaml");
   EXPECT_EQ(s.name, "full");
   EXPECT_EQ(s.vehicle.mass, 1.5);
+  EXPECT_EQ(s.vehicle.gravity, 9.81);
   EXPECT_EQ(s.vehicle.inertia, Vec3(0.02, 0.03, 0.04));
   EXPECT_EQ(s.task.target, Vec3(1, 2, 0));
-  EXPECT_EQ(std::get<OrbitPlacement>(s.initial).speed_scale, 0.5);
+  EXPECT_EQ(s.task.altitude, 1.2);
+  const auto& o = std::get<OrbitPlacement>(s.initial);
+  EXPECT_EQ(o.radius, 2.0);
+  EXPECT_EQ(o.angle_deg, 45.0);
+  EXPECT_EQ(o.speed_scale, 0.5);
+  EXPECT_EQ(o.vertical_speed, 0.3);
   EXPECT_EQ(s.gains, (Gains{1, 2, 3}));
+  EXPECT_EQ(s.sim.dt, 0.002);
+  EXPECT_EQ(s.sim.duration, 4.0);
   EXPECT_EQ(s.sim.law, LawKind::VnhcGeneric);
   EXPECT_EQ(s.sim.control_period, 0.01);
+  EXPECT_EQ(s.limits.min_abs_s3, 0.1);
+  EXPECT_EQ(s.limits.min_rho, 0.2);
   EXPECT_EQ(s.limits.max_cond, 1000);
   const State x = initial_state(s);
-  EXPECT_NEAR((x.p - s.task.target).head<2>().norm(), 2.0, 1e-14);
+  const Vec3 rel = x.p - s.task.target;
+  EXPECT_NEAR(rel.head<2>().norm(), 2.0, 1e-14);
+  EXPECT_NEAR(std::atan2(rel.y(), rel.x()), M_PI / 4, 1e-14);  // angle_deg 45
+  EXPECT_NEAR(x.p.z(), 1.2, 1e-15);
   EXPECT_NEAR(x.v.z(), 0.3, 1e-15);
+  // speed_scale 0.5 of sqrt(g (z0 - z*)) = sqrt(9.81 * 1.2), tangential.
+  EXPECT_NEAR(x.v.head<2>().norm(), 0.5 * std::sqrt(9.81 * 1.2), 1e-14);
+  EXPECT_NEAR(x.v.head<2>().dot(rel.head<2>()), 0.0, 1e-14);
+}
+
+// Any placement, speed and vehicle: Omega cancels the yaw and pitch residuals, b1 is on the
+// target and b2 horizontal; only mu_z carries the vertical speed.
+TEST(Scenario, OrbitPlacementCancelsYawAndPitchResiduals) {
+  for (const char* yaml : {"initial: {orbit: {radius: 0.4, angle_deg: -130, speed_scale: 1.7}}",
+                           "initial: {orbit: {radius: 3, angle_deg: 200, speed_scale: 0.2, vertical_speed: -0.4}}\n"
+                           "task: {target: [1, -2, 0.5], altitude: 2.5}\nvehicle: {mass: 3, inertia: [1, 4, 9]}"}) {
+    const Scenario s = parse_scenario_yaml(yaml, "p.yaml");
+    const Metrics m = evaluate_metrics(to_kinematic(initial_state(s)), s.vehicle, s.task);
+    EXPECT_NEAR(m.mu_yaw, 0.0, 1e-14) << yaml;
+    EXPECT_NEAR(m.mu_pitch, 0.0, 1e-14) << yaml;
+    EXPECT_NEAR(m.e_pt, 0.0, 1e-14) << yaml;
+    EXPECT_NEAR(m.mu_z, std::get<OrbitPlacement>(s.initial).vertical_speed, 1e-15) << yaml;
+    EXPECT_NEAR(to_kinematic(initial_state(s)).R(2, 1), 0.0, 1e-14) << "b2 horizontal";
+  }
+}
+
+// Bug: cond(A) mixed 1/m with 1/J, so the default orbit with the inertia scaled by 1e6 was
+// refused. In natural units (f/m, tau/J) it does not depend on the vehicle's units at all.
+TEST(Scenario, RegularityDoesNotDependOnTheVehicleUnits) {
+  const Scenario base = builtin_scenario("orbit");
+  const double cond0 = evaluate_metrics(to_kinematic(initial_state(base)), base.vehicle, base.task).cond;
+  EXPECT_GT(cond0, 1.0);
+  for (double mass : {1e-9, 1e-3, 1.0, 1e3, 1e9})
+    for (double inertia : {1e-9, 1e-3, 1.0, 1e6, 3e8}) {  // J = (1, 1, 3) inertia: the whole accepted range
+      Scenario s = base;
+      s.vehicle.mass = mass;
+      s.vehicle.inertia = Vec3(1, 1, 3) * inertia;
+      EXPECT_NO_THROW(validate(s)) << mass << " " << inertia;
+      const KinematicState<double> x = to_kinematic(initial_state(s));
+      const double cond = evaluate_metrics(x, s.vehicle, s.task).cond;
+      EXPECT_NEAR(cond / cond0, 1.0, 1e-12) << mass << " " << inertia;
+      double generic = 0;
+      vnhc_generic(x, {s.vehicle, s.task, s.gains}, &generic);
+      EXPECT_NEAR(generic / cond, 1.0, 1e-9) << "the generic solver reports the same figure";
+    }
 }
 
 TEST(Scenario, ExplicitStateIsRead) {
@@ -116,6 +171,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"sim: {law: pid}", {"sim.law", "pid"}},
         BadCase{"sim: {control_period: 0.0001}", {"sim.control_period", "0.0001"}},
         BadCase{"regularity: {min_rho: -1}", {"regularity.min_rho", "-1"}},
+        BadCase{"regularity: {max_cond: 0.5}", {"regularity.max_cond", "0.5"}},
+        BadCase{"regularity: {min_abs_s3: 1}", {"regularity.min_abs_s3", "1"}},
+        BadCase{"sim: {dt: 0.2}", {"sim.dt", "0.2", "at most 0.1"}},
         BadCase{"sim: {dt: [1, 2]}", {"sim.dt", "number"}},
         BadCase{"[1, 2, 3]", {"mapping"}},
         BadCase{"vehicle: {mass: 1", {"YAML"}},

@@ -33,6 +33,15 @@ fs::path temp_dir() {
   return dir;
 }
 
+// Removes this process's temporary folder when the tests are done (none is left behind).
+struct TempDirCleanup : ::testing::Environment {
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(temp_dir(), ec);
+  }
+};
+[[maybe_unused]] auto* const cleanup = ::testing::AddGlobalTestEnvironment(new TempDirCleanup);
+
 std::string slurp(const fs::path& p) {
   std::ifstream f(p);
   std::stringstream s;
@@ -69,7 +78,8 @@ TEST(SimCli, OrbitCsvFollowsTheContract) {
   ASSERT_EQ(r.code, 0) << r.err;
   std::string header;
   const auto rows = read_csv(csv, &header);
-  EXPECT_EQ(header, sightline::kCsvHeader);
+  // DESIGN.md's literal, not the code's constant.
+  EXPECT_EQ(header, "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3");
   ASSERT_EQ(rows.size(), 1001u);
   for (const auto& row : rows) {
     ASSERT_EQ(row.size(), 25u);
@@ -190,6 +200,16 @@ TEST(SimCli, FastRealtimeRunLosesNoRow) {
   const auto rows = read_csv(csv);
   ASSERT_EQ(rows.size(), 15001u);
   for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_NEAR(rows[i][0], double(i) * 1e-3, 1e-9);
+}
+
+// Every status sample in the ring (a command applied) is not a row: rows are Start and Step only.
+TEST(SimCli, BatchCsvEqualsRealtimeCsv) {
+  const fs::path a = temp_dir() / "batch.csv", b = temp_dir() / "paced.csv";
+  ASSERT_EQ(run_sim("--scenario vertical-kick --k-z 5 --duration 0.5 -q --csv " + a.string()).code, 0);
+  ASSERT_EQ(run_sim("--scenario vertical-kick --k-z 5 --duration 0.5 --realtime --speed 20 -q --csv " + b.string()).code, 0);
+  const auto ra = read_csv(a), rb = read_csv(b);
+  ASSERT_EQ(ra.size(), 501u);
+  EXPECT_EQ(ra, rb) << "one driver: the same rows whatever the pacing";
 }
 
 TEST(SimCli, RealtimeRunWritesEveryRow) {

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   using namespace sightline;
   CLI::App app{"dds_test_sim"};
   net::DdsOptions dds;
-  double duration = 1.0;
+  double duration = 1.0, speed = 1.0;
   std::optional<std::string> csv;
   bool realtime = true, with_dds = true;  // accepted for command-line compatibility with sightline-sim
   app.add_flag("--realtime", realtime);
@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-remote-commands", dds.allow_remote_commands);
   app.add_option("--publish-every", dds.publish_every);
   app.add_option("--duration", duration);
+  app.add_option("--speed", speed);
   app.add_option("--csv", csv);
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
   app::install_shutdown_signals();
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   s.sim.duration = duration;
   RunnerOptions ro;
   ro.realtime = true;
+  ro.speed = speed;
   ro.stop_at_duration = true;
   Runner runner(s, ro);
   std::optional<CsvWriter> writer;

@@ -10,7 +10,9 @@ UNUSED_DOMAIN=$(( (DOMAIN + 2) % 220 + 10 ))
 "$SIM" --realtime --dds --allow-remote-commands --domain "$DOMAIN" --vehicle-id "$VEHICLE" --duration 600 \
   >"$WORK/sim.out" 2>&1 &
 SIM_PID=$!; PIDS+=("$SIM_PID")
-"$SIM" --realtime --dds --domain "$OTHER_DOMAIN" --vehicle-id "$VEHICLE" --duration 600 >"$WORK/sim2.out" 2>&1 &
+# (half speed: the unstable zero dynamics take the orbit out of the regular set after ~20 s of
+# sim time, longer than this script takes)
+"$SIM" --realtime --speed 0.5 --dds --domain "$OTHER_DOMAIN" --vehicle-id "$VEHICLE" --duration 600 >"$WORK/sim2.out" 2>&1 &
 SIM2_PID=$!; PIDS+=("$SIM2_PID")
 
 # expect CODE PATTERN -- ARGS...: runs sightline-cmd, checks its exit code and output.
@@ -23,7 +25,8 @@ expect() {
   echo "$out" | grep -q -- "$pattern" || fail "sightline-cmd $*: output lacks '$pattern'"
 }
 last_state() {  # the newest sample the sim published (the writer's history ends with it)
-  "$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 1000 --timeout 20 | tail -1
+  # (--timeout: while paused no new sample comes; the history burst still ends with the newest)
+  "$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 1000 --timeout 2 | tail -1
 }
 
 D=(--domain "$DOMAIN" --vehicle "$VEHICLE" --timeout 10)
@@ -44,9 +47,27 @@ echo "$state" | grep -q "gains=(1,3,4) regular" || fail "a refused command chang
 
 expect 4 "--allow-remote-commands" -- --domain "$OTHER_DOMAIN" --vehicle "$VEHICLE" --timeout 10 pause
 expect 5 "no acknowledgement" -- --domain "$UNUSED_DOMAIN" --vehicle "$VEHICLE" --timeout 2 pause
+expect 5 "no state"           -- --domain "$UNUSED_DOMAIN" --vehicle "$VEHICLE" --timeout 2 gains --k-z 1
 expect 2 "at least one"       -- "${D[@]}" gains
-expect 2 "" -- "${D[@]}" frobnicate
+expect 2 "subcommand is required" -- "${D[@]}" frobnicate
+expect 2 "unknown law 'pid'"  -- "${D[@]}" law pid
+
 expect 0 "accepted: pause"    -- "${D[@]}" pause
+state=$(last_state); echo "state: $state"
+echo "$state" | grep -q "paused" || fail "the published state does not say paused"
+# While paused (sim time stands still, so the orbit cannot depart meanwhile): task, law, speed,
+# kick are accepted and their effect shows in the published state.
+expect 0 "accepted: set-task" -- "${D[@]}" task --altitude 0.6
+expect 0 "accepted: set-law"  -- "${D[@]}" law vnhc-generic
+expect 0 "accepted: speed"    -- "${D[@]}" speed 2
+state=$(last_state); echo "state: $state"
+echo "$state" | grep -q "law=vnhc-generic z0=0.6 speed=2" || fail "task, law or speed not in the published state"
+expect 0 "accepted: kick"     -- "${D[@]}" kick --dv 0,0,0.05
+expect 0 "accepted: speed"    -- "${D[@]}" speed 1
+# sightline-echo --csv - writes the CSV contract to stdout.
+header=$("$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 3 --timeout 20 --csv - | head -1)
+[ "$header" = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3" ] \
+  || fail "echo --csv - header: $header"
 expect 0 "accepted: step"     -- "${D[@]}" step 10
 expect 0 "accepted: resume"   -- "${D[@]}" resume
 expect 0 "accepted: reset"    -- "${D[@]}" reset vertical-kick

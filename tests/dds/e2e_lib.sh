@@ -23,10 +23,15 @@ wait_pid() {
   done
   wait "$pid"; WAIT_RC=$?
 }
-# Every /dev/shm/fastrtps_* created during the test must be gone (participants deleted).
+# Every /dev/shm/fastrtps_* created during the test must be gone (participants deleted). Files
+# another live process still maps are that process's (a concurrent suite, another Fast DDS
+# user): only the new files nobody maps any more count as ours, left behind.
 check_shm() {
-  local left
+  local left="" f
   sleep 0.2
-  left=$(comm -13 <(echo "$SHM_BEFORE") <(shm_list))
-  [ -z "$left" ] || fail "left in /dev/shm: $left"
+  for f in $(comm -13 <(echo "$SHM_BEFORE") <(shm_list)); do
+    [ -e "/dev/shm/$f" ] || continue
+    grep -qs "/dev/shm/$f" /proc/[0-9]*/maps || left="$left $f"
+  done
+  [ -z "$left" ] || fail "left in /dev/shm:$left"
 }

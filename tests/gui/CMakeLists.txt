@@ -67,7 +67,16 @@ add_test(NAME gui.bad_size
 add_test(NAME gui.bad_gain
          COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:sightline>|--headless|--k-z|-1" -DEXPECT_RC=2
                  "-DEXPECT_OUTPUT=k_z" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_check.cmake)
-set_tests_properties(gui.headless_default_screenshot gui.bad_size gui.bad_gain PROPERTIES LABELS "gui" TIMEOUT 60)
+# Without DISPLAY the GUI says so and renders headless (EGL), no --headless needed.
+add_test(NAME gui.no_display_goes_headless
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${CMAKE_COMMAND}|-E|env|--unset=DISPLAY|--unset=WAYLAND_DISPLAY|$<TARGET_FILE:sightline>|--frames|3|--size|320x180|--screenshot|${gui_out}/nodisplay.png"
+                 -DEXPECT_RC=0 -DEXPECT_FILE=${gui_out}/nodisplay.png "-DEXPECT_OUTPUT=no DISPLAY; rendering headless"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_check.cmake)
+add_test(NAME gui.connect_bad_domain
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:sightline>|--headless|--connect|--domain|300" -DEXPECT_RC=2
+                 "-DEXPECT_OUTPUT=--domain" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_check.cmake)
+set_tests_properties(gui.headless_default_screenshot gui.bad_size gui.bad_gain gui.no_display_goes_headless
+                     gui.connect_bad_domain PROPERTIES LABELS "gui" TIMEOUT 60)
 
 # Windowed smoke test under Xvfb: opens the GLFW window, renders, takes a screenshot, exits 0.
 find_program(XVFB_RUN xvfb-run)
@@ -88,6 +97,12 @@ if(TARGET sightline_dds)
   target_link_libraries(gui_remote_tests PRIVATE sightline_gui sightline_dds GTest::gtest_main sightline_warnings)
   add_test(NAME gui.RemoteLink COMMAND gui_remote_tests)
   set_tests_properties(gui.RemoteLink PROPERTIES LABELS "gui;dds" TIMEOUT 120)
+  # --connect from the command line, with no sim on the domain: waits, renders, exits 0.
+  add_test(NAME gui.connect_without_a_sim
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:sightline>|--headless|--connect|--domain|229|--vehicle-id|nobody|--frames|5|--size|320x180|--screenshot|${gui_out}/connect.png"
+                   -DEXPECT_RC=0 -DEXPECT_FILE=${gui_out}/connect.png "-DEXPECT_OUTPUT=wrote screenshot"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_check.cmake)
+  set_tests_properties(gui.connect_without_a_sim PROPERTIES LABELS "gui;dds" TIMEOUT 60)
 endif()
 
 # ThreadSanitizer builds: single-threaded llvmpipe for every GUI test that renders (see above).
