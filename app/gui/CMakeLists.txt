@@ -31,8 +31,11 @@ add_library(sightline_gui STATIC
   history.cpp
   image.cpp
   local_link.cpp
+  panels.cpp
   plot.cpp
   renderer.cpp
+  trail.cpp
+  ui_context.cpp
 )
 add_dependencies(sightline_gui sightline_gui_shaders)
 target_include_directories(sightline_gui PUBLIC ${PROJECT_SOURCE_DIR} ${generated_dir})

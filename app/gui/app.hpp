@@ -1,7 +1,7 @@
-// The Sightline GUI: the panels (controls, plots, status line, regularity banner) around the
-// 3D viewport, over any VehicleLink. UiContext owns the ImGui context and its backends;
-// GuiApp lays out one frame and renders it (scene, then ImGui) into a Framebuffer. Both run
-// on the GUI thread only.
+// The Sightline GUI: the panels (controls, plots, status line, regularity banner; panels.cpp)
+// around the 3D viewport, over any VehicleLink. UiContext (ui_context.hpp) owns the ImGui
+// context and its backends; GuiApp lays out one frame and renders it (scene, then ImGui) into
+// a Framebuffer (app.cpp). All of it runs on the GUI thread only.
 #pragma once
 
 #include <array>
@@ -15,36 +15,11 @@
 #include "app/gui/history.hpp"
 #include "app/gui/plot.hpp"
 #include "app/gui/renderer.hpp"
+#include "app/gui/trail.hpp"
+#include "app/gui/ui_context.hpp"
 #include "app/gui/vehicle_link.hpp"
 
-struct GLFWwindow;
-
 namespace sightline::gui {
-
-// ImGui context, DejaVu Sans font, OpenGL3 renderer backend and, when windowed, the GLFW
-// platform backend. Headless frames get a fixed time step and no mouse.
-class UiContext {
- public:
-  UiContext(GLFWwindow* window, float font_px);  // window == nullptr: headless
-  ~UiContext();
-  UiContext(const UiContext&) = delete;
-  UiContext& operator=(const UiContext&) = delete;
-
-  // Synthetic pointer input for headless tests.
-  struct Pointer {
-    float x = 0, y = 0;
-    bool left = false, right = false;
-    float wheel = 0;
-  };
-
-  // Starts a frame of fb_w x fb_h pixels. fixed_dt > 0: use it as the frame time (headless);
-  // park_mouse: keep the pointer off-screen (tests under Xvfb, screenshots), unless `pointer`
-  // gives one.
-  void new_frame(int fb_w, int fb_h, double fixed_dt, bool park_mouse, const Pointer* pointer = nullptr);
-
- private:
-  bool windowed_;
-};
 
 struct AppConfig {
   Scenario scenario;             // what "Reset" restarts (the resolved command-line scenario)
@@ -52,6 +27,19 @@ struct AppConfig {
   bool deterministic = false;    // no wall-clock readings anywhere in the frame
   std::size_t history_capacity = 60000;  // 60 s at 1 kHz
   bool know_scenario = true;     // false for --connect: the scenario lives in the other process
+};
+
+// What the panels' own widgets hold between frames (the live settings are the ControlSeam's).
+struct PanelState {
+  int scenario_choice = 0;        // 0: as started, 1: orbit, 2: vertical-kick, 3: YAML file
+  char yaml_path[512] = "scenarios/collision.yaml";  // relative: a remote sim resolves it in its directory
+  double kick_vz = 0.3, kick_deg = 5.0;
+  int kick_axis = 1;
+  int step_count = 10;
+  float window_s = 10.0f;         // plot time window
+  bool log_mu = false;
+  bool plots_frozen = false;
+  double plots_frozen_t = 0;
 };
 
 // What the last frame showed, for tests and benchmarks.
@@ -76,10 +64,11 @@ class GuiApp {
   const FrameReport& report() const { return report_; }
   History& history() { return history_; }
   ControlSeam& controls() { return seam_; }
-  void set_plot_window(float seconds) { window_s_ = seconds; }
+  void set_plot_window(float seconds) { panel_.window_s = seconds; }
 
  private:
   void ingest(const std::vector<Sample>& fresh);
+  // panels.cpp
   void controls_panel(float x, float y, float w, float h);
   void plots_panel(float x, float y, float w, float h);
   void status_bar(float x, float y, float w, float h);
@@ -97,10 +86,7 @@ class GuiApp {
   OrbitCamera camera_;
   bool camera_framed_ = false;
   History history_;
-  std::vector<Vec3f> trail_;       // ring of positions, every kTrailEvery s of sim time
-  std::size_t trail_head_ = 0;
-  double trail_last_t_ = -1;
-  std::vector<Vec3f> trail_ordered_;
+  Trail trail_;
   std::vector<Sample> fresh_;
   std::optional<Sample> latest_;
   Scenario current_;               // the scenario last reset to (when known)
@@ -108,16 +94,7 @@ class GuiApp {
   LinkStatus status_;
   FrameReport report_;
 
-  // Widget state.
-  int scenario_choice_ = 0;        // 0: as started, 1: orbit, 2: vertical-kick, 3: YAML file
-  char yaml_path_[512] = "scenarios/collision.yaml";
-  double kick_vz_ = 0.3, kick_deg_ = 5.0;
-  int kick_axis_ = 1;
-  int step_count_ = 10;
-  float window_s_ = 10.0f;
-  bool log_mu_ = false;
-  bool plots_paused_ = false;
-  double plots_paused_t_ = 0;
+  PanelState panel_;
 };
 
 }  // namespace sightline::gui

@@ -8,7 +8,9 @@ if(SIGHTLINE_SANITIZE MATCHES "thread")
   # TSan test binaries only; not a suppression.
   set(_tsan_shim ${CMAKE_CURRENT_SOURCE_DIR}/tsan_clocklock_shim.c)
   # Fast DDS-internal lock-order reports only (see the file); data races are never suppressed.
-  set(_test_env "TSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp second_deadlock_stack=1")
+  # Appended to the caller's TSAN_OPTIONS, so scripts/test.sh's log_path (where it looks for
+  # reports) stays in force.
+  set(_test_env "TSAN_OPTIONS=string_append::suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp:second_deadlock_stack=1")
 endif()
 
 function(sightline_dds_gtest name)
@@ -18,7 +20,7 @@ function(sightline_dds_gtest name)
   # gtest_add_tests (configure-time scan) rather than gtest_discover_tests: the latter flattens
   # PROPERTIES lists, so LABELS "dds;tsan" would lose its second label (CMake 3.25).
   gtest_add_tests(TARGET ${name} TEST_PREFIX "dds." TEST_LIST _tests)
-  set_tests_properties(${_tests} PROPERTIES LABELS "dds;tsan" TIMEOUT 120 ENVIRONMENT "${_test_env}")
+  set_tests_properties(${_tests} PROPERTIES LABELS "dds;tsan" TIMEOUT 120 ENVIRONMENT_MODIFICATION "${_test_env}")
 endfunction()
 
 sightline_dds_gtest(dds_pubsub_test)

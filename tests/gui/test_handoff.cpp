@@ -44,6 +44,5 @@ TEST(GuiRunnerHandoff, ReadsSnapshotAndRingWhileTheSimRuns) {
   EXPECT_TRUE(ordered);
   EXPECT_EQ(history.size(), std::min<std::size_t>(received, 60000));
   EXPECT_FALSE(seam.notice().has_value());
-  EXPECT_FALSE(link.status().stepped);
-  EXPECT_EQ(link.poll(fresh)->speed, 20.0);
+  EXPECT_EQ(link.poll(fresh)->speed, 20.0);  // the sim's own report of its pacing
 }

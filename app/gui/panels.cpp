@@ -1,0 +1,269 @@
+// GuiApp's panels (controls, plots, status line, regularity banner, viewport legend): what the
+// user sees and edits, laid out with plain ImGui calls. Edits go to the ControlSeam's shadow
+// copy; GuiApp::frame() sends them. GUI thread only.
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iterator>
+
+#include "app/gui/app.hpp"
+#include "app/gui/gui_style.hpp"
+
+namespace sightline::gui {
+
+void GuiApp::controls_panel(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::Begin("Controls", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar);
+  ImGui::PushItemWidth(-std::floor(ImGui::GetFontSize() * 5.6f));
+  LiveSettings& e = seam_.edited;
+
+  ImGui::TextColored(ImVec4(0.55f, 0.80f, 1.0f, 1), "SIGHTLINE");
+  ImGui::SameLine();
+  ImGui::TextDisabled("%s", status_.source.c_str());
+
+  ImGui::Separator();
+  ImGui::TextUnformatted("Gains (residual damping, 1/s)");
+  // The range validation accepts: k * step <= kMaxGainTimesDt.
+  const double kmin = 0.0, kmax = kMaxGainTimesDt / control_step_guess();
+  const ImGuiSliderFlags log = ImGuiSliderFlags_Logarithmic;
+  ImGui::SliderScalar("k_z", ImGuiDataType_Double, &e.gains.k_z, &kmin, &kmax, "%.2f", log);
+  ImGui::SliderScalar("k_yaw", ImGuiDataType_Double, &e.gains.k_yaw, &kmin, &kmax, "%.2f", log);
+  ImGui::SliderScalar("k_pitch", ImGuiDataType_Double, &e.gains.k_pitch, &kmin, &kmax, "%.2f", log);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Ctrl+click a slider to type any value");
+
+  ImGui::Separator();
+  ImGui::TextUnformatted("Task");
+  const double zmin = -1.0, zmax = 3.0;
+  ImGui::SliderScalar("z0 [m]", ImGuiDataType_Double, &e.task.altitude, &zmin, &zmax, "%.3f");
+  float target[3] = {float(e.task.target.x()), float(e.task.target.y()), float(e.task.target.z())};
+  if (ImGui::DragFloat3("target", target, 0.01f, -10.0f, 10.0f, "%.2f"))
+    e.task.target = Vec3(target[0], target[1], target[2]);
+
+  ImGui::Separator();
+  ImGui::TextUnformatted("Law");
+  int law = int(std::find(std::begin(kAllLaws), std::end(kAllLaws), e.law) - std::begin(kAllLaws));
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::Combo("##law", &law, "vnhc (closed form)\0vnhc-generic (solver)\0"))
+    e.law = kAllLaws[std::clamp(law, 0, int(std::size(kAllLaws)) - 1)];
+
+  ImGui::Separator();
+  ImGui::TextUnformatted("Scenario");
+  if (config_.know_scenario) {
+    char first[96];
+    std::snprintf(first, sizeof first, "as started (%s)", config_.scenario_label.c_str());
+    const char* items[] = {first, "orbit", "vertical-kick", "YAML file"};
+    ImGui::SetNextItemWidth(-1);
+    ImGui::Combo("##scenario", &panel_.scenario_choice, items, 4);
+    if (panel_.scenario_choice == 3) ImGui::InputText("path", panel_.yaml_path, sizeof panel_.yaml_path);
+  } else {
+    const char* items[] = {"orbit", "vertical-kick", "YAML file (remote path)"};
+    int c = std::clamp(panel_.scenario_choice - 1, 0, 2);
+    if (ImGui::Combo("##scenario", &c, items, 3)) panel_.scenario_choice = c + 1;
+    if (panel_.scenario_choice == 3) ImGui::InputText("path", panel_.yaml_path, sizeof panel_.yaml_path);
+  }
+  if (ImGui::Button("Reset scenario")) {
+    try {
+      if (panel_.scenario_choice == 0)
+        reset_to(config_.scenario);
+      else if (config_.know_scenario)
+        reset_to(load_scenario(panel_.scenario_choice == 1 ? "orbit" : panel_.scenario_choice == 2 ? "vertical-kick" : panel_.yaml_path));
+      else  // the remote sim resolves the name (a built-in, or a file relative to its directory)
+        seam_.send(link_, ResetNamed{panel_.scenario_choice == 1 ? "orbit" : panel_.scenario_choice == 2 ? "vertical-kick" : panel_.yaml_path});
+    } catch (const ConfigError& err) {
+      seam_.set_notice(Notice{std::string("Scenario refused: ") + err.what(), true});
+    }
+  }
+
+  ImGui::Separator();
+  ImGui::TextUnformatted("Kick (watch the recovery)");
+  const double vmin = -2.0, vmax = 2.0, amin = -30.0, amax = 30.0;
+  ImGui::SliderScalar("dv_z [m/s]", ImGuiDataType_Double, &panel_.kick_vz, &vmin, &vmax, "%.2f");
+  ImGui::SliderScalar("nudge [deg]", ImGuiDataType_Double, &panel_.kick_deg, &amin, &amax, "%.1f");
+  ImGui::Combo("about", &panel_.kick_axis, "b1 (roll)\0b2 (pitch)\0b3 (yaw)\0");
+  if (ImGui::Button("Kick")) seam_.send(link_, ApplyKick{make_kick(panel_.kick_vz, panel_.kick_deg, panel_.kick_axis)});
+
+  ImGui::Separator();
+  ImGui::TextUnformatted("Simulation");
+  if (ImGui::Button(e.paused ? "Resume" : "Pause")) e.paused = !e.paused;
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!e.paused);
+  if (ImGui::Button("Step")) seam_.send(link_, StepOnce{std::uint32_t(std::max(panel_.step_count, 1))});
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(-1);
+  ImGui::SliderInt("##steps", &panel_.step_count, 1, 1000, "%d steps");
+  const double smin = kMinSpeed, smax = kMaxSpeed;  // the range validation accepts
+  ImGui::SliderScalar("speed", ImGuiDataType_Double, &e.speed, &smin, &smax, "%.2fx", ImGuiSliderFlags_Logarithmic);
+
+  ImGui::Separator();
+  ImGui::TextUnformatted("View");
+  ImGui::Checkbox("follow vehicle", &camera_.follow);
+  ImGui::SameLine();
+  if (ImGui::Button("frame arc")) {
+    camera_framed_ = false;
+    camera_.follow = false;
+  }
+  ImGui::PushTextWrapPos(0);
+  ImGui::TextDisabled("drag: rotate, right-drag: pan, wheel: zoom; keys: space pause, S step, K kick, R reset, F follow");
+  ImGui::PopTextWrapPos();
+
+  if (const auto& n = seam_.notice()) {
+    ImGui::Separator();
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextColored(n->error ? ImVec4(1.0f, 0.45f, 0.40f, 1) : ImVec4(0.7f, 0.9f, 0.7f, 1), "%s", n->text.c_str());
+    ImGui::PopTextWrapPos();
+    if (ImGui::SmallButton("dismiss")) seam_.clear_notice();
+  }
+  ImGui::PopItemWidth();
+  ImGui::End();
+}
+
+void GuiApp::plots_panel(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::Begin("Plots", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+  ImGui::SetNextItemWidth(std::floor(ImGui::GetFontSize() * 6));
+  ImGui::SliderFloat("window [s]", &panel_.window_s, 1.0f, 60.0f, "%.0f");
+  ImGui::SameLine();
+  ImGui::Checkbox("log |mu|", &panel_.log_mu);
+  ImGui::SameLine();
+  if (ImGui::Button(panel_.plots_frozen ? "Live" : "Freeze")) {
+    panel_.plots_frozen = !panel_.plots_frozen;
+    panel_.plots_frozen_t = history_.last_time();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Clear")) history_.clear();
+
+  const double t_end = panel_.plots_frozen ? panel_.plots_frozen_t : history_.last_time();
+  const float avail = ImGui::GetContentRegionAvail().y;
+  const float spacing = ImGui::GetStyle().ItemSpacing.y;
+  const float ph = std::floor(std::max(50.0f, (avail - 4 * spacing) / 5.0f));
+  PlotOptions o;
+  o.t_end = t_end;
+  o.window = panel_.window_s;
+  o.height = ph;
+
+  const PlotSeries errors[] = {{"e_pt (-)", kEpt, IM_COL32(255, 200, 60, 255)},
+                               {"e_z [m]", kEz, IM_COL32(90, 200, 255, 255)}};
+  const PlotSeries residuals[] = {{"mu_z m/s", kMuZ, IM_COL32(90, 200, 255, 255)},
+                                  {"mu_yaw rad/s", kMuYaw, IM_COL32(255, 120, 200, 255)},
+                                  {"mu_pitch rad/s", kMuPitch, IM_COL32(140, 255, 140, 255)}};
+  const PlotSeries thrust[] = {{"f", kThrust, IM_COL32(255, 170, 80, 255)}};
+  const PlotSeries torques[] = {{"tau2", kTau2, col(colors::b2)}, {"tau3", kTau3, col(colors::b3)}};
+  const PlotSeries regularity[] = {{"|e3'b3|", kS3, IM_COL32(200, 160, 255, 255)},
+                                   {"rho [m]", kRho, IM_COL32(255, 210, 90, 255)}};
+  const RegularityLimits lim = latest_ ? latest_->limits : RegularityLimits{};
+  const PlotThreshold limits[] = {{lim.min_abs_s3, IM_COL32(200, 160, 255, 200), "min |e3'b3|"},
+                                  {lim.min_rho, IM_COL32(255, 210, 90, 200), "min rho"}};
+  o.title = "Task errors";
+  o.unit = "";
+  o.min_span = 1e-3;
+  report_.plots[0] = plot_widget("errors", history_, errors, {}, o);
+  o.title = "Residuals";
+  o.unit = "";
+  o.log_abs = panel_.log_mu;
+  report_.plots[1] = plot_widget("residuals", history_, residuals, {}, o);
+  o.log_abs = false;
+  o.title = "Thrust";
+  o.unit = "N";
+  o.min_span = 0.5;
+  report_.plots[2] = plot_widget("thrust", history_, thrust, {}, o);
+  o.title = "Torques";
+  o.unit = "N m";
+  o.min_span = 1e-3;
+  report_.plots[3] = plot_widget("torques", history_, torques, {}, o);
+  o.title = "Regularity";
+  o.unit = "";
+  o.min_span = 0.5;
+  report_.plots[4] = plot_widget("regularity", history_, regularity, limits, o);
+  ImGui::End();
+}
+
+void GuiApp::status_bar(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::Begin("Status", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+  if (!latest_) {
+    ImGui::TextDisabled(status_.connected ? "waiting for samples..." : "waiting for the remote sim...");
+  } else {
+    const Sample& s = *latest_;
+    ImGui::Text("t = %.3f s", s.t);
+    ImGui::SameLine(0, 18);
+    if (status_.stepped)
+      ImGui::TextDisabled("stepped (fixed sim time per frame)");
+    else if (config_.deterministic || !(s.real_time_factor > 0))
+      ImGui::TextDisabled(status_.connected ? "real time" : "real time, no publisher matched");
+    else
+      ImGui::Text("RTF %.2f  |  step lateness p99 %.3f ms", s.real_time_factor, s.lateness_p99 * 1e3);
+    ImGui::SameLine(0, 18);
+    ImGui::Text("%s  x%.2f", s.paused ? "PAUSED" : "running", s.speed);
+    ImGui::SameLine(0, 18);
+    ImGui::Text("%s", std::string(law_name(s.law)).c_str());
+    if (status_.undecodable > 0) {
+      ImGui::SameLine(0, 18);
+      ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "%llu states not decoded (%s)",
+                         static_cast<unsigned long long>(status_.undecodable), status_.problem.c_str());
+    }
+    if (status_.lost > 0) {
+      ImGui::SameLine(0, 18);
+      ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "lost %llu samples", static_cast<unsigned long long>(status_.lost));
+    }
+    ImGui::SameLine(0, 18);
+    if (s.regular())
+      ImGui::TextColored(ImVec4(0.45f, 0.9f, 0.5f, 1), "regular  (|e3'b3| %.3f, rho %.3f m)", std::abs(s.m.s3), s.m.rho);
+    else
+      ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.35f, 1), "OUTSIDE THE REGULAR SET");
+  }
+  ImGui::End();
+}
+
+void GuiApp::banner(const Viewport& vp) {
+  report_.banner = true;
+  const float margin = 10;
+  ImGui::SetNextWindowPos(ImVec2(float(vp.x) + margin, float(vp.y) + margin));
+  ImGui::SetNextWindowSize(ImVec2(float(vp.width) - 2 * margin, 0));
+  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(0.55f, 0.08f, 0.08f, 0.92f));
+  ImGui::Begin("Regularity", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::PushTextWrapPos(0);
+  ImGui::TextUnformatted("The run left the regular set; the law is not defined here and the simulation has stopped.");
+  const std::string why = describe_regularity(latest_->regularity, latest_->m, latest_->limits);
+  ImGui::TextColored(ImVec4(1, 0.85f, 0.8f, 1), "%s", why.c_str());
+  ImGui::PopTextWrapPos();
+  if (ImGui::Button("Reset scenario")) {
+    if (config_.know_scenario) {
+      reset_to(current_);
+    } else {
+      seam_.send(link_, ResetNamed{"orbit"});
+    }
+  }
+  ImGui::End();
+  ImGui::PopStyleColor();
+}
+
+void GuiApp::viewport_overlay(const Viewport& vp) {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const float font = ImGui::GetFontSize();
+  float x = float(vp.x) + 8, y = float(vp.y + vp.height) - font - 6;
+  struct Item {
+    const char* label;
+    ImU32 color;
+  };
+  const Item items[] = {{"b1", col(colors::b1)},  {"b2", col(colors::b2)},      {"b3", col(colors::b3)},
+                        {"arc", col(colors::arc)}, {"trail", col(colors::trail)}, {"target", col(colors::target)}};
+  for (const Item& it : items) {
+    dl->AddRectFilled(ImVec2(x, y + 0.3f * font), ImVec2(x + 0.8f * font, y + 0.7f * font), it.color);
+    x += font;
+    dl->AddText(ImVec2(x, y), IM_COL32(200, 205, 215, 255), it.label);
+    x += ImGui::CalcTextSize(it.label).x + 0.7f * font;
+  }
+  if (latest_) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "line of sight: e_pt = %.2e", latest_->m.e_pt);
+    dl->AddText(ImVec2(float(vp.x) + 8, float(vp.y) + 6), IM_COL32(200, 205, 215, 255), buf);
+  }
+}
+
+}  // namespace sightline::gui
