@@ -118,7 +118,9 @@ int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string
 #ifdef SIGHTLINE_HAVE_DDS
   std::unique_ptr<net::SimBridge> bridge;
   if (o.dds) {
-    bridge = std::make_unique<net::SimBridge>(runner, o.net);
+    net::DdsOptions d = o.net;
+    d.hold_for_readers = o.wait_readers;
+    bridge = std::make_unique<net::SimBridge>(runner, d);
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(o.wait_readers_timeout));
     while (o.wait_readers > 0 && !bridge->wait_for_readers(o.wait_readers, std::chrono::milliseconds(100))) {

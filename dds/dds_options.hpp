@@ -12,6 +12,8 @@ struct DdsOptions {
   bool allow_remote_commands = false; // sim side: without it every command is refused
   std::string qos_file;               // empty: the profile file shipped with Sightline
   unsigned publish_every = 1;         // sim side: publish every N-th step's sample
+  int hold_for_readers = 0;           // sim side: publish nothing until this many state readers
+                                      // have matched (the sim waits meanwhile in batch mode)
 
   // Additions (issue 3):
   // Participant profile of the QoS file: "sightline_participant" (SHM on the host + UDPv4, the

@@ -36,11 +36,13 @@ find_program(BASH bash REQUIRED)
 foreach(kind helper sim)
   if(kind STREQUAL "helper")
     set(sim_cmd $<TARGET_FILE:dds_test_sim>)
+    set(mode "")
   else()
     set(sim_cmd $<TARGET_FILE:sightline-sim>)
+    set(mode batch)
   endif()
   add_test(NAME dds.e2e_echo_csv_${kind}
-    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_echo_csv.sh ${sim_cmd} $<TARGET_FILE:sightline-echo>)
+    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_echo_csv.sh ${sim_cmd} $<TARGET_FILE:sightline-echo> ${mode})
   add_test(NAME dds.e2e_cmd_${kind}
     COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_cmd.sh ${sim_cmd} $<TARGET_FILE:sightline-cmd>
             $<TARGET_FILE:sightline-echo>)

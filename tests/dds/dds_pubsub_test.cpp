@@ -163,6 +163,14 @@ TEST(DdsPubSub, EveryFieldSurvivesTheWire) {
   EXPECT_EQ(bridge.stats().lost, 0u);
 }
 
+TEST(DdsPubSub, PublishEveryZeroIsAnErrorNotOne) {
+  DdsOptions o;
+  o.domain = test::unique_domain(5);
+  o.publish_every = 0;
+  SampleRing ring(4);
+  EXPECT_THROW(SimBridge(ring, o), std::runtime_error);
+}
+
 TEST(DdsPubSub, PublishEveryNthStep) {
   DdsOptions o;
   o.domain = test::unique_domain(2);
@@ -223,6 +231,7 @@ TEST(DdsPubSub, BatchModeDeliversEverySampleToASlowReliableReader) {
   DdsOptions o;
   o.domain = test::unique_domain(4);
   o.vehicle_id = test::unique_vehicle("batch");
+  o.hold_for_readers = 1;  // sample 0 waits for the reader too
   Scenario s = load_scenario("orbit");
   s.sim.dt = 0.0002;
   s.sim.duration = 3.0;  // 15001 samples, published as fast as the readers take them

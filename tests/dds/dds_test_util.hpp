@@ -12,7 +12,7 @@ namespace sightline::net::test {
 
 // A domain id that differs between concurrently running test processes (and between the
 // tests of one binary through `offset`), so parallel runs never cross-talk. [10, 230).
-inline int unique_domain(int offset) { return 10 + int((unsigned(getpid()) * 7u + unsigned(offset)) % 220u); }
+inline int unique_domain(int offset) { return 10 + int((unsigned(getpid()) * 7u + unsigned(offset)) % 220u); }  // 231: kept empty
 inline std::string unique_vehicle(const std::string& base) { return base + "-" + std::to_string(getpid()); }
 
 template <class Pred>

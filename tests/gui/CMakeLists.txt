@@ -97,9 +97,10 @@ if(TARGET sightline_dds)
   target_link_libraries(gui_remote_tests PRIVATE sightline_gui sightline_dds GTest::gtest_main sightline_warnings)
   add_test(NAME gui.RemoteLink COMMAND gui_remote_tests)
   set_tests_properties(gui.RemoteLink PROPERTIES LABELS "gui;dds" TIMEOUT 120)
-  # --connect from the command line, with no sim on the domain: waits, renders, exits 0.
+  # --connect from the command line, with no sim on the domain: waits, renders, exits 0. Domain
+  # 231 stays empty: the per-process test domains are drawn from [10, 230).
   add_test(NAME gui.connect_without_a_sim
-           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:sightline>|--headless|--connect|--domain|229|--vehicle-id|nobody|--frames|5|--size|320x180|--screenshot|${gui_out}/connect.png"
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:sightline>|--headless|--connect|--domain|231|--vehicle-id|nobody|--frames|5|--size|320x180|--screenshot|${gui_out}/connect.png"
                    -DEXPECT_RC=0 -DEXPECT_FILE=${gui_out}/connect.png "-DEXPECT_OUTPUT=wrote screenshot"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_check.cmake)
   set_tests_properties(gui.connect_without_a_sim PROPERTIES LABELS "gui;dds" TIMEOUT 60)
