@@ -1,9 +1,11 @@
 // sightline-sim: headless simulation of the pointing-altitude law (DESIGN.md Sec. 3).
-// One driver for both modes: a Runner (core/runner.hpp) owns the sim thread; this thread drains
-// the sample ring into the CSV with a lossless cursor.
-//   batch (default): as fast as possible; the sim waits for the CSV writer and, with --dds, for
-//                    the DDS publisher and its reliable readers, so no row or sample is lost;
-//   --realtime:      paced against the wall clock; the sim never waits for anyone.
+// One driver for both modes, a core Session; this thread reads its sample ring into the CSV
+// with a lossless cursor.
+//   batch (default): this thread steps the Session as fast as possible, a chunk at a time; with
+//                    --dds it also waits for the publisher and its reliable readers, so no row
+//                    or sample is lost;
+//   --realtime:      a Runner (core/runner.hpp) paces the Session against the wall clock on
+//                    the sim thread, which never waits for anyone.
 // Exit: 0 ok, 1 I/O failure, 2 bad arguments or scenario, 3 the run left the regular set.
 #include <unistd.h>
 
@@ -102,25 +104,34 @@ class Progress {
   Clock::time_point last_ = Clock::now();
 };
 
-// Runs the scenario on a Runner and logs its samples. Returns the exit code.
+// Runs the scenario and logs its samples; returns the exit code. One Session either way: with
+// --realtime a Runner owns it on the sim thread; in batch this thread steps it as fast as it
+// can, a chunk at a time, and writes the rows in between (no thread hand-off to pay for).
 int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string& stop_reason) {
-  RunnerOptions ro;
-  ro.realtime = o.realtime;
-  ro.speed = o.speed;
-  ro.stop_at_duration = true;
+  SessionOptions so;
+  so.realtime = o.realtime;
+  so.speed = o.speed;
+  so.stop_at_duration = true;
   if (!o.realtime) {  // the sim waits for its lossless readers: a small ring is enough (and quick to map)
-    ro.ring_capacity = 4096;
-    ro.ring_staging = 256;
+    so.ring_capacity = 4096;
+    so.ring_staging = 256;
   }
+  constexpr std::size_t kBatchChunk = 1024;  // steps per turn, well inside the ring: our own cursor never blocks us
   const double total = sc.sim.duration;
-  Runner runner(std::move(sc), ro);
-  SampleRing::Cursor cursor = runner.samples().lossless_cursor();
+  std::unique_ptr<Runner> runner;
+  std::unique_ptr<Session> batch_session;
+  if (o.realtime)
+    runner = std::make_unique<Runner>(std::move(sc), so);
+  else
+    batch_session = std::make_unique<Session>(std::move(sc), so);
+  Session& session = runner ? runner->session() : *batch_session;
+  SampleRing::Cursor cursor = session.samples().lossless_cursor();
 #ifdef SIGHTLINE_HAVE_DDS
   std::unique_ptr<net::SimBridge> bridge;
   if (o.dds) {
     net::DdsOptions d = o.net;
     d.hold_for_readers = o.wait_readers;
-    bridge = std::make_unique<net::SimBridge>(runner, d);
+    bridge = std::make_unique<net::SimBridge>(session, d);
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(o.wait_readers_timeout));
     while (o.wait_readers > 0 && !bridge->wait_for_readers(o.wait_readers, std::chrono::milliseconds(100))) {
@@ -136,27 +147,38 @@ int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string
   Progress progress(!o.quiet);
   std::vector<Sample> batch;
   batch.reserve(4096);
-  runner.start();
+  if (runner) runner->start();
+  const auto t0 = Clock::now();
   Sample last = {};
   for (bool done = false; !done;) {
-    done = runner.finished();  // read before draining, so nothing written before it is missed
+    if (runner) {
+      done = runner->finished();  // read before draining, so nothing written before it is missed
+    } else {
+      const double now = std::chrono::duration<double>(Clock::now() - t0).count();
+      session.drain(now);
+      session.advance(now, kBatchChunk);
+      done = session.done();
+    }
     if (app::shutdown_requested()) {
-      runner.stop();
+      session.request_stop();
       stop_reason = "interrupted";
       done = true;
     }
     batch.clear();
-    while (runner.samples().read(cursor, batch, 4096) > 0) {
+    while (session.samples().read(cursor, batch, 4096) > 0) {
       for (const Sample& s : batch)
         if (s.logged()) rows.offer(s, sum);
       last = batch.back();
       batch.clear();
     }
     progress.update(last.t, total);
-    if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(o.realtime ? 5 : 1));
+    if (runner && !done) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  runner.stop();
-  runner.samples().release(cursor);
+  if (runner)
+    runner->stop();
+  else
+    session.finish();
+  session.samples().release(cursor);
   progress.done();
   rows.finish();
   sum.steps = last.seq;

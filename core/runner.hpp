@@ -37,6 +37,9 @@ class Runner {
   SampleRing& samples() { return session_.samples(); }
   std::uint64_t steps() const { return session_.steps(); }
   bool realtime() const { return session_.realtime(); }
+  // For pieces that talk to the session from other threads (dds/sim_bridge): only Session's
+  // "any thread" members may be used through it while the sim thread runs.
+  Session& session() { return session_; }
 
  private:
   void run();

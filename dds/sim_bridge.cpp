@@ -26,14 +26,14 @@ namespace sightline::net {
 // Threads:
 //   publisher thread (ours) - the only reader of `cursor_`, the only user of state_writer_ until
 //                             it is joined; writes the acks of commands the sim thread applied;
-//   Fast DDS listener thread(s) - on_data_available: decode, validate, Runner::submit, and the
+//   Fast DDS listener thread(s) - on_data_available: decode, validate, Session::submit, and the
 //                             ack of an immediate refusal.
 // command_mutex_ serializes both (and guards recent_).
 struct SimBridge::Impl : fdds::DataReaderListener {
-  static constexpr int kOrigin = 1;  // our submissions to the Runner (Session::submit's origin)
+  static constexpr int kOrigin = 1;  // our submissions (Session::submit's origin)
 
-  Impl(SampleRing& ring, Runner* runner, const DdsOptions& options)
-      : ring_(ring), runner_(runner), opts_(options), lossless_(runner && !runner->realtime()), part_(options, "sim") {
+  Impl(SampleRing& ring, Session* session, const DdsOptions& options)
+      : ring_(ring), session_(session), opts_(options), lossless_(session && !session->realtime()), part_(options, "sim") {
     if (opts_.publish_every == 0) throw std::runtime_error("publish_every must be at least 1");
     if (opts_.vehicle_id.size() > kMaxWireString)
       throw std::runtime_error(fmt::format("vehicle id longer than {} characters", kMaxWireString));
@@ -41,7 +41,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     ack_writer_ = part_.writer(part_.ack_topic, "sightline_ack_writer");
     command_reader_ = part_.reader(part_.command_topic, "sightline_command_reader", this,
                                    fdds::StatusMask::data_available());
-    // From the oldest sample held: sample 0 of a fresh Runner.
+    // From the oldest sample held: sample 0 of a fresh Session.
     cursor_ = lossless_ ? ring_.lossless_cursor() : ring_.cursor(false);
     publisher_ = std::thread([this] { publish_loop(); });
   }
@@ -123,8 +123,8 @@ struct SimBridge::Impl : fdds::DataReaderListener {
 
   // Acks for the commands the sim thread has applied or refused since the last call.
   bool answer_applied() {
-    if (!runner_) return false;
-    std::vector<CommandAck> acks = runner_->take_acks(kOrigin);
+    if (!session_) return false;
+    std::vector<CommandAck> acks = session_->take_acks(kOrigin);
     if (acks.empty()) return false;
     std::lock_guard lock(command_mutex_);
     for (const CommandAck& a : acks) answer(a);
@@ -181,11 +181,11 @@ struct SimBridge::Impl : fdds::DataReaderListener {
       ack.reason = "remote commands are disabled (start the sim with --allow-remote-commands)";
       return ack;
     }
-    if (!runner_) {
+    if (!session_) {
       ack.reason = "this publisher has no simulation to command";
       return ack;
     }
-    if (!runner_->realtime()) {
+    if (!session_->realtime()) {
       ack.reason = "this sim runs in batch mode and takes no commands (use --realtime)";
       return ack;
     }
@@ -196,7 +196,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
       return ack;
     }
     // Session::submit runs command_problem (finite, >= 0, k dt <= 0.5, ranges) and queues.
-    return runner_->submit(Command{cmd.command_id(), std::move(*body)}, kOrigin);
+    return session_->submit(Command{cmd.command_id(), std::move(*body)}, kOrigin);
   }
 
   BridgeStats stats() const {
@@ -212,7 +212,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   static constexpr std::size_t kRecent = 256;
 
   SampleRing& ring_;
-  Runner* runner_;  // null: publish-only (tests)
+  Session* session_;  // null: publish-only (tests); only its thread-safe members are used
   DdsOptions opts_;
   const bool lossless_;
   Participant part_;
@@ -231,8 +231,10 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   std::atomic<std::uint64_t> accepted_{0}, refused_{0};
 };
 
-SimBridge::SimBridge(Runner& runner, const DdsOptions& options)
-    : impl_(std::make_unique<Impl>(runner.samples(), &runner, options)) {}
+SimBridge::SimBridge(Session& session, const DdsOptions& options)
+    : impl_(std::make_unique<Impl>(session.samples(), &session, options)) {}
+
+SimBridge::SimBridge(Runner& runner, const DdsOptions& options) : SimBridge(runner.session(), options) {}
 
 SimBridge::SimBridge(SampleRing& samples, const DdsOptions& options)
     : impl_(std::make_unique<Impl>(samples, nullptr, options)) {}

@@ -1,8 +1,8 @@
-// SimBridge: the sim side of DDS. A publisher thread drains the Runner's SampleRing (its own
+// SimBridge: the sim side of DDS. A publisher thread drains the Session's SampleRing (its own
 // cursor) onto sightline/state and writes the acks of applied commands on
 // sightline/command_ack; a listener decodes and validates every Command on sightline/command
-// and submits it to the Runner (a refusal is answered at once). A batch Runner (realtime off)
-// or a sim without allow_remote_commands refuses every command with the reason.
+// and submits it to the Session (a refusal is answered at once). A batch Session (realtime
+// off) or a sim without allow_remote_commands refuses every command with the reason.
 // Real time: the publisher never slows the sim (a reader that falls behind loses the oldest
 // samples, and stats().lost counts them). Batch: the publisher's cursor is lossless and the
 // state writer keeps every sample until each reliable reader has it, so the sim waits for the
@@ -27,8 +27,9 @@ struct BridgeStats {
 
 class SimBridge {
  public:
-  // `runner` must outlive the bridge. Throws std::runtime_error (participant, bad options).
-  SimBridge(Runner& runner, const DdsOptions& options);
+  // The session (runner) must outlive the bridge. Throws std::runtime_error (participant, bad options).
+  SimBridge(Session& session, const DdsOptions& options);
+  SimBridge(Runner& runner, const DdsOptions& options);  // its Session
   // Publish-only, from a ring someone else fills (tests); every command is refused.
   SimBridge(SampleRing& samples, const DdsOptions& options);
   ~SimBridge();  // stops threads, deletes entities, then the participant
