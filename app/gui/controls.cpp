@@ -1,5 +1,6 @@
 #include "app/gui/controls.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <type_traits>
@@ -36,7 +37,7 @@ LiveSettings settings_of(const Sample& s) { return {s.gains, s.task, s.law, s.sp
 
 void ControlSeam::observe(const Sample& s) {
   if (awaiting_) {
-    if (s.last_command_id == *awaiting_ || (awaiting_budget_ >= 0 && --awaiting_budget_ < 0)) {
+    if (s.last_command_id == *awaiting_ || --awaiting_budget_ < 0) {
       awaiting_.reset();
     } else {
       return;  // older than our last command: its settings are not news
@@ -50,7 +51,7 @@ std::uint64_t ControlSeam::submit(VehicleLink& link, CommandBody body) {
   pending_.emplace(id, std::make_pair(std::move(body), applied_));
   while (pending_.size() > kMaxPending) pending_.erase(pending_.begin());
   awaiting_ = id;
-  awaiting_budget_ = -1;
+  awaiting_budget_ = kAwaitWithoutAck;
   return id;
 }
 
@@ -103,7 +104,7 @@ void ControlSeam::handle_acks(VehicleLink& link) {
       if (awaiting_ == ack.id) awaiting_.reset();
       notice_ = Notice{std::string(command_name(body)) + " refused: " + ack.reason, true};
     } else {
-      if (awaiting_ == ack.id) awaiting_budget_ = kAwaitSamples;
+      if (awaiting_ == ack.id) awaiting_budget_ = std::min(awaiting_budget_, kAwaitAfterAck);
       if (notice_ && notice_->error) notice_.reset();
     }
     pending_.erase(it);

@@ -69,9 +69,11 @@ class ControlSeam {
   // Commands kept for their acknowledgement (older ones are forgotten: a remote sim that never
   // answers must not grow the GUI's memory).
   static constexpr std::size_t kMaxPending = 256;
-  // After its accepted ack, a command's sample is awaited for at most this many samples (another
-  // client's command applied in the same batch can hide it).
-  static constexpr int kAwaitSamples = 200;
+  // How many observe() calls (frames) a command's own sample is awaited: after its accepted ack
+  // (another client's command applied in the same batch can hide it; 2 s at 60 fps), and
+  // without any ack (a remote sim that never answers; 20 s).
+  static constexpr int kAwaitAfterAck = 120;
+  static constexpr int kAwaitWithoutAck = 1200;
 
  private:
   std::uint64_t submit(VehicleLink& link, CommandBody body);
@@ -80,7 +82,7 @@ class ControlSeam {
   LiveSettings applied_;
   std::map<std::uint64_t, std::pair<CommandBody, LiveSettings>> pending_;  // id -> (command, applied before)
   std::optional<std::uint64_t> awaiting_;  // our last command, until a sample reflects it
-  int awaiting_budget_ = -1;               // samples left once its ack said "accepted" (-1: no ack yet)
+  int awaiting_budget_ = 0;                // observe() calls it may still take
   std::optional<Notice> notice_;
 };
 

@@ -162,6 +162,24 @@ TEST(ControlSeam, IgnoresSamplesOlderThanItsLastCommand) {
   EXPECT_EQ(seam.pending(), 0u);
 }
 
+TEST(ControlSeam, ASimThatNeverAnswersIsBelievedAgainAfterAWhile) {
+  struct Silent final : VehicleLink {
+    std::uint64_t next = 1;
+    std::optional<Sample> poll(std::vector<Sample>&) override { return Sample{}; }
+    LinkStatus status() const override { return {}; }
+    std::uint64_t submit(const CommandBody&) override { return next++; }
+    std::vector<CommandAck> take_acks() override { return {}; }
+  } link;
+  ControlSeam seam;
+  seam.edited.gains.k_z = 7.0;
+  seam.sync(link);
+  Sample truth;  // the sim still reports k_z = 0 and never applies or answers
+  for (int i = 0; i < ControlSeam::kAwaitWithoutAck; ++i) seam.observe(truth);
+  EXPECT_EQ(seam.edited.gains.k_z, 7.0) << "still waiting for our command";
+  seam.observe(truth);
+  EXPECT_EQ(seam.edited.gains.k_z, 0.0) << "the sim's report wins in the end";
+}
+
 TEST(ControlSeam, PendingCommandsStayBoundedWhenNoAckComes) {
   struct Silent final : VehicleLink {  // a remote that never answers
     std::uint64_t next = 1;
