@@ -52,7 +52,15 @@ add_test(NAME gui.determinism
          COMMAND ${CMAKE_COMMAND} -DSIGHTLINE=$<TARGET_FILE:sightline> -DOUT_DIR=${gui_out}
                  "-DARGS=--size|800x450|--scenario|vertical-kick|--k-z|5|--k-yaw|1|--frames|45"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.cmake)
-set_tests_properties(gui.determinism PROPERTIES LABELS "gui" TIMEOUT 60)
+# Bug: the collision_banner golden showed the checkout's absolute path. The same scenario file
+# in another directory must give the same bytes.
+configure_file(${PROJECT_SOURCE_DIR}/scenarios/collision.yaml ${CMAKE_CURRENT_BINARY_DIR}/elsewhere/a/b/collision.yaml COPYONLY)
+add_test(NAME gui.image_does_not_depend_on_the_checkout_path
+         COMMAND ${CMAKE_COMMAND} -DSIGHTLINE=$<TARGET_FILE:sightline> -DOUT_DIR=${gui_out} -DTAG=checkout_path
+                 "-DARGS=--size|640x360|--scenario|${PROJECT_SOURCE_DIR}/scenarios/collision.yaml|--frames|90"
+                 "-DARGS2=--size|640x360|--scenario|${CMAKE_CURRENT_BINARY_DIR}/elsewhere/a/b/collision.yaml|--frames|90"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism_test.cmake)
+set_tests_properties(gui.determinism gui.image_does_not_depend_on_the_checkout_path PROPERTIES LABELS "gui" TIMEOUT 60)
 
 # Headless without --screenshot writes ./sightline.png and says where.
 add_test(NAME gui.headless_default_screenshot
