@@ -26,6 +26,9 @@ std::vector<CommandBody> commands_for_edits(const LiveSettings& applied, const L
   return out;
 }
 
+SliderRange gain_slider_range(double control_step) { return {0.0, kMaxGainTimesDt / control_step}; }
+SliderRange speed_slider_range() { return {kMinSpeed, kMaxSpeed}; }
+
 Kick make_kick(double vertical_speed, double nudge_deg, int axis) {
   Kick k;
   k.delta_v = Vec3(0, 0, vertical_speed);

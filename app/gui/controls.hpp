@@ -29,6 +29,14 @@ struct LiveSettings {
 // (gains, task, law, speed, pause/resume). Empty if nothing changed.
 std::vector<CommandBody> commands_for_edits(const LiveSettings& applied, const LiveSettings& edited);
 
+// Slider ranges that agree with validation: each end is a value the sim accepts, and nothing
+// past it would be (command_problem). `control_step` is dt, or the control period.
+struct SliderRange {
+  double min, max;
+};
+SliderRange gain_slider_range(double control_step);
+SliderRange speed_slider_range();
+
 // The kick button: `vertical_speed` (m/s) added along e3 and an attitude nudge of `nudge_deg`
 // about body axis `axis` (0: b1, 1: b2, 2: b3).
 Kick make_kick(double vertical_speed, double nudge_deg, int axis);

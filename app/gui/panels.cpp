@@ -27,7 +27,8 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
   ImGui::Separator();
   ImGui::TextUnformatted("Gains (residual damping, 1/s)");
   // The range validation accepts: k * step <= kMaxGainTimesDt.
-  const double kmin = 0.0, kmax = kMaxGainTimesDt / control_step_guess();
+  const SliderRange k = gain_slider_range(control_step_guess());
+  const double kmin = k.min, kmax = k.max;
   const ImGuiSliderFlags log = ImGuiSliderFlags_Logarithmic;
   ImGui::SliderScalar("k_z", ImGuiDataType_Double, &e.gains.k_z, &kmin, &kmax, "%.2f", log);
   ImGui::SliderScalar("k_yaw", ImGuiDataType_Double, &e.gains.k_yaw, &kmin, &kmax, "%.2f", log);
@@ -95,7 +96,8 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
   ImGui::SameLine();
   ImGui::SetNextItemWidth(-1);
   ImGui::SliderInt("##steps", &panel_.step_count, 1, 1000, "%d steps");
-  const double smin = kMinSpeed, smax = kMaxSpeed;  // the range validation accepts
+  const SliderRange sp = speed_slider_range();
+  const double smin = sp.min, smax = sp.max;
   ImGui::SliderScalar("speed", ImGuiDataType_Double, &e.speed, &smin, &smax, "%.2fx", ImGuiSliderFlags_Logarithmic);
 
   ImGui::Separator();

@@ -15,8 +15,6 @@ namespace sightline::gui {
 
 namespace {
 
-constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // fonts-dejavu-core
-
 void apply_style() {
   ImGui::StyleColorsDark();
   ImGuiStyle& s = ImGui::GetStyle();
@@ -34,7 +32,7 @@ void apply_style() {
 
 }  // namespace
 
-UiContext::UiContext(GLFWwindow* window, float font_px) : windowed_(window != nullptr) {
+UiContext::UiContext(GLFWwindow* window, float font_px, const char* font_path) : windowed_(window != nullptr) {
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
@@ -42,9 +40,9 @@ UiContext::UiContext(GLFWwindow* window, float font_px) : windowed_(window != nu
   io.LogFilename = nullptr;
   apply_style();
   // No silent fallback: another font would change every layout and every golden image.
-  if (!std::filesystem::exists(kFontPath) || !io.Fonts->AddFontFromFileTTF(kFontPath, font_px)) {
+  if (!std::filesystem::exists(font_path) || !io.Fonts->AddFontFromFileTTF(font_path, font_px)) {
     ImGui::DestroyContext();
-    throw std::runtime_error(fmt::format("cannot load the GUI font {} (Debian package fonts-dejavu-core)", kFontPath));
+    throw std::runtime_error(fmt::format("cannot load the GUI font {} (Debian package fonts-dejavu-core)", font_path));
   }
   if (window) ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");

@@ -11,7 +11,11 @@ namespace sightline::gui {
 // platform backend. Headless frames get a fixed time step and no mouse.
 class UiContext {
  public:
-  UiContext(GLFWwindow* window, float font_px);  // window == nullptr: headless
+  // The GUI's font (Debian package fonts-dejavu-core).
+  static constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+  // window == nullptr: headless. Throws std::runtime_error if the font cannot be loaded (no
+  // silent fallback: another font changes every layout and every golden image).
+  UiContext(GLFWwindow* window, float font_px, const char* font_path = kFontPath);
   ~UiContext();
   UiContext(const UiContext&) = delete;
   UiContext& operator=(const UiContext&) = delete;

@@ -8,6 +8,9 @@
 #include "app/gui/controls.hpp"
 #include "app/gui/history.hpp"
 #include "app/gui/local_link.hpp"
+#include "app/gui/ui_context.hpp"
+
+#include <imgui.h>
 
 using namespace sightline;
 using namespace sightline::gui;
@@ -38,6 +41,24 @@ TEST(CommandsForEdits, EachChangedGroupBecomesOneCommandInOrder) {
   b.paused = false;
   a.paused = true;
   EXPECT_NE(std::get_if<Resume>(&commands_for_edits(a, b).back()), nullptr);
+}
+
+// Bug: the sliders ended at k = 50 and speed 0.05-20 while validation takes k dt <= 0.5 and
+// speed 0.01-1000: whole accepted ranges were out of reach. Now each end is accepted, and
+// just past it is refused.
+TEST(SliderRanges, EndsAreTheLimitsValidationAccepts) {
+  for (double step : {1e-4, 1e-3, 0.004, 0.05}) {
+    const SliderRange k = gain_slider_range(step);
+    EXPECT_FALSE(command_problem(SetGains{{k.max, k.max, k.max}}, step)) << step;
+    EXPECT_FALSE(command_problem(SetGains{{k.min, k.min, k.min}}, step)) << step;
+    EXPECT_TRUE(command_problem(SetGains{{k.max * (1 + 1e-9), 0, 0}}, step)) << step;
+    EXPECT_TRUE(command_problem(SetGains{{-1e-12, 0, 0}}, step)) << step;
+  }
+  const SliderRange sp = speed_slider_range();
+  EXPECT_FALSE(command_problem(SetSpeed{sp.min}, 1e-3));
+  EXPECT_FALSE(command_problem(SetSpeed{sp.max}, 1e-3));
+  EXPECT_TRUE(command_problem(SetSpeed{sp.min * (1 - 1e-9)}, 1e-3));
+  EXPECT_TRUE(command_problem(SetSpeed{sp.max * (1 + 1e-9)}, 1e-3));
 }
 
 TEST(MakeKick, VerticalSpeedAndNudgeAboutTheChosenAxis) {
@@ -234,6 +255,18 @@ TEST(SteppedLink, AdvancesAFixedNumberOfStepsPerFrame) {
   EXPECT_EQ(link.session().steps(), 1007u);
   fresh.clear();
   EXPECT_TRUE(link.poll(fresh)->paused);
+}
+
+// Bug: a missing font quietly fell back to ImGui's own, changing every layout and golden.
+TEST(UiContext, AMissingFontIsAnErrorThatNamesIt) {
+  try {
+    UiContext ui(nullptr, 13.0f, "/nonexistent/DejaVuSans.ttf");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/DejaVuSans.ttf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fonts-dejavu-core"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ImGui::GetCurrentContext(), nullptr) << "nothing left behind";
 }
 
 TEST(History, BoundedAndOrdered) {
