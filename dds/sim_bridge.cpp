@@ -91,6 +91,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     // A sample written before its reader matched would reach it only through the durability
     // history; holding the first write until the readers are there makes "every sample" hold.
     while (opts_.hold_for_readers > 0 && !stop_.load(std::memory_order_acquire) &&
+           !finishing_.load(std::memory_order_acquire) &&
            !wait_for_readers(opts_.hold_for_readers, std::chrono::milliseconds(50))) {
     }
     std::vector<Sample> batch;
