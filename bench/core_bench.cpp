@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/csv.hpp"
+#include "core/session.hpp"
 #include "core/simulation.hpp"
 #include "core/vc_solver.hpp"
 
@@ -65,6 +66,35 @@ void BM_BatchOrbit10s(benchmark::State& st) {
   st.counters["real_time_factor"] = benchmark::Counter(sim_time, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BatchOrbit10s)->Unit(benchmark::kMillisecond);
+
+// The same 10 s through the one driver as sightline-sim batch runs it: a Session stepped in
+// chunks of 1024, every Sample (status included) through the ring to a lossless reader on the
+// same thread.
+void BM_SessionBatchOrbit10s(benchmark::State& st) {
+  const Scenario s = builtin_scenario("orbit");
+  SessionOptions o;
+  o.realtime = false;
+  o.stop_at_duration = true;
+  o.ring_capacity = 4096;
+  o.ring_staging = 256;
+  double sim_time = 0;
+  std::vector<Sample> out;
+  out.reserve(2048);
+  for (auto _ : st) {
+    Session session(s, o);
+    SampleRing::Cursor c = session.samples().lossless_cursor();
+    while (!session.done()) {
+      session.advance(0.0, 1024);
+      out.clear();
+      session.samples().read(c, out);
+      benchmark::DoNotOptimize(out.data());
+    }
+    sim_time += session.simulation().time();
+    session.samples().release(c);
+  }
+  st.counters["real_time_factor"] = benchmark::Counter(sim_time, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SessionBatchOrbit10s)->Unit(benchmark::kMillisecond);
 
 void BM_CsvRow(benchmark::State& st) {
   Simulation sim(builtin_scenario("orbit"));
