@@ -8,7 +8,8 @@
 //   lateness - p99 of the real-time Runner's step start vs its deadline (Sample::lateness_p99), with DDS
 //              off and with DDS on (SimBridge + a reliable subscriber) over the same duration.
 // Usage: dds_latency_bench [--seconds S] [--domain N] [--poll-us US] [latency|lateness|all]
-//   --poll-us: DdsOptions::publish_poll for the latency runs (default: the DdsOptions default, 100)
+//   --poll-us: DdsOptions::publish_poll for the latency runs: the longest the event-driven
+//              publisher sleeps with nothing new (default: the DdsOptions default)
 #include <algorithm>
 #include <atomic>
 #include <chrono>

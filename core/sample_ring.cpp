@@ -1,11 +1,26 @@
 #include "core/sample_ring.hpp"
 
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <stdexcept>
 #include <thread>
 
 namespace sightline {
+
+namespace {
+
+// The futex word is the atomic's own 32 bits (std::atomic<uint32_t> is lock-free and
+// layout-compatible on Linux). Private: the ring is never shared between processes.
+long futex(const std::atomic<std::uint32_t>& word, int op, std::uint32_t value, const timespec* timeout) {
+  return syscall(SYS_futex, reinterpret_cast<const std::uint32_t*>(&word), op, value, timeout, nullptr, 0);
+}
+
+}  // namespace
 
 SampleRing::SampleRing(std::size_t capacity, std::size_t staging)
     : slots_(std::max<std::size_t>(capacity, 1)),
@@ -21,9 +36,16 @@ void SampleRing::push(const Sample& s) {
   }
   staging_[(staged_first_ + staged_) % staging_.size()] = s;
   ++staged_;
-  std::unique_lock lock(mutex_, std::try_to_lock);
-  if (lock) move_staged_in();
-  writer_locked_out_.store(!lock, std::memory_order_relaxed);
+  bool moved = false;
+  {
+    std::unique_lock lock(mutex_, std::try_to_lock);
+    if (lock) {
+      move_staged_in();
+      moved = true;
+    }
+    writer_locked_out_.store(!lock, std::memory_order_relaxed);
+  }
+  if (moved) wake_readers();  // after unlocking: the woken reader's first step is to lock
 }
 
 void SampleRing::push_waiting(const Sample& s, const std::atomic<bool>& abandon) {
@@ -60,10 +82,25 @@ void SampleRing::release(Cursor& c) {
   c.lossless_slot = -1;
 }
 
+bool SampleRing::try_flush() {
+  if (staged_ == 0 && gap_ == 0) return true;
+  {
+    std::unique_lock lock(mutex_, std::try_to_lock);
+    if (!lock) return false;
+    move_staged_in();
+    writer_locked_out_.store(false, std::memory_order_relaxed);
+  }
+  wake_readers();
+  return true;
+}
+
 void SampleRing::flush() {
-  std::lock_guard lock(mutex_);
-  move_staged_in();
-  writer_locked_out_.store(false, std::memory_order_relaxed);
+  {
+    std::lock_guard lock(mutex_);
+    move_staged_in();
+    writer_locked_out_.store(false, std::memory_order_relaxed);
+  }
+  wake_readers();
 }
 
 void SampleRing::move_staged_in() {
@@ -83,6 +120,28 @@ void SampleRing::move_staged_in() {
   }
   staged_first_ = 0;
   written_.store(head_, std::memory_order_release);
+}
+
+void SampleRing::wake_readers() const {
+  epoch_.fetch_add(1, std::memory_order_seq_cst);
+  if (sleepers_.load(std::memory_order_seq_cst) > 0) futex(epoch_, FUTEX_WAKE_PRIVATE, INT_MAX, nullptr);
+}
+
+bool SampleRing::wait_for_new(const Cursor& c, std::chrono::microseconds timeout) const {
+  sleepers_.fetch_add(1, std::memory_order_seq_cst);
+  // Read the word before checking, so a move-in after the check changes it and the futex
+  // returns at once instead of sleeping through it.
+  const std::uint32_t seen = epoch_.load(std::memory_order_seq_cst);
+  bool fresh = written_.load(std::memory_order_acquire) > c.next;
+  if (!fresh) {
+    const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+    const timespec ts{static_cast<time_t>(s.count()),
+                      static_cast<long>(std::chrono::duration_cast<std::chrono::nanoseconds>(timeout - s).count())};
+    futex(epoch_, FUTEX_WAIT_PRIVATE, seen, &ts);
+    fresh = written_.load(std::memory_order_acquire) > c.next;
+  }
+  sleepers_.fetch_sub(1, std::memory_order_seq_cst);
+  return fresh;
 }
 
 SampleRing::Cursor SampleRing::cursor(bool latest) const {

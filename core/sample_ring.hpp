@@ -8,6 +8,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <vector>
@@ -30,6 +31,9 @@ class SampleRing {
   void push_waiting(const Sample& s, const std::atomic<bool>& abandon);
   // Writer: moves staged samples in, waiting for the lock (call once the sim has stopped).
   void flush();
+  // Writer: moves staged samples in if the lock is free; true when nothing is left staged. A
+  // writer about to go idle calls it, so its last sample does not wait for a next push.
+  bool try_flush();
 
   struct Cursor {
     std::uint64_t next = 0;  // ring position of the next sample to read
@@ -52,6 +56,12 @@ class SampleRing {
   std::size_t read(Cursor& c, std::vector<Sample>& out, std::size_t max = SIZE_MAX) const;
   static constexpr std::size_t kReadChunk = 128;
 
+  // Reader: sleeps until the writer moves in a sample this cursor has not read, wake_readers()
+  // is called, or `timeout` passes; true if there is something to read. The writer pays one
+  // atomic increment per push, plus a futex wake (no wait, ever) only while someone sleeps.
+  bool wait_for_new(const Cursor& c, std::chrono::microseconds timeout) const;
+  void wake_readers() const;  // any thread: every wait_for_new() returns now
+
   std::uint64_t written() const { return written_.load(std::memory_order_acquire); }
   std::uint64_t dropped_in_staging() const { return staging_dropped_.load(std::memory_order_relaxed); }
   std::size_t capacity() const { return slots_.size(); }
@@ -69,6 +79,9 @@ class SampleRing {
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> staging_dropped_{0};
   std::atomic<bool> writer_locked_out_{false};  // the writer's last try_lock failed
+  // wait_for_new()/wake: a futex word bumped on every move-in, and the number of sleepers.
+  mutable std::atomic<std::uint32_t> epoch_{0};
+  mutable std::atomic<int> sleepers_{0};
   static constexpr std::uint64_t kFree = UINT64_MAX;
   // Next position of each lossless cursor (kFree: slot unused); written by its reader.
   mutable std::atomic<std::uint64_t> lossless_next_[kMaxLossless] = {kFree, kFree, kFree, kFree};

@@ -204,7 +204,8 @@ bool Session::done() const {
 
 void Session::wait_for_work(std::chrono::steady_clock::time_point deadline) {
   // Bounded, so that a clock jump or a lost notification costs at most 100 ms.
-  deadline = std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
+  const auto now = std::chrono::steady_clock::now();
+  deadline = std::min(deadline, now + (ring_.try_flush() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(1)));
   std::unique_lock lock(queue_mutex_);
   queue_cv_.wait_until(lock, deadline, [&] { return stop_.load(std::memory_order_relaxed) || !queue_.empty(); });
 }

@@ -68,7 +68,10 @@ class Session {
   // Clock time at which the next step is due (<= now: due now); kInf: none until a command.
   double next_due(double now) const;
   bool done() const;
-  // Sleeps until `deadline`, a queued command or request_stop().
+  // Sleeps until `deadline`, a queued command or request_stop(). Before sleeping it makes sure
+  // the last sample is in the ring, not staged behind a reader's lock (otherwise, paused, the
+  // status a command just changed would never reach a reader): if the lock is busy it sleeps
+  // at most 1 ms and tries again on the next call.
   void wait_for_work(std::chrono::steady_clock::time_point deadline);
   // End of the run: flushes the ring and refuses whatever is still queued.
   void finish();

@@ -19,10 +19,10 @@ struct DdsOptions {
   // Participant profile of the QoS file: "sightline_participant" (SHM on the host + UDPv4, the
   // default when empty) or "sightline_participant_udp" (UDPv4 only).
   std::string participant_profile;
-  // Sim side: how long the publisher thread sleeps when the ring holds nothing new. Bounds the
-  // added step-to-wire latency (measured step-to-callback median: 100 us -> 135-190 us at ~12%
-  // of a core for a 1 kHz sim; 20 us -> 95-145 us at ~27%); the sim thread never waits on it.
-  std::chrono::microseconds publish_poll{100};
+  // Sim side: the publisher thread sleeps until the sim thread pushes a sample (a futex wake,
+  // SampleRing::wait_for_new); this only bounds a sleep with nothing new, so that the ack of a
+  // command refused at apply time (no sample follows it) goes out within it.
+  std::chrono::microseconds publish_poll{2000};
 };
 
 }  // namespace sightline::net

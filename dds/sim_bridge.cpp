@@ -48,6 +48,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
 
   ~Impl() override {
     stop_.store(true, std::memory_order_release);
+    ring_.wake_readers();
     if (publisher_.joinable()) publisher_.join();
     ring_.release(cursor_);
     part_.delete_endpoints();  // no listener call after this returns
@@ -66,6 +67,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
 
   void finish() {
     finishing_.store(true, std::memory_order_release);
+    ring_.wake_readers();
     if (publisher_.joinable()) publisher_.join();
     ring_.release(cursor_);
     // Reliable subscribers get everything before the writer goes away.
@@ -87,7 +89,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   }
 
   void publish_loop() {
-    prctl(PR_SET_TIMERSLACK, 10000UL);  // 10 us: sleeps of publish_poll stay close to it
+    prctl(PR_SET_TIMERSLACK, 1000UL);  // 1 us: the wake-up after a push is not delayed by slack
     // A sample written before its reader matched would reach it only through the durability
     // history; holding the first write until the readers are there makes "every sample" hold.
     while (opts_.hold_for_readers > 0 && !stop_.load(std::memory_order_acquire) &&
@@ -116,7 +118,9 @@ struct SimBridge::Impl : fdds::DataReaderListener {
       const bool acked = answer_applied();
       if (n == 0 && !acked) {
         if (finishing) break;  // everything written before finish() has been published
-        std::this_thread::sleep_for(opts_.publish_poll);
+        // Event-driven: the sim thread's next push wakes us (publish_poll only bounds the sleep,
+        // for acks of commands refused without a new sample, and for stop).
+        ring_.wait_for_new(cursor_, opts_.publish_poll);
       }
     }
     answer_applied();
