@@ -83,6 +83,15 @@ Sample frame(VehicleLink& link, ControlSeam& seam) {
 }
 
 const Gains& sim_gains(const SteppedLink& link) { return link.session().simulation().scenario().gains; }
+
+// A remote sim that never applies or answers anything.
+struct SilentLink final : VehicleLink {
+  std::uint64_t next = 1;
+  std::optional<Sample> poll(std::vector<Sample>&) override { return Sample{}; }
+  LinkStatus status() const override { return {}; }
+  std::uint64_t submit(const CommandBody&) override { return next++; }
+  std::vector<CommandAck> take_acks() override { return {}; }
+};
 }  // namespace
 
 TEST(ControlSeam, AcceptedGainEditReachesTheSimulation) {
@@ -184,13 +193,7 @@ TEST(ControlSeam, IgnoresSamplesOlderThanItsLastCommand) {
 }
 
 TEST(ControlSeam, ASimThatNeverAnswersIsBelievedAgainAfterAWhile) {
-  struct Silent final : VehicleLink {
-    std::uint64_t next = 1;
-    std::optional<Sample> poll(std::vector<Sample>&) override { return Sample{}; }
-    LinkStatus status() const override { return {}; }
-    std::uint64_t submit(const CommandBody&) override { return next++; }
-    std::vector<CommandAck> take_acks() override { return {}; }
-  } link;
+  SilentLink link;
   ControlSeam seam;
   seam.edited.gains.k_z = 7.0;
   seam.sync(link);
@@ -202,13 +205,7 @@ TEST(ControlSeam, ASimThatNeverAnswersIsBelievedAgainAfterAWhile) {
 }
 
 TEST(ControlSeam, PendingCommandsStayBoundedWhenNoAckComes) {
-  struct Silent final : VehicleLink {  // a remote that never answers
-    std::uint64_t next = 1;
-    std::optional<Sample> poll(std::vector<Sample>&) override { return Sample{}; }
-    LinkStatus status() const override { return {}; }
-    std::uint64_t submit(const CommandBody&) override { return next++; }
-    std::vector<CommandAck> take_acks() override { return {}; }
-  } link;
+  SilentLink link;
   ControlSeam seam;
   for (int i = 0; i < 10000; ++i) seam.send(link, StepOnce{1});
   EXPECT_EQ(seam.pending(), ControlSeam::kMaxPending);
