@@ -2,6 +2,9 @@
 add_library(sightline_app_options STATIC sim_options.cpp shutdown.cpp)
 target_link_libraries(sightline_app_options PUBLIC sightline_core CLI11::CLI11 PRIVATE sightline_warnings)
 
+add_executable(sightline-compare sightline_compare.cpp)
+target_link_libraries(sightline-compare PRIVATE sightline_app_options sightline_warnings)
+
 add_executable(sightline-sim sightline_sim.cpp)
 target_link_libraries(sightline-sim PRIVATE sightline_app_options sightline_warnings)
 if(SIGHTLINE_WITH_DDS)

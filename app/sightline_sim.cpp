@@ -276,10 +276,11 @@ int main(int argc, char** argv) {
     std::FILE* out = o.csv == "-" ? stderr : stdout;
     const double t = double(sum.steps) * sc.sim.dt;
     fmt::print(out,
-               "scenario {}  law {}  dt {} s  gains k_z {} k_yaw {} k_pitch {}\n"
+               "scenario {}  law {}  dt {} s  gains {}{}\n"
                "simulated {:.3f} s in {} steps, {:.3f} s wall ({:.0f}x real time){}\n"
                "max e_pt {:.3e}  max e_z {:.3e}  max |mu| {:.3e}  min rho {:.4f}  min |s3| {:.4f}\n",
-               sc.name, law_name(sc.sim.law), sc.sim.dt, sc.gains.k_z, sc.gains.k_yaw, sc.gains.k_pitch,
+               sc.name, law_name(sc.sim.law), sc.sim.dt, describe_gains(sc.sim.law, sc.gains),
+               sc.disturbance.none() ? std::string() : "  wind " + describe_disturbance(sc.disturbance),
                t, sum.steps, wall, wall > 0 ? t / wall : 0.0,
                csv ? fmt::format(", {} rows -> {}", csv->rows(), o.csv) : std::string(),
                sum.max_e_pt, sum.max_e_z, sum.max_mu, sum.min_rho, sum.min_s3);

@@ -12,10 +12,24 @@ void add_scenario_options(CLI::App& app, ScenarioOptions& o) {
   for (std::string_view b : kBuiltinScenarios) builtins += std::string(b) + " | ";
   app.add_option("--scenario", o.scenario, builtins + "PATH.yaml (schema: README, 'Scenario files')")
       ->capture_default_str();
-  app.add_option("--law", o.law, "control law: " + law_list() + " (default: the scenario's, vnhc)");
-  app.add_option("--k-z", o.k_z, "altitude residual damping k_z >= 0 [1/s] (default: scenario, 0)");
-  app.add_option("--k-yaw", o.k_yaw, "yaw residual damping k_yaw >= 0 [1/s] (default: scenario, 0)");
-  app.add_option("--k-pitch", o.k_pitch, "pitch residual damping k_pitch >= 0 [1/s] (default: scenario, 0)");
+  app.add_option("--law", o.law,
+                 fmt::format("control law: {} (default: the scenario's sim.law; a built-in scenario "
+                             "flies {})", law_list(), law_name(o.default_law)));
+  for (int i = 0; i < kGainCount; ++i) {
+    const GainSpec& g = kGainSpecs[i];
+    std::string laws;
+    for (LawKind k : kAllLaws)
+      if (law_uses(k, g)) laws += (laws.empty() ? "" : ", ") + std::string(law_name(k));
+    app.add_option(cli_flag(g), o.gains[i],
+                   fmt::format("{} >= 0 [{}]; used by {} (default: the scenario's, else the law's)",
+                               g.meaning, unit_text(g.unit), laws))
+        ->group("Gains");
+  }
+  app.add_option("--wind", o.wind, "constant wind force X,Y,Z, world frame [N] (the law does not see it)")
+      ->delimiter(',')->expected(3)->group("Disturbance");
+  app.add_option("--gust", o.gust, "gust amplitude X,Y,Z [N]: adds gust * sin(2 pi f t)")
+      ->delimiter(',')->expected(3)->group("Disturbance");
+  app.add_option("--gust-frequency", o.gust_frequency, "gust frequency f [Hz]")->group("Disturbance");
   app.add_option("--dt", o.dt, "physics step [s] (default: scenario, 0.001)");
   app.add_option("--duration", o.duration, "simulated time [s] (default: scenario, 10)");
   app.add_option("--control-period", o.control_period,
@@ -29,14 +43,26 @@ Scenario resolve_scenario(const ScenarioOptions& o) {
     if (!std::isfinite(v)) throw ConfigError(fmt::format("{}: must be a finite number, got {}", flag, v));
     return v;
   };
+  for (int i = 0; i < kGainCount; ++i)
+    if (o.gains[i]) {
+      s.gains.*kGainSpecs[i].field = finite(cli_flag(kGainSpecs[i]).c_str(), *o.gains[i]);
+      s.gains_given |= 1u << i;
+    }
   if (o.law) {
     const auto law = parse_law(*o.law);
     if (!law) throw ConfigError(fmt::format("--law: unknown law '{}' ({})", *o.law, law_list()));
-    s.sim.law = *law;
+    choose_law(s, *law);
+  } else if (is_builtin_scenario(o.scenario)) {
+    choose_law(s, o.default_law);
+  } else {
+    choose_law(s, s.sim.law);  // flags' gains over the file's law defaults
   }
-  if (o.k_z) s.gains.k_z = finite("--k-z", *o.k_z);
-  if (o.k_yaw) s.gains.k_yaw = finite("--k-yaw", *o.k_yaw);
-  if (o.k_pitch) s.gains.k_pitch = finite("--k-pitch", *o.k_pitch);
+  const auto vec3 = [&](const char* flag, const std::vector<double>& v) {
+    return Vec3(finite(flag, v[0]), finite(flag, v[1]), finite(flag, v[2]));
+  };
+  if (!o.wind.empty()) s.disturbance.force = vec3("--wind", o.wind);
+  if (!o.gust.empty()) s.disturbance.gust_amplitude = vec3("--gust", o.gust);
+  if (o.gust_frequency) s.disturbance.gust_frequency = finite("--gust-frequency", *o.gust_frequency);
   if (o.dt) s.sim.dt = finite("--dt", *o.dt);
   if (o.duration) s.sim.duration = finite("--duration", *o.duration);
   if (o.control_period) s.sim.control_period = finite("--control-period", *o.control_period);

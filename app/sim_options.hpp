@@ -1,9 +1,12 @@
-// The scenario, law and gain flags shared by sightline-sim and sightline (DESIGN.md Sec. 3).
-// Flags not given leave the scenario's own values (which default to the paper's).
+// The scenario, law, gain and wind flags shared by sightline-sim, sightline-compare and sightline
+// (DESIGN.md Sec. 3). Flags not given leave the scenario's own values; gains neither the file nor
+// a flag gives follow the law's defaults (default_gains).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -15,11 +18,15 @@ namespace sightline::app {
 struct ScenarioOptions {
   std::string scenario = "orbit";
   std::optional<std::string> law;
-  std::optional<double> k_z, k_yaw, k_pitch;
+  LawKind default_law = LawKind::Vnhc;  // for a built-in scenario flown without --law
+  std::array<std::optional<double>, kGainCount> gains;  // one per kGainSpecs row
   std::optional<double> dt, duration, control_period;
+  std::vector<double> wind, gust;  // 3 numbers each when given
+  std::optional<double> gust_frequency;
 };
 
-// Registers --scenario, --law, --k-z, --k-yaw, --k-pitch, --dt, --duration, --control-period.
+// Registers --scenario, --law, one flag per gain (--k-z, --k-roll, --lambda-z, --k-position, ...),
+// --dt, --duration, --control-period, --wind, --gust, --gust-frequency.
 void add_scenario_options(CLI::App& app, ScenarioOptions& o);
 
 // Loads the scenario and applies the flags; throws ConfigError naming the flag and value.

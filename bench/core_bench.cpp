@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/csv.hpp"
+#include "core/lee_se3.hpp"
 #include "core/session.hpp"
 #include "core/simulation.hpp"
 #include "core/vc_solver.hpp"
@@ -10,29 +11,44 @@
 namespace sightline {
 namespace {
 
+// One RK4 step of the closed loop (the law at all four stages) on the vertical kick, each law
+// with its defaults (vnhc with k_z = 5, as in the paper's Figs. 3-7). Budgets (issue 8): each
+// VNHC law <= 2 us, lee-se3 <= 1 us.
 void step_with(benchmark::State& st, LawKind law) {
   Scenario s = builtin_scenario("vertical-kick");
-  s.gains = {5.0, 1.0, 1.0};
-  s.sim.law = law;
-  s.sim.duration = 1e6;
-  const LawContext c{s.vehicle, s.task, s.gains};
+  choose_law(s, law);
+  if (law == LawKind::Vnhc || law == LawKind::VnhcGeneric) s.gains.k_z = 5.0;
+  const LawContext c{s.vehicle, s.task, s.gains, orbit_reference_through(initial_state(s), s.task)};
   const State x0 = initial_state(s);
   State x = x0;
   std::int64_t n = 0;
+  double t = 0;
+  const auto calm = [](double) { return Vec3::Zero().eval(); };
   for (auto _ : st) {
-    rk4_step(x, 1e-3, s.vehicle, [&](const KinematicState<double>& k) { return compute_inputs(law, k, c); });
+    rk4_step(x, t, 1e-3, s.vehicle,
+             [&](const KinematicState<double>& k, double tk) { return compute_inputs(law, k, c, tk); }, calm);
     benchmark::DoNotOptimize(x);
-    if (++n == 1000) {  // stay near the orbit, inside the regular set
+    t += 1e-3;
+    if (++n == 1000) {  // stay near the orbit, inside the regular set (the paper's law leaves it)
       x = x0;
       n = 0;
+      t = 0;
     }
   }
 }
 
 void BM_Rk4Step_ClosedForm(benchmark::State& st) { step_with(st, LawKind::Vnhc); }
 void BM_Rk4Step_Generic(benchmark::State& st) { step_with(st, LawKind::VnhcGeneric); }
+void BM_Rk4Step_LevelClosedForm(benchmark::State& st) { step_with(st, LawKind::VnhcLevel); }
+void BM_Rk4Step_LevelGeneric(benchmark::State& st) { step_with(st, LawKind::VnhcLevelGeneric); }
+void BM_Rk4Step_Attract(benchmark::State& st) { step_with(st, LawKind::VnhcAttract); }
+void BM_Rk4Step_LeeSe3(benchmark::State& st) { step_with(st, LawKind::LeeSe3); }
 BENCHMARK(BM_Rk4Step_ClosedForm);
 BENCHMARK(BM_Rk4Step_Generic);
+BENCHMARK(BM_Rk4Step_LevelClosedForm);
+BENCHMARK(BM_Rk4Step_LevelGeneric);
+BENCHMARK(BM_Rk4Step_Attract);
+BENCHMARK(BM_Rk4Step_LeeSe3);
 
 void BM_GenericSolve(benchmark::State& st) {
   const Scenario s = builtin_scenario("vertical-kick");

@@ -3,6 +3,9 @@ add_library(sightline_core STATIC
   command.cpp
   csv.cpp
   laws.cpp
+  lee_se3.cpp
+  gains.cpp
+  comparison.cpp
   metrics.cpp
   runner.cpp
   sample_ring.cpp

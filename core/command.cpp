@@ -9,7 +9,8 @@ namespace sightline {
 
 std::string_view command_name(const CommandBody& body) {
   static constexpr std::string_view names[] = {"set-gains", "set-task", "reset", "reset", "set-law",
-                                               "pause",     "resume",   "step",  "speed", "kick"};
+                                               "pause",     "resume",   "step",  "speed", "kick",
+                                               "wind"};
   static_assert(std::size(names) == std::variant_size_v<CommandBody>);
   return names[body.index()];
 }
@@ -33,7 +34,8 @@ namespace {
 
 struct Checker {
   double dt;
-  std::optional<std::string> operator()(const SetGains& c) const { return gains_problem(c.gains, dt); }
+  LawKind law;
+  std::optional<std::string> operator()(const SetGains& c) const { return gains_problem(c.gains, dt, law); }
   std::optional<std::string> operator()(const SetTask& c) const { return task_problem(c.task); }
   std::optional<std::string> operator()(const ResetScenario& c) const {
     try {
@@ -72,12 +74,15 @@ struct Checker {
       return fmt::format("kick.delta_angle must be at most {} rad, got {}", kMaxKickAngle, c.kick.delta_angle.norm());
     return std::nullopt;
   }
+  std::optional<std::string> operator()(const SetDisturbance& c) const {
+    return disturbance_problem(c.disturbance, dt);
+  }
 };
 
 }  // namespace
 
-std::optional<std::string> command_problem(const CommandBody& c, double dt) {
-  return std::visit(Checker{dt}, c);
+std::optional<std::string> command_problem(const CommandBody& c, double dt, LawKind law) {
+  return std::visit(Checker{dt, law}, c);
 }
 
 }  // namespace sightline

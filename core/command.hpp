@@ -23,9 +23,10 @@ struct Resume {};
 struct StepOnce { std::uint32_t count = 1; };  // while paused: advance this many steps (ignored while running)
 struct SetSpeed { double speed = 1.0; };       // real-time multiplier
 struct ApplyKick { Kick kick; };
+struct SetDisturbance { Disturbance disturbance; };  // the wind from now on (gust phase: sim time)
 
 using CommandBody = std::variant<SetGains, SetTask, ResetScenario, ResetNamed, SetLaw, Pause, Resume,
-                                 StepOnce, SetSpeed, ApplyKick>;
+                                 StepOnce, SetSpeed, ApplyKick, SetDisturbance>;
 
 struct Command {
   std::uint64_t id = 0;
@@ -47,9 +48,10 @@ inline constexpr double kMaxKickSpeed = 10.0;   // m/s
 inline constexpr double kMaxKickAngle = 1.0;    // rad
 inline constexpr std::uint32_t kMaxStepCount = 1000000;
 
-// Why `c` cannot be applied to a simulation whose control step (control_step()) is `step`;
-// nullopt if it can. A ResetNamed is checked by resolving it (resolve_named_reset).
-std::optional<std::string> command_problem(const CommandBody& c, double step);
+// Why `c` cannot be applied to a simulation whose control step (control_step()) is `step` and
+// whose law is `law`; nullopt if it can. A ResetNamed is checked by resolving it
+// (resolve_named_reset). A SetLaw is checked against the gains in force when it is applied.
+std::optional<std::string> command_problem(const CommandBody& c, double step, LawKind law);
 
 // The scenario a ResetNamed names: a built-in, or a YAML file given relative to the sim's
 // working directory, without ".." (a remote peer does not choose arbitrary files on this host).

@@ -1,5 +1,6 @@
 #include "core/laws.hpp"
 
+#include "core/lee_se3.hpp"
 #include "core/pointing_task.hpp"
 #include "core/vc_solver.hpp"
 
@@ -18,7 +19,34 @@ std::string law_list() {
 }
 
 std::string_view law_name(LawKind law) {
-  return law == LawKind::Vnhc ? "vnhc" : "vnhc-generic";
+  switch (law) {
+    case LawKind::Vnhc: return "vnhc";
+    case LawKind::VnhcGeneric: return "vnhc-generic";
+    case LawKind::VnhcLevel: return "vnhc-level";
+    case LawKind::VnhcLevelGeneric: return "vnhc-level-generic";
+    case LawKind::VnhcAttract: return "vnhc-attract";
+    case LawKind::LeeSe3: return "lee-se3";
+  }
+  return "?";
+}
+
+bool stabilizes_zero_dynamics(LawKind law) { return law != LawKind::Vnhc && law != LawKind::VnhcGeneric; }
+
+std::string_view law_summary(LawKind law) {
+  switch (law) {
+    case LawKind::Vnhc:
+    case LawKind::VnhcGeneric:
+      return "the paper's law: tau1 = 0 leaves the roll about b1 free (unstable zero dynamics), "
+             "rates damped, errors stay";
+    case LawKind::VnhcLevel:
+    case LawKind::VnhcLevelGeneric:
+      return "roll held level through tau1 (zero dynamics stabilized); rates damped, errors stay";
+    case LawKind::VnhcAttract:
+      return "errors converge (configuration level), roll held level (zero dynamics stabilized)";
+    case LawKind::LeeSe3:
+      return "tracks the orbit as a position reference; b1 on the line of sight only on the orbit";
+  }
+  return "";
 }
 
 // Derivation (v_i = b_i'v, s_i = e3'b_i, rho = |p - p*|, rho' = p_hat'v, b_i' = (R Omega) x b_i):
@@ -64,8 +92,56 @@ Inputs vnhc_generic(const KinematicState<double>& x, const LawContext& c, double
   return s.u;
 }
 
-Inputs compute_inputs(LawKind law, const KinematicState<double>& x, const LawContext& c) {
-  return law == LawKind::Vnhc ? vnhc_closed_form(x, c) : vnhc_generic(x, c);
+// tau1 from the roll residual mu_roll = s2' + lambda_roll s2 (core/pointing_task.hpp). The
+// paper's three residuals do not involve tau1 (their rows of A have a zero tau1 column), so
+// (f, tau2, tau3) are the paper's; then, with s_i' = e3'b_i',
+//   s1' = Omega3 s2 - Omega2 s3,  s2' = Omega1 s3 - Omega3 s1,  s3' = Omega2 s1 - Omega1 s2,
+//   mu_roll' = Omega1' s3 + Omega1 s3' - Omega3' s1 - Omega3 s1' + lambda_roll s2'
+// with J1 Omega1' = tau1 - (J3 - J2) Omega2 Omega3 and Omega3' from the tau3 just found.
+// Setting mu_roll' = -k_roll mu_roll and solving for tau1 (s3 != 0 on the regular set):
+Inputs vnhc_level_closed_form(const KinematicState<double>& x, const LawContext& c) {
+  Inputs u = vnhc_closed_form(x, c);
+  const Vec3& J = c.vehicle.inertia;
+  const double s1 = x.R(2, 0), s2 = x.R(2, 1), s3 = x.R(2, 2);
+  const double w1 = x.omega.x(), w2 = x.omega.y(), w3 = x.omega.z();
+  const double s1_dot = w3 * s2 - w2 * s3, s2_dot = w1 * s3 - w3 * s1, s3_dot = w2 * s1 - w1 * s2;
+  const double w3_dot = (u.tau.z() - (J.y() - J.x()) * w1 * w2) / J.z();
+  const double mu_roll = s2_dot + c.gains.lambda_roll * s2;
+  const double w1_dot = (-c.gains.k_roll * mu_roll - w1 * s3_dot + w3_dot * s1 + w3 * s1_dot -
+                         c.gains.lambda_roll * s2_dot) / s3;
+  u.tau.x() = J.x() * w1_dot + (J.z() - J.y()) * w2 * w3;
+  return u;
+}
+
+Inputs vnhc_level_generic(const KinematicState<double>& x, const LawContext& c, double* cond) {
+  const LevelPointingTask task{c.task, c.gains.lambda_roll};
+  const Gains& g = c.gains;
+  const auto s = solve_virtual_constraint(task, x, c.vehicle,
+                                          Eigen::Vector4d(g.k_z, g.k_yaw, g.k_pitch, g.k_roll));
+  if (cond) *cond = s.cond;
+  return s.u;
+}
+
+Inputs vnhc_attract(const KinematicState<double>& x, const LawContext& c, double* cond) {
+  const Gains& g = c.gains;
+  const AttractivePointingTask task{
+      c.task, Eigen::Vector4d(g.lambda_z, g.lambda_yaw, g.lambda_pitch, g.lambda_roll)};
+  const auto s = solve_virtual_constraint(task, x, c.vehicle,
+                                          Eigen::Vector4d(g.k_z, g.k_yaw, g.k_pitch, g.k_roll));
+  if (cond) *cond = s.cond;
+  return s.u;
+}
+
+Inputs compute_inputs(LawKind law, const KinematicState<double>& x, const LawContext& c, double t) {
+  switch (law) {
+    case LawKind::Vnhc: return vnhc_closed_form(x, c);
+    case LawKind::VnhcGeneric: return vnhc_generic(x, c);
+    case LawKind::VnhcLevel: return vnhc_level_closed_form(x, c);
+    case LawKind::VnhcLevelGeneric: return vnhc_level_generic(x, c);
+    case LawKind::VnhcAttract: return vnhc_attract(x, c);
+    case LawKind::LeeSe3: return lee_se3(x, c.vehicle, c.task, c.gains, c.reference, t);
+  }
+  return vnhc_closed_form(x, c);
 }
 
 }  // namespace sightline

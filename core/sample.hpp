@@ -32,6 +32,7 @@ struct Sample {
   Gains gains;
   Task task;
   RegularityLimits limits;
+  Disturbance disturbance;  // the wind in force (the law does not see it)
 
   // The session.
   SampleKind kind = SampleKind::Start;

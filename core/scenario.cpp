@@ -5,10 +5,13 @@
 #include <fstream>
 #include <numbers>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
+
+#include "core/lee_se3.hpp"
 
 namespace sightline {
 
@@ -42,6 +45,9 @@ State orbit_state(const VehicleParams& vp, const Task& task, const OrbitPlacemen
   // cancel mu_pitch and mu_yaw for the chosen velocity.
   const double omega_orbit = o.speed_scale * speed / o.radius;
   x.omega = Vec3(R.col(0).z() * omega_orbit, R.col(2).dot(x.v) / rho, -R.col(1).dot(x.v) / rho);
+  if (o.yaw_offset_deg != 0.0)
+    x.q = (Quat(Eigen::AngleAxisd(o.yaw_offset_deg * std::numbers::pi / 180.0, Vec3::UnitZ())) * x.q).normalized();
+  x.p.z() += o.altitude_offset;
   return x;
 }
 
@@ -71,6 +77,10 @@ Scenario builtin_scenario(const std::string& name) {
     s.initial = OrbitPlacement{.vertical_speed = 0.2};
     return s;
   }
+  if (name == "yaw-offset") {
+    s.initial = OrbitPlacement{.yaw_offset_deg = 10.0, .altitude_offset = 0.1};
+    return s;
+  }
   throw ConfigError(fmt::format(
       "scenario: unknown scenario '{}' (built-ins: {}; or a path to a .yaml file)", name,
       builtin_scenario_list()));
@@ -93,6 +103,11 @@ class Reader {
 
   void only_keys(const YAML::Node& n, const std::string& path,
                  std::initializer_list<const char*> allowed) const {
+    only_keys(n, path, std::span<const char* const>(allowed.begin(), allowed.size()));
+  }
+
+  void only_keys(const YAML::Node& n, const std::string& path,
+                 std::span<const char* const> allowed) const {
     require_map(n, path);
     std::set<std::string> ok(allowed.begin(), allowed.end()), seen;
     for (const auto& kv : n) {
@@ -173,7 +188,7 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   Scenario s;
   s.name = std::filesystem::path(source_name).stem().string();
   if (root.IsNull()) return s;
-  r.only_keys(root, "", {"vehicle", "task", "initial", "gains", "sim", "regularity"});
+  r.only_keys(root, "", {"vehicle", "task", "initial", "gains", "sim", "regularity", "disturbance"});
 
   if (const YAML::Node n = root["vehicle"]) {
     r.only_keys(n, "vehicle", {"mass", "gravity", "inertia"});
@@ -195,12 +210,15 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
     if (n["orbit"] && explicit_state)
       r.fail("initial", "give either 'orbit' or an explicit state (position, velocity, quaternion, omega), not both");
     if (const YAML::Node o = n["orbit"]) {
-      r.only_keys(o, "initial.orbit", {"radius", "angle_deg", "speed_scale", "vertical_speed"});
+      r.only_keys(o, "initial.orbit", {"radius", "angle_deg", "speed_scale", "vertical_speed",
+                                       "yaw_offset_deg", "altitude_offset"});
       OrbitPlacement op;
       r.read(o, "initial.orbit", "radius", op.radius);
       r.read(o, "initial.orbit", "angle_deg", op.angle_deg);
       r.read(o, "initial.orbit", "speed_scale", op.speed_scale);
       r.read(o, "initial.orbit", "vertical_speed", op.vertical_speed);
+      r.read(o, "initial.orbit", "yaw_offset_deg", op.yaw_offset_deg);
+      r.read(o, "initial.orbit", "altitude_offset", op.altitude_offset);
       positive(r, "initial.orbit.radius", op.radius);
       s.initial = op;
     } else if (explicit_state) {
@@ -221,12 +239,6 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
       s.initial = x;
     }
   }
-  if (const YAML::Node n = root["gains"]) {
-    r.only_keys(n, "gains", {"k_z", "k_yaw", "k_pitch"});
-    r.read(n, "gains", "k_z", s.gains.k_z);
-    r.read(n, "gains", "k_yaw", s.gains.k_yaw);
-    r.read(n, "gains", "k_pitch", s.gains.k_pitch);
-  }
   if (const YAML::Node n = root["sim"]) {
     r.only_keys(n, "sim", {"dt", "duration", "law", "control_period"});
     r.read(n, "sim", "dt", s.sim.dt);
@@ -238,6 +250,26 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
       if (!law) r.fail("sim.law", fmt::format("unknown law '{}' ({})", l.Scalar(), law_list()));
       s.sim.law = *law;
     }
+  }
+  if (const YAML::Node n = root["gains"]) {
+    r.require_map(n, "gains");
+    std::vector<const char*> keys;
+    for (const GainSpec& g : kGainSpecs) keys.push_back(g.key.data());
+    r.only_keys(n, "gains", keys);
+    for (int i = 0; i < kGainCount; ++i) {
+      const GainSpec& g = kGainSpecs[i];
+      if (n[g.key.data()]) {
+        r.read(n, "gains", g.key.data(), s.gains.*g.field);
+        s.gains_given |= 1u << i;
+      }
+    }
+  }
+  choose_law(s, s.sim.law);  // gains the file does not give take the law's defaults
+  if (const YAML::Node n = root["disturbance"]) {
+    r.only_keys(n, "disturbance", {"wind_force", "gust_amplitude", "gust_frequency"});
+    r.read(n, "disturbance", "wind_force", s.disturbance.force);
+    r.read(n, "disturbance", "gust_amplitude", s.disturbance.gust_amplitude);
+    r.read(n, "disturbance", "gust_frequency", s.disturbance.gust_frequency);
   }
   if (const YAML::Node n = root["regularity"]) {
     r.only_keys(n, "regularity", {"min_abs_s3", "min_rho", "max_cond"});
@@ -272,17 +304,30 @@ Scenario load_scenario(const std::string& name_or_path) {
 
 double control_step(const SimSettings& sim) { return std::max(sim.dt, sim.control_period); }
 
-std::optional<std::string> gains_problem(const Gains& g, double dt) {
-  const std::pair<const char*, double> ks[] = {{"k_z", g.k_z}, {"k_yaw", g.k_yaw}, {"k_pitch", g.k_pitch}};
-  for (const auto& [name, k] : ks) {
-    if (!std::isfinite(k)) return fmt::format("gains.{} must be a finite number, got {}", name, k);
-    if (k < 0) return fmt::format("gains.{} must be >= 0 (a negative gain makes the residual grow), got {}", name, k);
-    if (k * dt > kMaxGainTimesDt)
-      return fmt::format("gains.{} = {} is too stiff for a control step of {} s (dt, or the control "
-                         "period in sampled-data mode): k*step must be <= {} (k <= {})",
-                         name, k, dt, kMaxGainTimesDt, kMaxGainTimesDt / dt);
-  }
+std::optional<std::string> disturbance_problem(const Disturbance& d, double dt) {
+  const auto vec = [](const Vec3& v) { return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z()); };
+  if (!d.force.allFinite()) return fmt::format("disturbance.wind_force must be finite, got {}", vec(d.force));
+  if (!d.gust_amplitude.allFinite())
+    return fmt::format("disturbance.gust_amplitude must be finite, got {}", vec(d.gust_amplitude));
+  if (!std::isfinite(d.gust_frequency) || d.gust_frequency < 0)
+    return fmt::format("disturbance.gust_frequency must be >= 0 [Hz], got {}", d.gust_frequency);
+  if (d.gust_frequency * dt > 0.1)
+    return fmt::format("disturbance.gust_frequency = {} Hz is too fast for dt = {} s (at most {:.6g} Hz)",
+                       d.gust_frequency, dt, 0.1 / dt);
   return std::nullopt;
+}
+
+std::string describe_disturbance(const Disturbance& d) {
+  std::string out = fmt::format("[{}, {}, {}] N", d.force.x(), d.force.y(), d.force.z());
+  if (!d.gust_amplitude.isZero(0))
+    out += fmt::format(" + [{}, {}, {}] N sin(2 pi {} Hz t)", d.gust_amplitude.x(), d.gust_amplitude.y(),
+                       d.gust_amplitude.z(), d.gust_frequency);
+  return out;
+}
+
+void choose_law(Scenario& s, LawKind law) {
+  s.sim.law = law;
+  s.gains = gains_for_law(law, s.gains, s.gains_given);
 }
 
 std::optional<std::string> task_problem(const Task& t) {
@@ -319,8 +364,9 @@ void validate(const Scenario& s) {
       bad(fmt::format("sim.control_period: {} must be a whole number (1 to 1e9) of steps dt = {} "
                       "(it is {} steps)", s.sim.control_period, s.sim.dt, n));
   }
-  if (auto p = gains_problem(s.gains, control_step(s.sim))) bad(*p);
+  if (auto p = gains_problem(s.gains, control_step(s.sim), s.sim.law)) bad(*p);
   if (auto p = task_problem(s.task)) bad(*p);
+  if (auto p = disturbance_problem(s.disturbance, s.sim.dt)) bad(*p);
   if (!(s.limits.min_abs_s3 >= 0 && s.limits.min_abs_s3 < 1)) bad(fmt::format("regularity.min_abs_s3: must be in [0, 1), got {}", s.limits.min_abs_s3));
   if (!(s.limits.min_rho >= 0) || !std::isfinite(s.limits.min_rho)) bad(fmt::format("regularity.min_rho: must be >= 0, got {}", s.limits.min_rho));
   if (!(s.limits.max_cond >= 1)) bad(fmt::format("regularity.max_cond: must be >= 1, got {}", s.limits.max_cond));
@@ -339,7 +385,8 @@ void validate(const Scenario& s) {
   if (const std::uint32_t flags = regularity_flags(m, s.limits))
     bad(fmt::format("{}: the initial state is outside the regular set: {}", what,
                     describe_regularity(flags, m, s.limits)));
-  const Inputs u = compute_inputs(s.sim.law, k, {s.vehicle, s.task, s.gains});
+  const Inputs u =
+      compute_inputs(s.sim.law, k, {s.vehicle, s.task, s.gains, orbit_reference_through(x, s.task)});
   if (!(std::isfinite(u.f) && u.tau.allFinite()))
     bad(fmt::format("{}: the law's inputs at the initial state are not finite (f = {}); check the "
                     "vehicle's magnitudes", what, u.f));

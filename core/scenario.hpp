@@ -9,6 +9,7 @@
 #include <string>
 #include <variant>
 
+#include "core/gains.hpp"
 #include "core/laws.hpp"
 #include "core/metrics.hpp"
 
@@ -21,12 +22,15 @@ struct ConfigError : std::runtime_error {
 
 // Placement on the line-of-sight orbit (DESIGN.md Sec. 2): b1 on the target, b2 horizontal,
 // horizontal radius `radius` about the target, tangential speed speed_scale * sqrt(g (z0 - z*)),
-// plus `vertical_speed` along e3. Omega makes mu_yaw = mu_pitch = 0.
+// plus `vertical_speed` along e3. Omega makes mu_yaw = mu_pitch = 0. Then, off the task: the body
+// turned by `yaw_offset_deg` about e3 (b1 off the line of sight) and raised by `altitude_offset`.
 struct OrbitPlacement {
   double radius = 0.9;
   double angle_deg = 20.0;
   double speed_scale = 1.0;
   double vertical_speed = 0.0;
+  double yaw_offset_deg = 0.0;
+  double altitude_offset = 0.0;
 };
 
 struct SimSettings {
@@ -42,9 +46,14 @@ struct Scenario {
   Task task;
   std::variant<OrbitPlacement, State> initial = OrbitPlacement{};
   Gains gains;
+  GainMask gains_given = 0;  // the gains the YAML or a flag set; the others follow the law
   SimSettings sim;
   RegularityLimits limits;
+  Disturbance disturbance;
 };
+
+// Switches the scenario's law; gains not given explicitly take the new law's defaults.
+void choose_law(Scenario& s, LawKind law);
 
 // The relative equilibrium itself, for tests and the GUI's reference circle.
 State orbit_state(const VehicleParams& vp, const Task& task, const OrbitPlacement& o);
@@ -54,7 +63,10 @@ double orbit_speed(const VehicleParams& vp, const Task& task);
 State initial_state(const Scenario& s);
 
 // The built-in scenarios, by name (the one list every executable and message uses).
-inline constexpr std::string_view kBuiltinScenarios[] = {"orbit", "vertical-kick"};
+//   orbit          on the line-of-sight orbit (paper Fig. 2)
+//   vertical-kick  + 0.2 m/s along e3 (paper Figs. 3-7)
+//   yaw-offset     b1 10 deg off the line of sight and 0.1 m above z0 (configuration errors)
+inline constexpr std::string_view kBuiltinScenarios[] = {"orbit", "vertical-kick", "yaw-offset"};
 bool is_builtin_scenario(std::string_view name);
 std::string builtin_scenario_list();  // "orbit, vertical-kick"
 
@@ -70,10 +82,10 @@ void validate(const Scenario& s);
 constexpr double kMinVehicleValue = 1e-9, kMaxVehicleValue = 1e9;
 // The period at which the input changes: dt, or the control period in sampled-data mode.
 double control_step(const SimSettings& sim);
-// Gains: finite, >= 0, and k * step <= kMaxGainTimesDt, step = control_step() (RK4, and the
-// zero-order hold in sampled-data mode, stay stable and accurate).
-constexpr double kMaxGainTimesDt = 0.5;
-std::optional<std::string> gains_problem(const Gains& g, double dt);
+// Gains: gains_problem(g, control_step(), law) (core/gains.hpp).
+// Disturbance: finite, the gust frequency at most 1/(10 dt) so RK4 resolves it.
+std::string describe_disturbance(const Disturbance& d);  // "force [..] N + [..] N sin(2 pi f t)"
+std::optional<std::string> disturbance_problem(const Disturbance& d, double dt);
 std::optional<std::string> task_problem(const Task& t);
 
 }  // namespace sightline

@@ -21,8 +21,9 @@ Session::Session(Scenario scenario, SessionOptions options)
     : sim_(std::move(scenario)),
       options_(options),
       ring_(options.ring_capacity, options.ring_staging),
-      control_step_(control_step(sim_.scenario().sim)) {
-  if (auto problem = command_problem(SetSpeed{options.speed}, control_step_)) throw ConfigError(*problem);
+      control_step_(control_step(sim_.scenario().sim)),
+      law_(sim_.scenario().sim.law) {
+  if (auto problem = command_problem(SetSpeed{options.speed}, control_step_, law_)) throw ConfigError(*problem);
   if (!(options.max_lag > 0)) throw ConfigError(fmt::format("max_lag must be positive, got {}", options.max_lag));
   paused_ = options.start_paused;
   speed_ = options.speed;
@@ -42,7 +43,8 @@ std::optional<CommandAck> Session::submit(Command c, int origin) {
       return refusal(e.what());
     }
   }
-  if (auto problem = command_problem(c.body, control_step_.load(std::memory_order_relaxed)))
+  if (auto problem = command_problem(c.body, control_step_.load(std::memory_order_relaxed),
+                                     law_.load(std::memory_order_relaxed)))
     return refusal(*problem);
   {
     std::lock_guard lock(queue_mutex_);
@@ -96,20 +98,29 @@ void Session::drain(double now) {
 bool Session::apply(const Queued& q) {
   const CommandBody& body = q.command.body;
   // Re-check what an earlier command in the queue may have changed: a reset to another dt
-  // moves the gains' stiffness limit.
+  // moves the gains' stiffness limit, and a law switch changes which gains it applies to.
+  const SimSettings& sim = sim_.scenario().sim;
   if (const auto* g = std::get_if<SetGains>(&body))
-    if (auto problem = gains_problem(g->gains, control_step(sim_.scenario().sim))) return refuse(q, *problem);
+    if (auto problem = gains_problem(g->gains, control_step(sim), sim.law)) return refuse(q, *problem);
+  if (const auto* l = std::get_if<SetLaw>(&body))
+    if (auto problem = gains_problem(sim_.scenario().gains, control_step(sim), l->law))
+      return refuse(q, "set-law: " + *problem);
   last_command_id_ = q.command.id;
   struct Visitor {
     Session& s;
     void operator()(const SetGains& c) { s.sim_.set_gains(c.gains); }
     void operator()(const SetTask& c) { s.sim_.set_task(c.task); }
-    void operator()(const SetLaw& c) { s.sim_.set_law(c.law); }
+    void operator()(const SetLaw& c) {
+      s.sim_.set_law(c.law);
+      s.law_.store(c.law, std::memory_order_relaxed);
+    }
     void operator()(const ApplyKick& c) { s.sim_.apply_kick(c.kick); }
+    void operator()(const SetDisturbance& c) { s.sim_.set_disturbance(c.disturbance); }
     void operator()(const ResetScenario& c) {
       s.sim_.reset(c.scenario);  // validated on submit; the scenario cannot have changed since
       s.steps_.store(0, std::memory_order_relaxed);
       s.control_step_.store(control_step(s.sim_.scenario().sim), std::memory_order_relaxed);
+      s.law_.store(s.sim_.scenario().sim.law, std::memory_order_relaxed);
       s.pending_steps_ = 0;
       s.reanchor();
       s.emit(SampleKind::Start);

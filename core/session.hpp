@@ -107,6 +107,7 @@ class Session {
   std::deque<Queued> queue_;          // guarded by queue_mutex_
   std::atomic<bool> stop_{false};
   std::atomic<double> control_step_;  // for validation on producer threads
+  std::atomic<LawKind> law_;          // likewise; the sim thread re-checks when it applies
   std::atomic<std::uint64_t> steps_{0};
   std::mutex ack_mutex_;
   std::vector<Answer> acks_;          // guarded by ack_mutex_

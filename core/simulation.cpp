@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/lee_se3.hpp"
+
 namespace sightline {
 
 Simulation::Simulation(Scenario s) { reset(std::move(s)); }
@@ -10,6 +12,7 @@ void Simulation::reset(Scenario s) {
   validate(s);
   scenario_ = std::move(s);
   x_ = initial_state(scenario_);
+  reference_ = orbit_reference_through(x_, scenario_.task);
   steps_ = 0;
   next_control_step_ = 0;
   refresh_sample();
@@ -29,15 +32,16 @@ void Simulation::refresh_sample() {
   s.m = evaluate_metrics(k, c.vehicle, c.task);
   const bool sampled = scenario_.sim.control_period > 0;
   if (sampled && steps_ >= next_control_step_) {
-    held_ = compute_inputs(scenario_.sim.law, k, c);
+    held_ = compute_inputs(scenario_.sim.law, k, c, s.t);
     next_control_step_ = steps_ + std::uint64_t(std::max<long long>(
                                       1, std::llround(scenario_.sim.control_period / scenario_.sim.dt)));
   }
-  s.u = sampled ? held_ : compute_inputs(scenario_.sim.law, k, c);
+  s.u = sampled ? held_ : compute_inputs(scenario_.sim.law, k, c, s.t);
   s.gains = c.gains;
   s.task = c.task;
   s.law = scenario_.sim.law;
   s.limits = scenario_.limits;
+  s.disturbance = scenario_.disturbance;
   s.regularity = regularity_flags(s.m, scenario_.limits);
   if (!(std::isfinite(s.u.f) && s.u.tau.allFinite())) s.regularity |= kNonFinite;
 }
@@ -46,17 +50,20 @@ bool Simulation::step() {
   if (!sample_.regular()) return false;
   const LawContext c = context();
   const LawKind law = scenario_.sim.law;
+  const Disturbance& wind = scenario_.disturbance;
+  const auto force = [&](double t) { return wind.at(t); };
+  const double t0 = time(), dt = scenario_.sim.dt;
   const bool ok =
       scenario_.sim.control_period > 0
-          ? rk4_step(x_, scenario_.sim.dt, c.vehicle, [&](const KinematicState<double>&) { return held_; })
-          : rk4_step(x_, scenario_.sim.dt, c.vehicle, [&, first = true](const KinematicState<double>& k) mutable {
+          ? rk4_step(x_, t0, dt, c.vehicle, [&](const KinematicState<double>&, double) { return held_; }, force)
+          : rk4_step(x_, t0, dt, c.vehicle, [&, first = true](const KinematicState<double>& k, double t) mutable {
               // Stage 1 is the current state, whose input the sample already holds.
               if (first) {
                 first = false;
                 return sample_.u;
               }
-              return compute_inputs(law, k, c);
-            });
+              return compute_inputs(law, k, c, t);
+            }, force);
   if (!ok) {
     sample_.regularity |= kNonFinite;
     return false;
@@ -81,6 +88,11 @@ void Simulation::set_task(const Task& t) {
 void Simulation::set_law(LawKind law) {
   scenario_.sim.law = law;
   next_control_step_ = steps_;
+  refresh_sample();
+}
+
+void Simulation::set_disturbance(const Disturbance& d) {
+  scenario_.disturbance = d;
   refresh_sample();
 }
 

@@ -33,14 +33,16 @@ class Simulation {
   void set_task(const Task& t);    // caller validated (task_problem)
   void set_law(LawKind law);
   void apply_kick(const Kick& k);
+  void set_disturbance(const Disturbance& d);  // caller validated (disturbance_problem)
   void reset(Scenario s);          // validates; throws ConfigError
 
  private:
   void refresh_sample();
-  LawContext context() const { return {scenario_.vehicle, scenario_.task, scenario_.gains}; }
+  LawContext context() const { return {scenario_.vehicle, scenario_.task, scenario_.gains, reference_}; }
 
   Scenario scenario_;
   State x_;
+  OrbitReference reference_;          // lee-se3's orbit, through the initial state
   std::uint64_t steps_ = 0;
   Sample sample_;
   Inputs held_;                       // sampled-data mode: the input being held

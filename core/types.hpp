@@ -2,6 +2,9 @@
 // gains, the rigid-body state and the commanded inputs. Plain structs, SI units.
 #pragma once
 
+#include <cmath>
+#include <numbers>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -24,12 +27,50 @@ struct Task {
   double altitude = 0.58;
 };
 
-// Residual damping: each residual obeys mu' = -k mu under the law.
+// Every law's gains, named by meaning (core/gains.hpp lists them with their units and the
+// laws that use each). The defaults are the paper's (k = 0 on its three residuals) plus
+// values that fly for the gains the paper has not; default_gains(LawKind) gives each law's set.
 struct Gains {
+  // VNHC family: under the law each residual obeys mu' = -k mu [1/s].
   double k_z = 0.0;
   double k_yaw = 0.0;
   double k_pitch = 0.0;
+  double k_roll = 5.0;  // the level-horizon residual (vnhc-level, vnhc-attract)
+  // Configuration-level residuals mu = y' + lambda y (lambda_roll also in vnhc-level) [1/s].
+  double lambda_z = 4.0;
+  double lambda_yaw = 4.0;
+  double lambda_pitch = 4.0;
+  double lambda_roll = 5.0;
+  // lee-se3, per unit mass and inertia: F = m (-k_position e_x - k_velocity e_v + ...),
+  // tau = J (-k_attitude e_R - k_rate e_Omega) + ...  [1/s^2, 1/s, 1/s^2, 1/s].
+  double k_position = 4.0;
+  double k_velocity = 4.0;
+  double k_attitude = 64.0;
+  double k_rate = 16.0;
   friend bool operator==(const Gains&, const Gains&) = default;
+};
+
+// A force the law does not see: world-frame wind, constant plus a sinusoidal gust,
+// F(t) = force + gust_amplitude sin(2 pi gust_frequency t)  [N, N, Hz].
+struct Disturbance {
+  Vec3 force = Vec3::Zero();
+  Vec3 gust_amplitude = Vec3::Zero();
+  double gust_frequency = 0.0;
+  friend bool operator==(const Disturbance&, const Disturbance&) = default;
+  bool none() const { return force.isZero(0) && gust_amplitude.isZero(0); }
+  Vec3 at(double t) const {
+    if (gust_amplitude.isZero(0)) return force;
+    return force + gust_amplitude * std::sin(2.0 * std::numbers::pi * gust_frequency * t);
+  }
+};
+
+// The position reference of the tracking law: a horizontal circle about the target at the
+// task altitude, p_d(t) = target + radius (cos th, sin th, 0) + (altitude - target.z) e3,
+// th = phase + rate t. Taken from the scenario's initial state at every reset.
+struct OrbitReference {
+  double radius = 0.0;
+  double phase = 0.0;  // [rad]
+  double rate = 0.0;   // [rad/s], positive counter-clockwise about e3
 };
 
 // World-frame position and velocity, attitude R (body -> world) as a unit quaternion,

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/LU>
+#include <Eigen/LU>  // inverse() of a fixed-size matrix
 #include <unsupported/Eigen/AutoDiff>
 
 #include "core/model.hpp"
@@ -122,13 +122,15 @@ VcSolution<TaskT::kResiduals> solve_virtual_constraint(
   Eigen::Matrix<double, M, 1> unit;
   for (int j = 0; j < M; ++j) unit(j) = detail::natural_unit(TaskT::kInputs[j], vp);
   const Eigen::Matrix<double, M, M> scaled = s.A * unit.asDiagonal();
-  const Eigen::FullPivLU<Eigen::Matrix<double, M, M>> lu(scaled);
-  if (!lu.isInvertible()) return unsolvable();  // rank-deficient: transversality fails
+  // M <= 4: Eigen inverts with cofactors, cheaper than a pivoting LU and its inverse. A
+  // rank-deficient A gives an infinite or non-finite inverse, or a condition number past
+  // 1/epsilon, where a solve carries no significant digit: transversality fails.
+  const Eigen::Matrix<double, M, M> inv = scaled.inverse();
   const auto norm1 = [](const auto& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
-  s.cond = norm1(scaled) * norm1(Eigen::Matrix<double, M, M>(lu.inverse()));
-  if (!std::isfinite(s.cond)) return unsolvable();
+  s.cond = norm1(scaled) * norm1(inv);
+  if (!std::isfinite(s.cond) || s.cond > 1.0 / std::numeric_limits<double>::epsilon()) return unsolvable();
   // A = scaled diag(1/unit), so A u = r is solved as u = unit .* (scaled^-1 r).
-  const Eigen::Matrix<double, M, 1> u = unit.cwiseProduct(lu.solve(-s.G - k.cwiseProduct(s.mu)));
+  const Eigen::Matrix<double, M, 1> u = unit.cwiseProduct(inv * (-s.G - k.cwiseProduct(s.mu)));
   for (int j = 0; j < M; ++j) detail::assign_input(s.u, TaskT::kInputs[j], u(j));
   return s;
 }

@@ -21,9 +21,33 @@ wire::Gains gains(const Gains& g) {
   w.k_z(g.k_z);
   w.k_yaw(g.k_yaw);
   w.k_pitch(g.k_pitch);
+  w.k_roll(g.k_roll);
+  w.lambda_z(g.lambda_z);
+  w.lambda_yaw(g.lambda_yaw);
+  w.lambda_pitch(g.lambda_pitch);
+  w.lambda_roll(g.lambda_roll);
+  w.k_position(g.k_position);
+  w.k_velocity(g.k_velocity);
+  w.k_attitude(g.k_attitude);
+  w.k_rate(g.k_rate);
   return w;
 }
-Gains gains(const wire::Gains& w) { return {w.k_z(), w.k_yaw(), w.k_pitch()}; }
+Gains gains(const wire::Gains& w) {
+  return {w.k_z(),          w.k_yaw(),       w.k_pitch(),    w.k_roll(),
+          w.lambda_z(),     w.lambda_yaw(),  w.lambda_pitch(), w.lambda_roll(),
+          w.k_position(),   w.k_velocity(),  w.k_attitude(), w.k_rate()};
+}
+
+wire::Disturbance disturbance(const Disturbance& d) {
+  wire::Disturbance w;
+  w.force(vec(d.force));
+  w.gust_amplitude(vec(d.gust_amplitude));
+  w.gust_frequency(d.gust_frequency);
+  return w;
+}
+Disturbance disturbance(const wire::Disturbance& w) {
+  return {vec(w.force()), vec(w.gust_amplitude()), w.gust_frequency()};
+}
 
 wire::Task task(const Task& t) {
   wire::Task w;
@@ -33,14 +57,24 @@ wire::Task task(const Task& t) {
 }
 Task task(const wire::Task& w) { return {vec(w.target()), w.altitude()}; }
 
+// One row per law, both directions read from it.
+constexpr std::pair<LawKind, wire::ControlLaw> kLaws[] = {
+    {LawKind::Vnhc, wire::LAW_VNHC},
+    {LawKind::VnhcGeneric, wire::LAW_VNHC_GENERIC},
+    {LawKind::VnhcLevel, wire::LAW_VNHC_LEVEL},
+    {LawKind::VnhcLevelGeneric, wire::LAW_VNHC_LEVEL_GENERIC},
+    {LawKind::VnhcAttract, wire::LAW_VNHC_ATTRACT},
+    {LawKind::LeeSe3, wire::LAW_LEE_SE3},
+};
+static_assert(std::size(kLaws) == std::size(kAllLaws));
 wire::ControlLaw law(LawKind k) {
-  return k == LawKind::VnhcGeneric ? wire::LAW_VNHC_GENERIC : wire::LAW_VNHC;
+  for (const auto& [ours, theirs] : kLaws)
+    if (ours == k) return theirs;
+  return wire::LAW_VNHC;
 }
 std::optional<LawKind> law(wire::ControlLaw k) {
-  switch (k) {
-    case wire::LAW_VNHC: return LawKind::Vnhc;
-    case wire::LAW_VNHC_GENERIC: return LawKind::VnhcGeneric;
-  }
+  for (const auto& [ours, theirs] : kLaws)
+    if (theirs == k) return ours;
   return std::nullopt;
 }
 
@@ -113,6 +147,7 @@ void to_wire(const Sample& s, wire::VehicleState& w) {
   w.stamp_ns(s.stamp_ns);
   w.real_time_factor(s.real_time_factor);
   w.lateness_p99(s.lateness_p99);
+  w.disturbance(disturbance(s.disturbance));
 }
 
 std::optional<Sample> from_wire(const wire::VehicleState& w, std::string* problem) {
@@ -153,6 +188,7 @@ std::optional<Sample> from_wire(const wire::VehicleState& w, std::string* proble
   s.stamp_ns = w.stamp_ns();
   s.real_time_factor = w.real_time_factor();
   s.lateness_p99 = w.lateness_p99();
+  s.disturbance = disturbance(w.disturbance());
   return s;
 }
 
@@ -204,6 +240,10 @@ wire::Command to_wire(const CommandBody& body, std::uint64_t id, const std::stri
       c.kick_delta_v(vec(b.kick.delta_v));
       c.kick_delta_angle(vec(b.kick.delta_angle));
     }
+    void operator()(const SetDisturbance& b) {
+      c.kind(wire::CMD_SET_DISTURBANCE);
+      c.disturbance(disturbance(b.disturbance));
+    }
   };
   std::visit(Visitor{c}, body);
   return c;
@@ -224,6 +264,7 @@ std::optional<CommandBody> from_wire(const wire::Command& c, std::string* proble
       return std::nullopt;
     }
     case wire::CMD_KICK: return ApplyKick{Kick{vec(c.kick_delta_v()), vec(c.kick_delta_angle())}};
+    case wire::CMD_SET_DISTURBANCE: return SetDisturbance{disturbance(c.disturbance())};
   }
   *problem = fmt::format("unknown command kind {}", static_cast<std::uint32_t>(c.kind()));
   return std::nullopt;

@@ -5,6 +5,8 @@ add_executable(core_math_tests
   core/csv_test.cpp
   core/damping_test.cpp
   core/erratum_test.cpp
+  core/flight_laws_test.cpp
+  core/gains_test.cpp
   core/generic_solver_test.cpp
   core/integrator_test.cpp
   core/orbit_test.cpp

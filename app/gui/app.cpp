@@ -21,7 +21,8 @@ GuiApp::GuiApp(VehicleLink& link, AppConfig config)
       renderer_(std::make_unique<SceneRenderer>()),
       history_(config_.history_capacity),
       current_(config_.scenario),
-      seam_(LiveSettings{config_.scenario.gains, config_.scenario.task, config_.scenario.sim.law, 1.0, false}) {}
+      seam_(LiveSettings{config_.scenario.gains, config_.scenario.task, config_.scenario.sim.law, 1.0, false,
+                         config_.scenario.disturbance}) {}
 
 double GuiApp::control_step_guess() const {
   // A remote sim does not tell its dt; validation there still has the last word.

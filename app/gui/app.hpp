@@ -31,7 +31,7 @@ struct AppConfig {
 
 // What the panels' own widgets hold between frames (the live settings are the ControlSeam's).
 struct PanelState {
-  int scenario_choice = 0;        // 0: as started, 1: orbit, 2: vertical-kick, 3: YAML file
+  int scenario_choice = 0;        // 0: as started, 1..n: kBuiltinScenarios, n + 1: YAML file
   char yaml_path[512] = "scenarios/collision.yaml";  // relative: a remote sim resolves it in its directory
   double kick_vz = 0.3, kick_deg = 5.0;
   int kick_axis = 1;

@@ -16,6 +16,7 @@ std::vector<CommandBody> commands_for_edits(const LiveSettings& applied, const L
   if (!(applied.gains == edited.gains)) out.emplace_back(SetGains{edited.gains});
   if (!same_task(applied.task, edited.task)) out.emplace_back(SetTask{edited.task});
   if (applied.law != edited.law) out.emplace_back(SetLaw{edited.law});
+  if (!(applied.wind == edited.wind)) out.emplace_back(SetDisturbance{edited.wind});
   if (applied.speed != edited.speed) out.emplace_back(SetSpeed{edited.speed});
   if (applied.paused != edited.paused) {
     if (edited.paused)
@@ -26,7 +27,17 @@ std::vector<CommandBody> commands_for_edits(const LiveSettings& applied, const L
   return out;
 }
 
-SliderRange gain_slider_range(double control_step) { return {0.0, kMaxGainTimesDt / control_step}; }
+Scenario keep_tuning(Scenario s, const LiveSettings& live) {
+  s.sim.law = live.law;
+  s.gains = live.gains;
+  s.gains_given = ~GainMask{0};
+  s.disturbance = live.wind;
+  return s;
+}
+
+SliderRange gain_slider_range(const GainSpec& gain, double control_step) {
+  return {0.0, max_gain(gain, control_step)};
+}
 SliderRange speed_slider_range() { return {kMinSpeed, kMaxSpeed}; }
 
 Kick make_kick(double vertical_speed, double nudge_deg, int axis) {
@@ -36,7 +47,7 @@ Kick make_kick(double vertical_speed, double nudge_deg, int axis) {
   return k;
 }
 
-LiveSettings settings_of(const Sample& s) { return {s.gains, s.task, s.law, s.speed, s.paused}; }
+LiveSettings settings_of(const Sample& s) { return {s.gains, s.task, s.law, s.speed, s.paused, s.disturbance}; }
 
 void ControlSeam::observe(const Sample& s) {
   if (awaiting_) {
@@ -68,6 +79,7 @@ void ControlSeam::sync(VehicleLink& link) {
           if constexpr (std::is_same_v<T, SetGains>) applied_.gains = c.gains;
           if constexpr (std::is_same_v<T, SetTask>) applied_.task = c.task;
           if constexpr (std::is_same_v<T, SetLaw>) applied_.law = c.law;
+          if constexpr (std::is_same_v<T, SetDisturbance>) applied_.wind = c.disturbance;
           if constexpr (std::is_same_v<T, SetSpeed>) applied_.speed = c.speed;
           if constexpr (std::is_same_v<T, Pause>) applied_.paused = true;
           if constexpr (std::is_same_v<T, Resume>) applied_.paused = false;
@@ -99,6 +111,7 @@ void ControlSeam::handle_acks(VehicleLink& link) {
             if constexpr (std::is_same_v<T, SetGains>) applied_.gains = edited.gains = before.gains;
             if constexpr (std::is_same_v<T, SetTask>) applied_.task = edited.task = before.task;
             if constexpr (std::is_same_v<T, SetLaw>) applied_.law = edited.law = before.law;
+            if constexpr (std::is_same_v<T, SetDisturbance>) applied_.wind = edited.wind = before.wind;
             if constexpr (std::is_same_v<T, SetSpeed>) applied_.speed = edited.speed = before.speed;
             if constexpr (std::is_same_v<T, Pause> || std::is_same_v<T, Resume>)
               applied_.paused = edited.paused = before.paused;

@@ -23,10 +23,11 @@ struct LiveSettings {
   LawKind law = LawKind::Vnhc;
   double speed = 1.0;
   bool paused = false;
+  Disturbance wind{};
 };
 
 // Commands for what differs between `applied` and `edited`, in a fixed order
-// (gains, task, law, speed, pause/resume). Empty if nothing changed.
+// (gains, task, law, wind, speed, pause/resume). Empty if nothing changed.
 std::vector<CommandBody> commands_for_edits(const LiveSettings& applied, const LiveSettings& edited);
 
 // Slider ranges that agree with validation: each end is a value the sim accepts, and nothing
@@ -34,8 +35,12 @@ std::vector<CommandBody> commands_for_edits(const LiveSettings& applied, const L
 struct SliderRange {
   double min, max;
 };
-SliderRange gain_slider_range(double control_step);
+SliderRange gain_slider_range(const GainSpec& gain, double control_step);
 SliderRange speed_slider_range();
+
+// A scenario picked in the panel flies with the user's tuning: the law, gains and wind in
+// the panel replace the scenario's own.
+Scenario keep_tuning(Scenario s, const LiveSettings& live);
 
 // The kick button: `vertical_speed` (m/s) added along e3 and an attitude nudge of `nudge_deg`
 // about body axis `axis` (0: b1, 1: b2, 2: b3).

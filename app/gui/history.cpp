@@ -23,7 +23,7 @@ void History::push(const Sample& s) {
   t_[k] = s.t;
   const float v[kChannelCount] = {float(s.m.e_pt),   float(s.m.e_z),       float(s.m.mu_z),
                                   float(s.m.mu_yaw), float(s.m.mu_pitch),  float(s.u.f),
-                                  float(s.u.tau.y()), float(s.u.tau.z()), float(std::abs(s.m.s3)),
+                                  float(s.u.tau.x()), float(s.u.tau.y()), float(s.u.tau.z()), float(std::abs(s.m.s3)),
                                   float(s.m.rho)};
   for (int c = 0; c < kChannelCount; ++c) ch_[std::size_t(c)][k] = v[c];
 }

@@ -19,6 +19,7 @@ enum Channel : int {
   kMuYaw,
   kMuPitch,
   kThrust,   // f
+  kTau1,     // torques (tau1 = 0 under the paper's law)
   kTau2,
   kTau3,
   kS3,       // |e3'b3|

@@ -13,6 +13,20 @@
 
 namespace sightline::gui {
 
+namespace {
+
+// "name\0name\0...\0": the law combo's items, in kAllLaws order.
+const char* law_combo_items() {
+  static const std::string items = [] {
+    std::string out;
+    for (LawKind k : kAllLaws) out += std::string(law_name(k)) + '\0';
+    return out + '\0';
+  }();
+  return items.c_str();
+}
+
+}  // namespace
+
 void GuiApp::controls_panel(float x, float y, float w, float h) {
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
@@ -25,15 +39,26 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
   ImGui::TextDisabled("%s", status_.source.c_str());
 
   ImGui::Separator();
-  ImGui::TextUnformatted("Gains (residual damping, 1/s)");
-  // The range validation accepts: k * step <= kMaxGainTimesDt.
-  const SliderRange k = gain_slider_range(control_step_guess());
-  const double kmin = k.min, kmax = k.max;
+  ImGui::TextUnformatted("Law");
+  int law = int(std::find(std::begin(kAllLaws), std::end(kAllLaws), e.law) - std::begin(kAllLaws));
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::Combo("##law", &law, law_combo_items()))
+    e.law = kAllLaws[std::clamp(law, 0, int(std::size(kAllLaws)) - 1)];
+  ImGui::PushTextWrapPos(0);
+  ImGui::TextDisabled("%s", std::string(law_summary(e.law)).c_str());
+  ImGui::PopTextWrapPos();
+
+  // Only the gains the law in the combo uses; each slider ends where validation does.
+  ImGui::TextUnformatted("Gains");
   const ImGuiSliderFlags log = ImGuiSliderFlags_Logarithmic;
-  ImGui::SliderScalar("k_z", ImGuiDataType_Double, &e.gains.k_z, &kmin, &kmax, "%.2f", log);
-  ImGui::SliderScalar("k_yaw", ImGuiDataType_Double, &e.gains.k_yaw, &kmin, &kmax, "%.2f", log);
-  ImGui::SliderScalar("k_pitch", ImGuiDataType_Double, &e.gains.k_pitch, &kmin, &kmax, "%.2f", log);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Ctrl+click a slider to type any value");
+  for (const GainSpec& g : kGainSpecs) {
+    if (!law_uses(e.law, g)) continue;
+    const SliderRange k = gain_slider_range(g, control_step_guess());
+    const double kmin = k.min, kmax = k.max;
+    ImGui::SliderScalar(g.key.data(), ImGuiDataType_Double, &(e.gains.*g.field), &kmin, &kmax, "%.2f", log);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("%s [%s]; Ctrl+click to type a value", g.meaning.data(), unit_text(g.unit).data());
+  }
 
   ImGui::Separator();
   ImGui::TextUnformatted("Task");
@@ -44,39 +69,56 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
     e.task.target = Vec3(target[0], target[1], target[2]);
 
   ImGui::Separator();
-  ImGui::TextUnformatted("Law");
-  int law = int(std::find(std::begin(kAllLaws), std::end(kAllLaws), e.law) - std::begin(kAllLaws));
-  ImGui::SetNextItemWidth(-1);
-  if (ImGui::Combo("##law", &law, "vnhc (closed form)\0vnhc-generic (solver)\0"))
-    e.law = kAllLaws[std::clamp(law, 0, int(std::size(kAllLaws)) - 1)];
-
-  ImGui::Separator();
   ImGui::TextUnformatted("Scenario");
-  if (config_.know_scenario) {
+  // Choices: 0 "as started" (local only), 1..n the built-ins, n+1 a YAML file.
+  constexpr int n_builtin = int(std::size(kBuiltinScenarios));
+  const int yaml_choice = n_builtin + 1;
+  {
     char first[96];
     std::snprintf(first, sizeof first, "as started (%s)", config_.scenario_label.c_str());
-    const char* items[] = {first, "orbit", "vertical-kick", "YAML file"};
+    std::vector<const char*> items;
+    if (config_.know_scenario) items.push_back(first);
+    for (std::string_view b : kBuiltinScenarios) items.push_back(b.data());
+    items.push_back(config_.know_scenario ? "YAML file" : "YAML file (remote path)");
+    const int offset = config_.know_scenario ? 0 : 1;
+    int c = std::clamp(panel_.scenario_choice - offset, 0, int(items.size()) - 1);
     ImGui::SetNextItemWidth(-1);
-    ImGui::Combo("##scenario", &panel_.scenario_choice, items, 4);
-    if (panel_.scenario_choice == 3) ImGui::InputText("path", panel_.yaml_path, sizeof panel_.yaml_path);
-  } else {
-    const char* items[] = {"orbit", "vertical-kick", "YAML file (remote path)"};
-    int c = std::clamp(panel_.scenario_choice - 1, 0, 2);
-    if (ImGui::Combo("##scenario", &c, items, 3)) panel_.scenario_choice = c + 1;
-    if (panel_.scenario_choice == 3) ImGui::InputText("path", panel_.yaml_path, sizeof panel_.yaml_path);
+    if (ImGui::Combo("##scenario", &c, items.data(), int(items.size()))) panel_.scenario_choice = c + offset;
+    if (panel_.scenario_choice == yaml_choice) ImGui::InputText("path", panel_.yaml_path, sizeof panel_.yaml_path);
   }
   if (ImGui::Button("Reset scenario")) {
+    const int choice = std::max(panel_.scenario_choice, config_.know_scenario ? 0 : 1);
+    const std::string name =
+        choice == yaml_choice ? std::string(panel_.yaml_path)
+                              : choice > 0 ? std::string(kBuiltinScenarios[choice - 1]) : std::string();
     try {
-      if (panel_.scenario_choice == 0)
+      if (choice == 0)
         reset_to(config_.scenario);
       else if (config_.know_scenario)
-        reset_to(load_scenario(panel_.scenario_choice == 1 ? "orbit" : panel_.scenario_choice == 2 ? "vertical-kick" : panel_.yaml_path));
+        reset_to(keep_tuning(load_scenario(name), seam_.edited));
       else  // the remote sim resolves the name (a built-in, or a file relative to its directory)
-        seam_.send(link_, ResetNamed{panel_.scenario_choice == 1 ? "orbit" : panel_.scenario_choice == 2 ? "vertical-kick" : panel_.yaml_path});
+        seam_.send(link_, ResetNamed{name});
     } catch (const ConfigError& err) {
       seam_.set_notice(Notice{std::string("Scenario refused: ") + err.what(), true});
     }
   }
+
+  ImGui::Separator();
+  ImGui::TextUnformatted("Wind (the law does not see it)");
+  float wind[2] = {float(e.wind.force.x()), float(e.wind.force.y())};
+  if (ImGui::SliderFloat2("force [N]", wind, -1.0f, 1.0f, "%.2f"))
+    e.wind.force = Vec3(wind[0], wind[1], e.wind.force.z());
+  float gust = float(e.wind.gust_amplitude.norm());
+  if (ImGui::SliderFloat("gust [N]", &gust, 0.0f, 1.0f, "%.2f")) {
+    // The gust blows across the wind (or along y in calm air).
+    const Vec3 across = e.wind.force.norm() > 1e-9 ? Vec3(-e.wind.force.y(), e.wind.force.x(), 0).normalized()
+                                                   : Vec3::UnitY().eval();
+    e.wind.gust_amplitude = double(gust) * across;
+    if (e.wind.gust_frequency == 0 && gust > 0) e.wind.gust_frequency = 0.25;
+  }
+  const double fmin = 0.0, fmax = std::min(5.0, 0.1 / control_step_guess());
+  ImGui::SliderScalar("gust f [Hz]", ImGuiDataType_Double, &e.wind.gust_frequency, &fmin, &fmax, "%.2f");
+  if (ImGui::SmallButton("calm")) e.wind = Disturbance{};
 
   ImGui::Separator();
   ImGui::TextUnformatted("Kick (watch the recovery)");
@@ -154,7 +196,8 @@ void GuiApp::plots_panel(float x, float y, float w, float h) {
                                   {"mu_yaw rad/s", kMuYaw, IM_COL32(255, 120, 200, 255)},
                                   {"mu_pitch rad/s", kMuPitch, IM_COL32(140, 255, 140, 255)}};
   const PlotSeries thrust[] = {{"f", kThrust, IM_COL32(255, 170, 80, 255)}};
-  const PlotSeries torques[] = {{"tau2", kTau2, col(colors::b2)}, {"tau3", kTau3, col(colors::b3)}};
+  const PlotSeries torques[] = {
+      {"tau1", kTau1, col(colors::b1)}, {"tau2", kTau2, col(colors::b2)}, {"tau3", kTau3, col(colors::b3)}};
   const PlotSeries regularity[] = {{"|e3'b3|", kS3, IM_COL32(200, 160, 255, 255)},
                                    {"rho [m]", kRho, IM_COL32(255, 210, 90, 255)}};
   const RegularityLimits lim = latest_ ? latest_->limits : RegularityLimits{};
@@ -204,6 +247,15 @@ void GuiApp::status_bar(float x, float y, float w, float h) {
     ImGui::Text("%s  x%.2f", s.paused ? "PAUSED" : "running", s.speed);
     ImGui::SameLine(0, 18);
     ImGui::Text("%s", std::string(law_name(s.law)).c_str());
+    ImGui::SameLine(0, 8);
+    if (stabilizes_zero_dynamics(s.law))
+      ImGui::TextColored(ImVec4(0.45f, 0.9f, 0.5f, 1), "(zero dynamics stabilized)");
+    else
+      ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "(zero dynamics free: roll about b1)");
+    if (!s.disturbance.none()) {
+      ImGui::SameLine(0, 18);
+      ImGui::Text("wind %.2f N", s.disturbance.at(s.t).norm());
+    }
     if (status_.undecodable > 0) {
       ImGui::SameLine(0, 18);
       ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "%llu states not decoded (%s)",

@@ -45,7 +45,8 @@ endfunction()
 sightline_golden(orbit_t0.5 "--size|640x360|--scenario|orbit|--frames|30")
 sightline_golden(orbit_t1.5 "--size|640x360|--scenario|orbit|--frames|90")
 sightline_golden(orbit_t4 "--size|640x360|--scenario|orbit|--frames|240")
-sightline_golden(vertical_kick_kz5_t1 "--size|640x360|--scenario|vertical-kick|--k-z|5|--frames|60")
+sightline_golden(vertical_kick_kz5_t1 "--size|640x360|--scenario|vertical-kick|--law|vnhc|--k-z|5|--frames|60")
+sightline_golden(yaw_offset_t4 "--size|640x360|--scenario|yaw-offset|--frames|240")
 sightline_golden(collision_banner "--size|640x360|--scenario|${PROJECT_SOURCE_DIR}/scenarios/collision.yaml|--frames|90")
 
 add_test(NAME gui.determinism

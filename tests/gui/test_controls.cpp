@@ -47,18 +47,30 @@ TEST(CommandsForEdits, EachChangedGroupBecomesOneCommandInOrder) {
 // speed 0.01-1000: whole accepted ranges were out of reach. Now each end is accepted, and
 // just past it is refused.
 TEST(SliderRanges, EndsAreTheLimitsValidationAccepts) {
-  for (double step : {1e-4, 1e-3, 0.004, 0.05}) {
-    const SliderRange k = gain_slider_range(step);
-    EXPECT_FALSE(command_problem(SetGains{{k.max, k.max, k.max}}, step)) << step;
-    EXPECT_FALSE(command_problem(SetGains{{k.min, k.min, k.min}}, step)) << step;
-    EXPECT_TRUE(command_problem(SetGains{{k.max * (1 + 1e-9), 0, 0}}, step)) << step;
-    EXPECT_TRUE(command_problem(SetGains{{-1e-12, 0, 0}}, step)) << step;
-  }
+  int checked = 0;
+  for (double step : {1e-4, 1e-3, 0.004, 0.05})
+    for (const GainSpec& spec : kGainSpecs)
+      for (LawKind law : kAllLaws) {
+        if (!law_uses(law, spec)) continue;
+        const SliderRange k = gain_slider_range(spec, step);
+        const auto with = [&](double v) {
+          Gains g;
+          for (const GainSpec& other : kGainSpecs) g.*other.field = 0.0;
+          g.*spec.field = v;
+          return SetGains{g};
+        };
+        EXPECT_FALSE(command_problem(with(k.max), step, law)) << spec.key << " " << step;
+        EXPECT_FALSE(command_problem(with(k.min), step, law)) << spec.key << " " << step;
+        EXPECT_TRUE(command_problem(with(k.max * (1 + 1e-9)), step, law)) << spec.key << " " << step;
+        EXPECT_TRUE(command_problem(with(-1e-12), step, law)) << spec.key << " " << step;
+        ++checked;
+      }
+  EXPECT_EQ(checked, 4 * 28);  // 4 steps x 28 (gain, law) pairs in use
   const SliderRange sp = speed_slider_range();
-  EXPECT_FALSE(command_problem(SetSpeed{sp.min}, 1e-3));
-  EXPECT_FALSE(command_problem(SetSpeed{sp.max}, 1e-3));
-  EXPECT_TRUE(command_problem(SetSpeed{sp.min * (1 - 1e-9)}, 1e-3));
-  EXPECT_TRUE(command_problem(SetSpeed{sp.max * (1 + 1e-9)}, 1e-3));
+  EXPECT_FALSE(command_problem(SetSpeed{sp.min}, 1e-3, LawKind::Vnhc));
+  EXPECT_FALSE(command_problem(SetSpeed{sp.max}, 1e-3, LawKind::Vnhc));
+  EXPECT_TRUE(command_problem(SetSpeed{sp.min * (1 - 1e-9)}, 1e-3, LawKind::Vnhc));
+  EXPECT_TRUE(command_problem(SetSpeed{sp.max * (1 + 1e-9)}, 1e-3, LawKind::Vnhc));
 }
 
 TEST(MakeKick, VerticalSpeedAndNudgeAboutTheChosenAxis) {

@@ -170,6 +170,7 @@ int main(int argc, char** argv) {
     cmd.gains.k_z = 1.5;
     cmd.gains.k_yaw = 2.5;
     cmd.gains.k_pitch = 3.5;
+    cmd.gains.k_roll = 4.5; /* a gain added with the flight laws travels too */
     cmd.scenario = "";
     int accepted = 0;
     char reason[512] = "";
@@ -182,17 +183,17 @@ int main(int argc, char** argv) {
     printf("interop: set-gains %s%s%s\n", accepted ? "accepted" : "refused: ", accepted ? "" : reason, "");
     CHECK(accepted, "set-gains refused: %s", reason);
 
-    sightline_Gains g = {0, 0, 0};
+    sightline_Gains g = {0};
     deadline = now_s() + 10.0;
     int seen = 0;
     while (!seen && now_s() < deadline) {
       if (take_states(state_reader, vehicle, &last_seq, 0, &g) > 0)
-        seen = g.k_z == 1.5 && g.k_yaw == 2.5 && g.k_pitch == 3.5;
+        seen = g.k_z == 1.5 && g.k_yaw == 2.5 && g.k_pitch == 3.5 && g.k_roll == 4.5;
       else
         sleep_ms(5);
     }
     printf("interop: new gains %s in sightline/state\n", seen ? "visible" : "NOT visible");
-    CHECK(seen, "gains (1.5, 2.5, 3.5) never published");
+    CHECK(seen, "gains (1.5, 2.5, 3.5, k_roll 4.5) never published");
 
     cmd.command_id += 1;
     cmd.gains.k_z = NAN;

@@ -1,0 +1,113 @@
+// sightline-compare: one scenario (or several) flown under several laws, side by side.
+// Each run is a batch Simulation on this thread; the table is printed when all are done, with a
+// progress line on stderr meanwhile.
+// Exit: 0 ok (a law leaving the regular set is a result, not an error), 2 bad arguments or scenario.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "app/sim_options.hpp"
+#include "core/comparison.hpp"
+
+namespace {
+
+using namespace sightline;
+
+std::string seconds(double t) { return std::isfinite(t) ? fmt::format("{:.2f}", t) : "never"; }
+
+std::string row(const RunSummary& r, bool markdown) {
+  const std::string regular =
+      r.stayed_regular ? "yes" : fmt::format("no, at {:.2f} s", r.duration);
+  const std::vector<std::string> cells = {
+      std::string(law_name(r.law)),          regular,
+      fmt::format("{:.2e}", r.max_e_pt),     fmt::format("{:.2e}", r.rms_e_pt),
+      fmt::format("{:.2e}", r.max_e_z),      fmt::format("{:.2e}", r.rms_e_z),
+      seconds(r.settle_time),                fmt::format("{:.3f}", r.min_abs_s3),
+      fmt::format("{:.3f}-{:.3f}", r.min_radius, r.max_radius),
+      fmt::format("{:.3f}", r.peak_thrust),  fmt::format("{:.3f}", r.peak_torque)};
+  std::string out;
+  for (const std::string& c : cells) out += markdown ? "| " + c + " " : fmt::format("{:>14} ", c);
+  return out + (markdown ? "|" : "");
+}
+
+std::string header(bool markdown) {
+  const char* names[] = {"law", "regular", "max e_pt", "rms e_pt", "max e_z [m]", "rms e_z [m]",
+                         "t to 1e-6 [s]", "min |e3'b3|", "radius [m]", "peak f [N]", "peak |tau|"};
+  std::string out, rule;
+  for (const char* n : names) {
+    out += markdown ? fmt::format("| {} ", n) : fmt::format("{:>14} ", n);
+    rule += "|---";
+  }
+  return markdown ? out + "|\n" + rule + "|" : out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> scenarios;
+  std::vector<std::string> laws;
+  app::ScenarioOptions so;
+  bool markdown = false;
+  CLI::App app{
+      "sightline-compare: fly one scenario under several laws and print a table of the task\n"
+      "errors (max and RMS e_pt, e_z; the time after which both stay below 1e-6), the smallest\n"
+      "|e3'b3|, the horizontal radius range, peak thrust and torque, and whether the run stayed\n"
+      "regular. Gains not given by the scenario or a flag are each law's defaults.\n"
+      "Exit status: 0 ok (leaving the regular set is a result); 2 bad arguments or scenario.",
+      "sightline-compare"};
+  app.get_formatter()->column_width(34);
+  app::add_scenario_options(app, so);
+  app.remove_option(app.get_option("--law"));
+  app.remove_option(app.get_option("--scenario"));
+  app.add_option("--scenario", scenarios, "scenario(s) to fly: a built-in name or PATH.yaml (default: orbit)");
+  app.add_option("--laws", laws, "laws to compare (default: all: " + law_list() + ")")->delimiter(',');
+  app.add_flag("--markdown", markdown, "print Markdown tables (as in the README)");
+  if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
+  if (scenarios.empty()) scenarios = {"orbit"};
+  std::vector<LawKind> kinds;
+  for (const std::string& l : laws) {
+    const auto k = parse_law(l);
+    if (!k) {
+      std::cerr << fmt::format("sightline-compare: --laws: unknown law '{}' ({})\n", l, law_list());
+      return app::kExitBadInput;
+    }
+    kinds.push_back(*k);
+  }
+  if (kinds.empty()) kinds.assign(std::begin(kAllLaws), std::end(kAllLaws));
+
+  const bool tty = isatty(STDERR_FILENO);
+  for (const std::string& name : scenarios) {
+    Scenario base;
+    try {
+      so.scenario = name;
+      base = app::resolve_scenario(so);  // flags apply to every scenario
+    } catch (const std::exception& e) {
+      std::cerr << "sightline-compare: " << e.what() << "\n";
+      return app::kExitBadInput;
+    }
+    std::vector<RunSummary> rows;
+    for (LawKind k : kinds) {
+      try {
+        rows.push_back(summarize_run(base, k, -1, [&](double f) {
+          if (tty) std::cerr << fmt::format("\r{} under {}: {:3.0f} %", name, law_name(k), 100 * f) << std::flush;
+        }));
+      } catch (const ConfigError& e) {  // e.g. a gain too stiff for this scenario's dt
+        std::cerr << (tty ? "\n" : "") << "sightline-compare: " << law_name(k) << ": " << e.what() << "\n";
+        return app::kExitBadInput;
+      }
+    }
+    if (tty) std::cerr << "\r\033[K";
+    fmt::print("{}{}, {:g} s, dt {:g} s{}\n\n{}\n", markdown ? "**" : "", base.name, base.sim.duration, base.sim.dt,
+               base.disturbance.none() ? "" : ", wind " + describe_disturbance(base.disturbance), header(markdown));
+    if (markdown) std::fputs("", stdout);
+    for (const RunSummary& r : rows) fmt::print("{}\n", row(r, markdown));
+    std::fputs("\n", stdout);
+  }
+  return app::kExitOk;
+}

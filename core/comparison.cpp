@@ -1,0 +1,71 @@
+#include "core/comparison.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/simulation.hpp"
+
+namespace sightline {
+
+namespace {
+
+struct Accumulator {
+  RunSummary r;
+  double sum_e_pt2 = 0, sum_e_z2 = 0;
+  std::uint64_t n = 0;
+  double last_unsettled = 0;  // the last t with e_pt or e_z at or above the threshold
+  bool ever_unsettled = false, ends_unsettled = false;
+
+  void add(const Sample& s) {
+    const double e_pt = s.m.e_pt, e_z = s.m.e_z;
+    r.max_e_pt = std::max(r.max_e_pt, e_pt);
+    r.max_e_z = std::max(r.max_e_z, e_z);
+    sum_e_pt2 += e_pt * e_pt;
+    sum_e_z2 += e_z * e_z;
+    ++n;
+    ends_unsettled = !(e_pt < kSettleThreshold && e_z < kSettleThreshold);
+    if (ends_unsettled) {
+      last_unsettled = s.t;
+      ever_unsettled = true;
+    }
+    r.min_abs_s3 = std::min(r.min_abs_s3, std::abs(s.m.s3));
+    const Vec3 d = s.x.p - s.task.target;
+    const double radius = std::hypot(d.x(), d.y());
+    r.min_radius = std::min(r.min_radius, radius);
+    r.max_radius = std::max(r.max_radius, radius);
+    if (std::isfinite(s.u.f)) r.peak_thrust = std::max(r.peak_thrust, s.u.f);
+    if (s.u.tau.allFinite()) r.peak_torque = std::max(r.peak_torque, s.u.tau.norm());
+  }
+};
+
+}  // namespace
+
+RunSummary summarize_run(Scenario s, LawKind law, double duration,
+                         const std::function<void(double)>& progress) {
+  choose_law(s, law);
+  if (duration >= 0) s.sim.duration = duration;
+  Simulation sim(s);
+  Accumulator acc;
+  acc.r.law = law;
+  acc.add(sim.sample());
+  const std::uint64_t total = sim.total_steps();
+  const std::uint64_t report_every = std::max<std::uint64_t>(1, total / 100);
+  while (sim.steps() < total) {
+    if (!sim.step()) {
+      acc.r.stayed_regular = false;
+      acc.r.left_because = describe_regularity(sim.sample().regularity, sim.sample().m, s.limits);
+      break;
+    }
+    acc.add(sim.sample());
+    if (progress && sim.steps() % report_every == 0) progress(double(sim.steps()) / double(total));
+  }
+  RunSummary r = acc.r;
+  r.duration = sim.time();
+  r.rms_e_pt = std::sqrt(acc.sum_e_pt2 / double(acc.n));
+  r.rms_e_z = std::sqrt(acc.sum_e_z2 / double(acc.n));
+  if (r.stayed_regular && !acc.ends_unsettled)
+    r.settle_time = acc.ever_unsettled ? acc.last_unsettled + s.sim.dt : 0.0;
+  return r;
+}
+
+}  // namespace sightline

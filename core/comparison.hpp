@@ -1,0 +1,38 @@
+// One scenario flown under one law, summarized: the figures sightline-compare tabulates.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include "core/scenario.hpp"
+
+namespace sightline {
+
+struct RunSummary {
+  LawKind law = LawKind::Vnhc;
+  double duration = 0;        // sim time flown [s] (less than asked if the run left the regular set)
+  bool stayed_regular = true;
+  std::string left_because;   // describe_regularity() at the exit, when it did not stay regular
+  double max_e_pt = 0, rms_e_pt = 0;
+  double max_e_z = 0, rms_e_z = 0;
+  // Earliest t after which e_pt and e_z both stay below the settle threshold to the end of
+  // the run; +inf if they never do (or the run left the regular set).
+  double settle_time = std::numeric_limits<double>::infinity();
+  double min_abs_s3 = std::numeric_limits<double>::infinity();
+  double min_radius = std::numeric_limits<double>::infinity();  // horizontal distance to the target
+  double max_radius = 0;
+  double peak_thrust = 0;  // max f [N]
+  double peak_torque = 0;  // max |tau| [N m]
+};
+
+inline constexpr double kSettleThreshold = 1e-6;
+
+// Flies `s` (its gains not set explicitly follow `law`'s defaults) for `duration` seconds of sim
+// time, or the scenario's duration if negative. `progress`, if given, is called now and then
+// with the fraction done.
+RunSummary summarize_run(Scenario s, LawKind law, double duration = -1,
+                         const std::function<void(double)>& progress = {});
+
+}  // namespace sightline

@@ -1,0 +1,150 @@
+// The gain table (core/gains.hpp): per-law defaults, the YAML and the stiff limit of each gain,
+// and the law switch that a gain too stiff for the new law refuses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "core/session.hpp"
+
+namespace sightline {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_scenario_yaml(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(GainTable, KeysFieldsAndFlagsAreDistinct) {
+  std::set<std::string_view> keys;
+  std::set<std::string> flags;
+  Gains g;
+  for (const GainSpec& s : kGainSpecs) {
+    keys.insert(s.key);
+    flags.insert(cli_flag(s));
+    g.*s.field = -1.0;  // each row writes a field no other row wrote
+  }
+  EXPECT_EQ(keys.size(), std::size(kGainSpecs));
+  EXPECT_EQ(flags.size(), std::size(kGainSpecs));
+  EXPECT_EQ(g.k_rate, -1.0);
+  EXPECT_EQ(g.lambda_roll, -1.0);
+  EXPECT_EQ(cli_flag(*find_gain("lambda_pitch")), "--lambda-pitch");
+  EXPECT_EQ(find_gain("k_nope"), nullptr);
+  for (LawKind law : kAllLaws) {
+    int used = 0;
+    for (const GainSpec& s : kGainSpecs) used += law_uses(law, s);
+    EXPECT_EQ(used, law == LawKind::Vnhc || law == LawKind::VnhcGeneric ? 3
+                    : law == LawKind::VnhcAttract                     ? 8
+                    : law == LawKind::LeeSe3                          ? 4
+                                                                      : 5)
+        << law_name(law);
+  }
+}
+
+TEST(GainTable, EachLawHasItsDefaults) {
+  EXPECT_EQ(default_gains(LawKind::Vnhc).k_z, 0.0);  // the paper's k = 0 stays the CLI default
+  EXPECT_EQ(default_gains(LawKind::Vnhc), Gains{});
+  const Gains level = default_gains(LawKind::VnhcLevel);
+  EXPECT_EQ(level.k_pitch, 5.0);
+  EXPECT_EQ(level.lambda_roll, 5.0);
+  EXPECT_EQ(level, default_gains(LawKind::VnhcLevelGeneric));
+  const Gains attract = default_gains(LawKind::VnhcAttract);
+  EXPECT_EQ(attract.lambda_yaw, 4.0);
+  EXPECT_EQ(attract.k_roll, 4.0);
+  for (LawKind law : kAllLaws) EXPECT_FALSE(gains_problem(default_gains(law), 1e-3, law)) << law_name(law);
+}
+
+TEST(GainTable, AFileGivesSomeGainsAndTheLawTheRest) {
+  const Scenario a = parse_scenario_yaml("sim: {law: vnhc-attract}\n", "a.yaml");
+  EXPECT_EQ(a.gains, default_gains(LawKind::VnhcAttract));
+  const Scenario b = parse_scenario_yaml("sim: {law: vnhc-attract}\ngains: {k_z: 2, lambda_roll: 1.5}\n", "b.yaml");
+  Gains expected = default_gains(LawKind::VnhcAttract);
+  expected.k_z = 2.0;
+  expected.lambda_roll = 1.5;
+  EXPECT_EQ(b.gains, expected);
+  // Switching the law keeps what the file gave and takes the new law's defaults for the rest.
+  Scenario c = b;
+  choose_law(c, LawKind::VnhcLevel);
+  EXPECT_EQ(c.gains.k_z, 2.0);
+  EXPECT_EQ(c.gains.lambda_roll, 1.5);
+  EXPECT_EQ(c.gains.k_yaw, 5.0);
+  const Scenario lee = parse_scenario_yaml("sim: {law: lee-se3}\ngains: {k_position: 9, k_rate: 20}\n", "l.yaml");
+  EXPECT_EQ(lee.gains.k_position, 9.0);
+  EXPECT_EQ(lee.gains.k_rate, 20.0);
+  EXPECT_EQ(lee.gains.k_attitude, 64.0);
+}
+
+TEST(GainTable, BadGainsInAFileNameTheKey) {
+  EXPECT_NE(error_of("gains: {k_rol: 1}\n").find("gains.k_rol: unknown key (allowed here: k_z, k_yaw, k_pitch, k_roll, lambda_z"),
+            std::string::npos);
+  EXPECT_NE(error_of("gains: {lambda_yaw: -1}\n").find("gains.lambda_yaw must be >= 0"), std::string::npos);
+  EXPECT_NE(error_of("gains: {k_attitude: .nan}\n").find("gains.k_attitude"), std::string::npos);
+  EXPECT_NE(error_of("sim: {law: lee-sd3}\n").find("unknown law 'lee-sd3'"), std::string::npos);
+}
+
+// A rate k obeys k step <= 0.5; a stiffness (k_position, k_attitude, 1/s^2) sqrt(k) step <= 0.5.
+TEST(GainTable, TheStiffLimitFollowsTheUnit) {
+  const double step = 1e-3;
+  Gains g = default_gains(LawKind::LeeSe3);
+  g.k_position = 250000.0;  // sqrt = 500, 500 * 1e-3 = 0.5
+  EXPECT_FALSE(gains_problem(g, step, LawKind::LeeSe3));
+  g.k_position = 250000.0 * (1 + 1e-9);
+  const std::string why = gains_problem(g, step, LawKind::LeeSe3).value_or("");
+  EXPECT_NE(why.find("gains.k_position"), std::string::npos) << why;
+  EXPECT_NE(why.find("sqrt(k)*step"), std::string::npos) << why;
+  g = default_gains(LawKind::LeeSe3);
+  g.k_velocity = 500.0 * (1 + 1e-9);
+  EXPECT_NE(gains_problem(g, step, LawKind::LeeSe3).value_or("").find("gains.k_velocity"), std::string::npos);
+  EXPECT_DOUBLE_EQ(max_gain(*find_gain("k_attitude"), 0.004), 125.0 * 125.0);
+  EXPECT_DOUBLE_EQ(max_gain(*find_gain("k_roll"), 0.004), 125.0);
+}
+
+// A gain the law does not use may hold a value too stiff for dt (each law keeps its defaults at
+// any dt); it is checked when a law that uses it is chosen.
+TEST(GainTable, OnlyTheGainsInUseMustSuitTheStep) {
+  Scenario s = builtin_scenario("orbit");
+  s.sim.dt = 0.05;  // k_rate 16 * 0.05 = 0.8 > 0.5, unused by vnhc
+  EXPECT_NO_THROW(validate(s));
+  s.sim.law = LawKind::LeeSe3;
+  try {
+    validate(s);
+    ADD_FAILURE() << "lee-se3 with k_rate 16 at dt 0.05 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("gains.k_rate"), std::string::npos) << e.what();
+  }
+  // In a running session the switch is refused, and the law stays.
+  s.sim.law = LawKind::Vnhc;
+  Session session(s, SessionOptions{.realtime = false});
+  EXPECT_FALSE(session.submit({1, SetLaw{LawKind::LeeSe3}}).has_value());  // queued
+  session.drain(0);
+  const auto acks = session.take_acks();
+  ASSERT_EQ(acks.size(), 1u);
+  EXPECT_FALSE(acks[0].accepted);
+  EXPECT_NE(acks[0].reason.find("gains.k_rate"), std::string::npos) << acks[0].reason;
+  EXPECT_EQ(session.simulation().scenario().sim.law, LawKind::Vnhc);
+  // A law whose gains suit the step is applied.
+  EXPECT_FALSE(session.submit({2, SetLaw{LawKind::VnhcLevel}}).has_value());
+  session.drain(0);
+  const auto ok = session.take_acks();
+  ASSERT_EQ(ok.size(), 1u);
+  EXPECT_TRUE(ok[0].accepted) << ok[0].reason;
+  EXPECT_EQ(session.sample().law, LawKind::VnhcLevel);
+}
+
+TEST(GainTable, DisturbanceBlockIsRead) {
+  const Scenario s = parse_scenario_yaml(
+      "disturbance: {wind_force: [0.3, 0, 0], gust_amplitude: [0, 0.2, 0], gust_frequency: 0.25}\n", "w.yaml");
+  EXPECT_EQ(s.disturbance.force, Vec3(0.3, 0, 0));
+  EXPECT_EQ(s.disturbance.gust_amplitude, Vec3(0, 0.2, 0));
+  EXPECT_EQ(s.disturbance.gust_frequency, 0.25);
+  EXPECT_NE(error_of("disturbance: {wind: [1, 0, 0]}\n").find("disturbance.wind: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("disturbance: {gust_frequency: 1000}\n").find("disturbance.gust_frequency"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sightline
