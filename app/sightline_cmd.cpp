@@ -1,13 +1,15 @@
 // sightline-cmd: sends one command to a Sightline sim over DDS, waits for its acknowledgement
 // and prints it.
 //   sightline-cmd [--domain N] [--vehicle ID] [--timeout S] SUBCOMMAND
-//     gains [--k-z K] [--k-yaw K] [--k-pitch K]   omitted gains keep the value the sim last
+//     gains [--k-z K] [--k-roll K] [--lambda-z L] ... omitted gains keep the value the sim last
 //                                                 published (read from sightline/state)
 //     task [--altitude Z] [--target X,Y,Z]        same for the omitted half of the task
-//     reset SCENARIO | pause | resume | step [N] | speed X | law NAME
+//     wind [--force X,Y,Z] [--gust X,Y,Z] [--frequency F]   same for the omitted parts
+//     reset SCENARIO | pause | resume | step [N] | speed X | law NAME | kick ...
 // Exit: 0 accepted, 4 refused (the reason is printed), 5 no acknowledgement (or, for a partial
 // gains/task, no state to fill it from) within --timeout, 2 bad arguments.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -30,15 +32,21 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
-  std::optional<double> k_z, k_yaw, k_pitch, altitude;
+  std::array<std::optional<double>, kGainCount> gain_values;
+  std::optional<double> altitude, gust_frequency;
+  std::vector<double> wind_force, gust;
   std::vector<double> target;
   std::string scenario, law;
   std::uint32_t steps = 1;
   double speed = 1.0;
-  auto* gains = app.add_subcommand("gains", "set the residual damping gains [1/s] (omitted ones: keep current)");
-  gains->add_option("--k-z", k_z, "altitude residual damping k_z >= 0");
-  gains->add_option("--k-yaw", k_yaw, "yaw residual damping k_yaw >= 0");
-  gains->add_option("--k-pitch", k_pitch, "pitch residual damping k_pitch >= 0");
+  auto* gains = app.add_subcommand("gains", "set gains (omitted ones: keep current); docs/laws.md says which law uses which");
+  for (int i = 0; i < kGainCount; ++i)
+    gains->add_option(cli_flag(kGainSpecs[i]), gain_values[i],
+                      fmt::format("{} >= 0 [{}]", kGainSpecs[i].meaning, unit_text(kGainSpecs[i].unit)));
+  auto* wind = app.add_subcommand("wind", "set the wind the law does not see (omitted parts: keep current)");
+  wind->add_option("--force", wind_force, "constant force X,Y,Z [N] (world)")->delimiter(',')->expected(3);
+  wind->add_option("--gust", gust, "gust amplitude X,Y,Z [N]: adds gust * sin(2 pi f t)")->delimiter(',')->expected(3);
+  wind->add_option("--frequency", gust_frequency, "gust frequency f [Hz]");
   auto* task = app.add_subcommand("task", "set the pointing-altitude task (omitted half: keep current)");
   task->add_option("--altitude", altitude, "altitude z0 [m]");
   task->add_option("--target", target, "target position X,Y,Z [m] (world)")->delimiter(',')->expected(3);
@@ -61,8 +69,13 @@ int main(int argc, char** argv) {
       ->expected(3);
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
 
-  if (*gains && !k_z && !k_yaw && !k_pitch) {
-    std::cerr << "sightline-cmd: gains: give at least one of --k-z, --k-yaw, --k-pitch\n";
+  const auto given_gains = std::count_if(gain_values.begin(), gain_values.end(), [](const auto& v) { return v.has_value(); });
+  if (*gains && given_gains == 0) {
+    std::cerr << "sightline-cmd: gains: give at least one gain (--k-z, --k-roll, --lambda-z, --k-position, ...)\n";
+    return app::kExitBadInput;
+  }
+  if (*wind && wind_force.empty() && gust.empty() && !gust_frequency) {
+    std::cerr << "sightline-cmd: wind: give --force, --gust and/or --frequency\n";
     return app::kExitBadInput;
   }
   if (*task && !altitude && target.empty()) {
@@ -92,7 +105,8 @@ int main(int argc, char** argv) {
     net::RemoteVehicle remote(dds);
     remote.wait_command_channel(remaining());
     CommandBody body;
-    const bool partial = (*gains && (!k_z || !k_yaw || !k_pitch)) || (*task && (!altitude || target.empty()));
+    const bool partial = (*gains && given_gains < kGainCount) || (*task && (!altitude || target.empty())) ||
+                         (*wind && (wind_force.empty() || gust.empty() || !gust_frequency));
     std::optional<Sample> current;
     if (partial && !(current = remote.settled_latest(remaining()))) {
       std::cerr << fmt::format(
@@ -103,10 +117,15 @@ int main(int argc, char** argv) {
     }
     if (*gains) {
       Gains g = current ? current->gains : Gains{};
-      if (k_z) g.k_z = *k_z;
-      if (k_yaw) g.k_yaw = *k_yaw;
-      if (k_pitch) g.k_pitch = *k_pitch;
+      for (int i = 0; i < kGainCount; ++i)
+        if (gain_values[i]) g.*kGainSpecs[i].field = *gain_values[i];
       body = SetGains{g};
+    } else if (*wind) {
+      Disturbance d = current ? current->disturbance : Disturbance{};
+      if (!wind_force.empty()) d.force = Vec3(wind_force[0], wind_force[1], wind_force[2]);
+      if (!gust.empty()) d.gust_amplitude = Vec3(gust[0], gust[1], gust[2]);
+      if (gust_frequency) d.gust_frequency = *gust_frequency;
+      body = SetDisturbance{d};
     } else if (*task) {
       Task t = current ? current->task : Task{};
       if (altitude) t.altitude = *altitude;

@@ -24,11 +24,12 @@ namespace {
 void print_human(const sightline::Sample& s) {
   fmt::print(
       "{}t={:.3f} seq={} p=({:.4f},{:.4f},{:.4f}) v=({:.4f},{:.4f},{:.4f}) rho={:.4f} s3={:.4f} e_pt={:.3e} "
-      "e_z={:.3e} mu=({:.3e},{:.3e},{:.3e}) f={:.4f} gains=({},{},{}) {} law={} z0={} speed={}{}\n",
+      "e_z={:.3e} mu=({:.3e},{:.3e},{:.3e}) f={:.4f} gains=({}) {} law={} z0={} speed={}{}{}\n",
       s.kind == sightline::SampleKind::Update ? "update " : "", s.t, s.seq, s.x.p.x(), s.x.p.y(), s.x.p.z(), s.x.v.x(), s.x.v.y(), s.x.v.z(), s.m.rho, s.m.s3, s.m.e_pt,
-      s.m.e_z, s.m.mu_z, s.m.mu_yaw, s.m.mu_pitch, s.u.f, s.gains.k_z, s.gains.k_yaw, s.gains.k_pitch,
+      s.m.e_z, s.m.mu_z, s.m.mu_yaw, s.m.mu_pitch, s.u.f, sightline::describe_gains(s.law, s.gains),
       s.regular() ? "regular" : "IRREGULAR", sightline::law_name(s.law), s.task.altitude, s.speed,
-      s.paused ? " paused" : "");
+      s.paused ? " paused" : "",
+      s.disturbance.none() ? std::string() : " wind=" + sightline::describe_disturbance(s.disturbance));
 }
 
 }  // namespace

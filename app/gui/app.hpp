@@ -37,7 +37,7 @@ struct PanelState {
   int kick_axis = 1;
   int step_count = 10;
   float window_s = 10.0f;         // plot time window
-  bool log_mu = false;
+  bool log_scale = true;          // task errors and residuals as log10 |y| (round-off visible)
   bool plots_frozen = false;
   double plots_frozen_t = 0;
 };

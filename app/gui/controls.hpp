@@ -16,6 +16,10 @@
 
 namespace sightline::gui {
 
+// The law the GUI flies a built-in scenario under unless --law says otherwise: one that holds
+// for minutes and brings a kick's errors back to round-off (the paper's is one click away).
+inline constexpr LawKind kGuiDefaultLaw = LawKind::VnhcAttract;
+
 // The settings the user tunes live.
 struct LiveSettings {
   Gains gains;

@@ -76,7 +76,7 @@ int run_frames(Window* window, GuiApp& app, UiContext& ui, Framebuffer& fb, cons
 int main(int argc, char** argv) {
   CLI::App cli{"sightline: quadrotor pointing-altitude simulator, GUI (windowed or headless)"};
   app::ScenarioOptions so;
-  so.default_law = LawKind::VnhcAttract;  // the GUI opens on a law that holds and recovers
+  so.default_law = kGuiDefaultLaw;
   app::add_scenario_options(cli, so);
   GuiOptions o;
   cli.add_flag("--headless", o.headless, "render through EGL surfaceless into an image, no window (default without DISPLAY)");

@@ -172,7 +172,8 @@ void GuiApp::plots_panel(float x, float y, float w, float h) {
   ImGui::SetNextItemWidth(std::floor(ImGui::GetFontSize() * 6));
   ImGui::SliderFloat("window [s]", &panel_.window_s, 1.0f, 60.0f, "%.0f");
   ImGui::SameLine();
-  ImGui::Checkbox("log |mu|", &panel_.log_mu);
+  ImGui::Checkbox("log", &panel_.log_scale);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("task errors and residuals as log10 |y|: round-off shows as 1e-12");
   ImGui::SameLine();
   if (ImGui::Button(panel_.plots_frozen ? "Live" : "Freeze")) {
     panel_.plots_frozen = !panel_.plots_frozen;
@@ -206,10 +207,10 @@ void GuiApp::plots_panel(float x, float y, float w, float h) {
   o.title = "Task errors";
   o.unit = "";
   o.min_span = 1e-3;
+  o.log_abs = panel_.log_scale;
   report_.plots[0] = plot_widget("errors", history_, errors, {}, o);
   o.title = "Residuals";
   o.unit = "";
-  o.log_abs = panel_.log_mu;
   report_.plots[1] = plot_widget("residuals", history_, residuals, {}, o);
   o.log_abs = false;
   o.title = "Thrust";

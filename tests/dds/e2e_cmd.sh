@@ -34,16 +34,16 @@ expect 0 "accepted: set-gains" -- "${D[@]}" gains --k-z 2 --k-yaw 3 --k-pitch 4
 expect 0 "accepted: set-gains" -- "${D[@]}" gains --k-z 1   # k_yaw, k_pitch from the state
 sleep 0.2  # let a few samples with the new gains be published (checked below, not assumed)
 state=$(last_state); echo "state: $state"
-echo "$state" | grep -q "gains=(1,3,4) regular" || fail "published state does not show gains (1,3,4)"
+echo "$state" | grep -q "gains=(k_z 1 k_yaw 3 k_pitch 4) regular" || fail "published state does not show gains (1,3,4)"
 
 expect 4 "finite"             -- "${D[@]}" gains --k-z nan --k-yaw 1 --k-pitch 1
 expect 4 "must be >= 0"       -- "${D[@]}" gains --k-z -1 --k-yaw 1 --k-pitch 1
 expect 4 "too stiff"          -- "${D[@]}" gains --k-z 1e6 --k-yaw 1 --k-pitch 1
-expect 4 "unknown vehicle"    -- --domain "$DOMAIN" --vehicle "nobody-$$" --timeout 10 gains --k-z 1 --k-yaw 1 --k-pitch 1
+expect 4 "unknown vehicle"    -- --domain "$DOMAIN" --vehicle "nobody-$$" --timeout 10 speed 1
 expect 4 "unknown scenario 'no-such-scenario'" -- "${D[@]}" reset no-such-scenario
 expect 4 "speed must be"      -- "${D[@]}" speed 0
 state=$(last_state); echo "state: $state"
-echo "$state" | grep -q "gains=(1,3,4) regular" || fail "a refused command changed the sim"
+echo "$state" | grep -q "gains=(k_z 1 k_yaw 3 k_pitch 4) regular" || fail "a refused command changed the sim"
 
 expect 4 "--allow-remote-commands" -- --domain "$OTHER_DOMAIN" --vehicle "$VEHICLE" --timeout 10 pause
 expect 5 "no acknowledgement" -- --domain "$UNUSED_DOMAIN" --vehicle "$VEHICLE" --timeout 2 pause
@@ -63,6 +63,17 @@ expect 0 "accepted: speed"    -- "${D[@]}" speed 2
 state=$(last_state); echo "state: $state"
 echo "$state" | grep -q "law=vnhc-generic z0=0.6 speed=2" || fail "task, law or speed not in the published state"
 expect 0 "accepted: kick"     -- "${D[@]}" kick --dv 0,0,0.05
+# The flight laws' gains and the wind travel too; omitted parts come from the state.
+expect 0 "accepted: set-law"  -- "${D[@]}" law vnhc-level
+expect 0 "accepted: set-gains" -- "${D[@]}" gains --k-roll 3 --lambda-roll 2
+expect 0 "accepted: wind"     -- "${D[@]}" wind --force 0.1,0,0
+expect 0 "accepted: wind"     -- "${D[@]}" wind --gust 0,0.2,0 --frequency 0.5
+expect 4 "disturbance.gust_frequency" -- "${D[@]}" wind --frequency -1
+state=$(last_state); echo "state: $state"
+echo "$state" | grep -q "gains=(k_z 1 k_yaw 3 k_pitch 4 k_roll 3 lambda_roll 2) regular law=vnhc-level" \
+  || fail "the level law's gains are not in the published state"
+echo "$state" | grep -q "wind=\[0.1, 0, 0\] N + \[0, 0.2, 0\] N sin(2 pi 0.5 Hz t)" || fail "the wind is not in the published state"
+expect 2 "give --force"       -- "${D[@]}" wind
 expect 0 "accepted: speed"    -- "${D[@]}" speed 1
 # sightline-echo --csv - writes the CSV contract to stdout.
 header=$("$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 3 --timeout 20 --csv - | head -1)

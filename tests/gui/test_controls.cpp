@@ -5,7 +5,9 @@
 #include <chrono>
 #include <thread>
 
+#include "app/gui/app.hpp"
 #include "app/gui/controls.hpp"
+#include "core/simulation.hpp"
 #include "app/gui/history.hpp"
 #include "app/gui/local_link.hpp"
 #include "app/gui/ui_context.hpp"
@@ -81,8 +83,38 @@ TEST(MakeKick, VerticalSpeedAndNudgeAboutTheChosenAxis) {
   EXPECT_EQ(k.delta_angle.z(), 0);
 }
 
+// The GUI's first minute: the kick panel's default kick, under the law the GUI opens on, is
+// one the law recovers from: e_pt and e_z back below 1e-6 within about 6 s, and staying there.
+// The paper's law, given the same kick, leaves the regular set.
+TEST(MakeKick, TheDefaultKickIsRecoverableByTheDefaultLaw) {
+  const PanelState panel;
+  const Kick kick = make_kick(panel.kick_vz, panel.kick_deg, panel.kick_axis);
+  EXPECT_GT(kick.delta_v.norm(), 0.1);  // a kick worth watching
+  const auto fly = [&](LawKind law, double* settled_after) {
+    Scenario s = builtin_scenario("orbit");
+    choose_law(s, law);
+    Simulation sim(s);
+    for (int i = 0; i < 2000; ++i)
+      if (!sim.step()) return false;
+    sim.apply_kick(kick);
+    const double t_kick = sim.time();
+    double last_unsettled = t_kick;
+    while (sim.time() < t_kick + 30.0) {
+      if (!sim.step()) return false;
+      if (!(sim.sample().m.e_pt < 1e-6 && sim.sample().m.e_z < 1e-6)) last_unsettled = sim.time();
+    }
+    *settled_after = last_unsettled - t_kick;
+    return true;
+  };
+  double settled = 0;
+  ASSERT_TRUE(fly(kGuiDefaultLaw, &settled));
+  EXPECT_GT(settled, 1.0);
+  EXPECT_LT(settled, 6.5);
+  EXPECT_FALSE(fly(LawKind::Vnhc, &settled));
+}
+
 namespace {
-LiveSettings settings_of(const Scenario& s) { return {s.gains, s.task, s.sim.law, 1.0, false}; }
+LiveSettings settings_of(const Scenario& s) { return {s.gains, s.task, s.sim.law, 1.0, false, {}}; }
 
 // One GUI frame as GuiApp runs it: advance, poll, adopt the sim's settings, send the edits.
 Sample frame(VehicleLink& link, ControlSeam& seam) {
