@@ -40,7 +40,9 @@ std::string header(bool markdown) {
   const char* names[] = {"law", "regular", "max e_pt", "rms e_pt", "max e_z [m]", "rms e_z [m]",
                          "t to 1e-6 [s]", "min |e3'b3|", "radius [m]", "peak f [N]", "peak |tau|"};
   std::string out, rule;
-  for (const char* n : names) {
+  for (std::string n : names) {
+    if (markdown)  // a bare '|' would end the cell
+      for (std::size_t at = n.find('|'); at != std::string::npos; at = n.find('|', at + 2)) n.insert(at, "\\");
     out += markdown ? fmt::format("| {} ", n) : fmt::format("{:>14} ", n);
     rule += "|---";
   }
@@ -103,9 +105,10 @@ int main(int argc, char** argv) {
       }
     }
     if (tty) std::cerr << "\r\033[K";
-    fmt::print("{}{}, {:g} s, dt {:g} s{}\n\n{}\n", markdown ? "**" : "", base.name, base.sim.duration, base.sim.dt,
-               base.disturbance.none() ? "" : ", wind " + describe_disturbance(base.disturbance), header(markdown));
-    if (markdown) std::fputs("", stdout);
+    const char* bold = markdown ? "**" : "";
+    fmt::print("{}{}, {:g} s, dt {:g} s{}{}\n\n{}\n", bold, base.name, base.sim.duration, base.sim.dt,
+               base.disturbance.none() ? "" : ", wind " + describe_disturbance(base.disturbance), bold,
+               header(markdown));
     for (const RunSummary& r : rows) fmt::print("{}\n", row(r, markdown));
     std::fputs("\n", stdout);
   }

@@ -21,7 +21,7 @@ void add_scenario_options(CLI::App& app, ScenarioOptions& o) {
     for (LawKind k : kAllLaws)
       if (law_uses(k, g)) laws += (laws.empty() ? "" : ", ") + std::string(law_name(k));
     app.add_option(cli_flag(g), o.gains[i],
-                   fmt::format("{} >= 0 [{}]; used by {} (default: the scenario's, else the law's)",
+                   fmt::format("{} [{}], >= 0; used by {} (default: the scenario's, else the law's)",
                                g.meaning, unit_text(g.unit), laws))
         ->group("Gains");
   }

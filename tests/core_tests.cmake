@@ -28,6 +28,7 @@ add_executable(sim_cli_tests core/sim_cli_test.cpp)
 target_link_libraries(sim_cli_tests PRIVATE sightline_core GTest::gtest_main sightline_warnings)
 target_include_directories(sim_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sim_cli_tests PRIVATE
-  SIGHTLINE_SIM_BIN="$<TARGET_FILE:sightline-sim>" SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(sim_cli_tests sightline-sim)
+  SIGHTLINE_SIM_BIN="$<TARGET_FILE:sightline-sim>" SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SIGHTLINE_COMPARE_BIN="$<TARGET_FILE:sightline-compare>")
+add_dependencies(sim_cli_tests sightline-sim sightline-compare)
 gtest_discover_tests(sim_cli_tests PROPERTIES LABELS "cli" DISCOVERY_TIMEOUT 60)

@@ -221,4 +221,77 @@ TEST(SimCli, RealtimeRunWritesEveryRow) {
   for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_NEAR(rows[i][0], double(i) * 1e-3, 1e-12);
 }
 
+
+// --- the flight laws from the command line ----------------------------------------------------
+
+Result run_compare(const std::string& args) {
+  const fs::path out = temp_dir() / "cmp.stdout", err = temp_dir() / "cmp.stderr";
+  const std::string cmd = std::string(SIGHTLINE_COMPARE_BIN) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::string line_with(const std::string& text, const std::string& start) {
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line)) {
+    const auto first = line.find_first_not_of(' ');
+    if (first != std::string::npos && line.compare(first, start.size(), start) == 0) return line;
+  }
+  return "";
+}
+
+TEST(SimCli, ANewLawFliesWithItsDefaultGains) {
+  const Result r = run_sim("--scenario vertical-kick --law vnhc-level --duration 20");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("law vnhc-level  dt 0.001 s  gains k_z 5 k_yaw 5 k_pitch 5 k_roll 5 lambda_roll 5"),
+            std::string::npos) << r.out;
+  // The paper's law, same scenario: exit 3 at 2.071 s (DESIGN.md Sec. 2a).
+  const Result paper = run_sim("--scenario vertical-kick --duration 20");
+  EXPECT_EQ(paper.code, 3);
+  EXPECT_NE(paper.err.find("left the regular set at t = 2.07"), std::string::npos) << paper.err;
+}
+
+TEST(SimCli, GainAndWindFlagsAreValidatedByName) {
+  Result r = run_sim("--law lee-se3 --k-position -1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("gains.k_position must be >= 0"), std::string::npos) << r.err;
+  r = run_sim("--law vnhc-attract --lambda-yaw 600");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("gains.lambda_yaw = 600 is too stiff"), std::string::npos) << r.err;
+  r = run_sim("--wind 0.3,0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--wind"), std::string::npos) << r.err;
+  r = run_sim("--gust-frequency 200");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("disturbance.gust_frequency"), std::string::npos) << r.err;
+  r = run_sim("--wind 0.3,0,0 --duration 1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("wind [0.3, 0, 0] N"), std::string::npos) << r.out;
+}
+
+TEST(CompareCli, TabulatesEachLawOnTheScenario) {
+  const Result r = run_compare("--scenario vertical-kick --laws vnhc,vnhc-attract,lee-se3 --duration 10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(line_with(r.out, "vnhc ").find("no, at 2.07 s"), std::string::npos) << r.out;
+  const std::string attract = line_with(r.out, "vnhc-attract");
+  EXPECT_NE(attract.find(" yes "), std::string::npos) << r.out;
+  EXPECT_NE(attract.find(" 3.35 "), std::string::npos) << attract;  // time to 1e-6 [s]
+  EXPECT_NE(line_with(r.out, "lee-se3").find(" yes "), std::string::npos) << r.out;
+  EXPECT_EQ(line_with(r.out, "vnhc-level"), "");  // only the laws asked for
+}
+
+TEST(CompareCli, MarkdownEscapesTheBarsAndBadInputExits2) {
+  const Result md = run_compare("--duration 0.1 --laws vnhc --markdown");
+  ASSERT_EQ(md.code, 0) << md.err;
+  EXPECT_NE(md.out.find("| min \\|e3'b3\\| |"), std::string::npos) << md.out;
+  EXPECT_NE(md.out.find("**orbit, 0.1 s, dt 0.001 s**"), std::string::npos) << md.out;
+  Result r = run_compare("--laws vnhc,pid");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown law 'pid'"), std::string::npos) << r.err;
+  r = run_compare("--scenario no-such-scenario");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown scenario 'no-such-scenario'"), std::string::npos) << r.err;
+}
+
 }  // namespace

@@ -120,3 +120,12 @@ if(SIGHTLINE_SANITIZE MATCHES "thread")
   get_property(gui_tests DIRECTORY PROPERTY TESTS)
   set_tests_properties(${gui_tests} PROPERTIES ENVIRONMENT LP_NUM_THREADS=0)
 endif()
+
+# docs/figures/ is what scripts/figures.sh makes from the current code (sightline-sim CSVs,
+# Debian's python3-matplotlib), compared image by image like the goldens above.
+add_test(NAME docs.figures_up_to_date
+         COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/scripts/figures.sh
+                 -DBUILD_DIR=${CMAKE_BINARY_DIR} -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/figures
+                 -DFIGURES_DIR=${PROJECT_SOURCE_DIR}/docs/figures -DCOMPARE=$<TARGET_FILE:gui_image_compare>
+                 -P ${PROJECT_SOURCE_DIR}/tests/docs/figures_test.cmake)
+set_tests_properties(docs.figures_up_to_date PROPERTIES LABELS "docs" TIMEOUT 300)

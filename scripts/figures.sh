@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Regenerates the paper's Figures 1-7 (and the same experiments under vnhc-level and
+# vnhc-attract) from sightline-sim CSVs into docs/figures/. See docs/figures.md.
+#
+#   scripts/figures.sh [BUILD_DIR [OUT_DIR]]   # defaults: build (the repo's build/), docs/figures
+# (tests/docs/figures_test.cmake writes into OUT_DIR and compares with the committed figures)
+#
+# Needs a built sightline-sim (BUILD_DIR/bin/sightline-sim) and Debian's python3-matplotlib.
+# The CSVs go to a temporary directory that is removed on exit; only the PNGs are kept.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$root/build}"
+out="${2:-$root/docs/figures}"
+
+sim=""
+for cand in "$build/bin/sightline-sim" "$build/sightline-sim"; do
+  if [[ -x "$cand" && ! -d "$cand" ]]; then sim="$cand"; break; fi
+done
+if [[ -z "$sim" ]]; then
+  echo "figures.sh: no executable sightline-sim in '$build/bin/' (build it first, e.g. scripts/build.sh build)" >&2
+  exit 1
+fi
+
+# Debian's interpreter: the python3 on PATH may be another one without matplotlib.
+py=/usr/bin/python3
+if [[ ! -x "$py" ]] || ! "$py" -c 'import matplotlib, numpy, PIL' 2>/dev/null; then
+  echo "figures.sh: $py cannot import matplotlib/numpy; install the Debian package python3-matplotlib" \
+       "(apt-get install python3-matplotlib)" >&2
+  exit 1
+fi
+
+tmp="$(mktemp -d "${TMPDIR:-/tmp}/sightline-figures.XXXXXX")"
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$out"
+
+# Every run logs every 10th step (dt = 1 ms -> one row per 10 ms; the first and the last state
+# are always logged). Exit 3 = the run left the regular set: expected here, the CSV is complete
+# up to the violating state. Any other non-zero exit fails the script.
+every=10
+runs=(
+  # name           sightline-sim arguments
+  "orbit          --scenario orbit"
+  "kick_k0        --scenario vertical-kick --k-z 0 --duration 20"
+  "kick_k5        --scenario vertical-kick --k-z 5 --duration 20"
+  "kick_level     --scenario vertical-kick --law vnhc-level --duration 20"
+  "kick_attract   --scenario vertical-kick --law vnhc-attract --duration 20"
+  "orbit20_vnhc   --scenario orbit --law vnhc --duration 20"
+  "orbit20_level  --scenario orbit --law vnhc-level --duration 20"
+  "orbit20_attract --scenario orbit --law vnhc-attract --duration 20"
+  "yaw_vnhc       --scenario yaw-offset --duration 20"
+  "yaw_level      --scenario yaw-offset --law vnhc-level --duration 20"
+  "yaw_attract    --scenario yaw-offset --law vnhc-attract --duration 20"
+)
+
+echo "sightline-sim: $sim"
+i=0
+for spec in "${runs[@]}"; do
+  i=$((i + 1))
+  read -r name args <<<"$spec"
+  read -r -a argv <<<"$args"
+  echo "run $i/${#runs[@]} $name: sightline-sim ${argv[*]} --csv-every $every"
+  if "$sim" "${argv[@]}" --csv-every "$every" --csv "$tmp/$name.csv" \
+       >"$tmp/$name.log" 2>"$tmp/$name.err"; then
+    rc=0
+  else
+    rc=$?
+  fi
+  case "$rc" in
+    0) ;;
+    3) echo "    (exit 3, expected) $(cat "$tmp/$name.err")" ;;
+    *) echo "figures.sh: sightline-sim failed (exit $rc) for run $name:" >&2
+       cat "$tmp/$name.err" >&2
+       exit 1 ;;
+  esac
+  echo "$rc" >"$tmp/$name.rc"
+done
+
+"$py" "$root/scripts/figures.py" "$tmp" "$out"
+echo "figures written to $out"
