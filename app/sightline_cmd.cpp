@@ -4,10 +4,10 @@
 //     gains [--k-z K] [--k-roll K] [--lambda-z L] ... omitted gains keep the value the sim last
 //                                                 published (read from sightline/state)
 //     task [--altitude Z] [--target X,Y,Z]        same for the omitted half of the task
-//     wind [--force X,Y,Z] [--gust X,Y,Z] [--frequency F]   same for the omitted parts
+//     disturbance [--wind X,Y,Z] [--gust X,Y,Z] [--gust-period S]   same for the omitted parts
 //     reset SCENARIO | pause | resume | step [N] | speed X | law NAME | kick ...
 // Exit: 0 accepted, 4 refused (the reason is printed), 5 no acknowledgement (or, for a partial
-// gains/task, no state to fill it from) within --timeout, 2 bad arguments.
+// gains/task/disturbance, no state to fill it from) within --timeout, 2 bad arguments.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
 
   std::array<std::optional<double>, kGainCount> gain_values;
-  std::optional<double> altitude, gust_frequency;
+  std::optional<double> altitude, gust_period;
   std::vector<double> wind_force, gust;
   std::vector<double> target;
   std::string scenario, law;
@@ -41,12 +41,11 @@ int main(int argc, char** argv) {
   double speed = 1.0;
   auto* gains = app.add_subcommand("gains", "set gains (omitted ones: keep current); docs/laws.md says which law uses which");
   for (int i = 0; i < kGainCount; ++i)
-    gains->add_option(cli_flag(kGainSpecs[i]), gain_values[i],
-                      fmt::format("{} >= 0 [{}]", kGainSpecs[i].meaning, unit_text(kGainSpecs[i].unit)));
-  auto* wind = app.add_subcommand("wind", "set the wind the law does not see (omitted parts: keep current)");
-  wind->add_option("--force", wind_force, "constant force X,Y,Z [N] (world)")->delimiter(',')->expected(3);
-  wind->add_option("--gust", gust, "gust amplitude X,Y,Z [N]: adds gust * sin(2 pi f t)")->delimiter(',')->expected(3);
-  wind->add_option("--frequency", gust_frequency, "gust frequency f [Hz]");
+    gains->add_option(cli_flag(kGainSpecs[i]), gain_values[i], app::gain_help(kGainSpecs[i]));
+  auto* wind = app.add_subcommand("disturbance", "set the force the law does not see (omitted parts: keep current)");
+  wind->add_option("--wind", wind_force, "constant wind force X,Y,Z [N] (world)")->delimiter(',')->expected(3);
+  wind->add_option("--gust", gust, "gust amplitude X,Y,Z [N]: adds gust * sin(2 pi t / T)")->delimiter(',')->expected(3);
+  wind->add_option("--gust-period", gust_period, "gust period T [s], at least 10 dt");
   auto* task = app.add_subcommand("task", "set the pointing-altitude task (omitted half: keep current)");
   task->add_option("--altitude", altitude, "altitude z0 [m]");
   task->add_option("--target", target, "target position X,Y,Z [m] (world)")->delimiter(',')->expected(3);
@@ -74,8 +73,8 @@ int main(int argc, char** argv) {
     std::cerr << "sightline-cmd: gains: give at least one gain (--k-z, --k-roll, --lambda-z, --k-position, ...)\n";
     return app::kExitBadInput;
   }
-  if (*wind && wind_force.empty() && gust.empty() && !gust_frequency) {
-    std::cerr << "sightline-cmd: wind: give --force, --gust and/or --frequency\n";
+  if (*wind && wind_force.empty() && gust.empty() && !gust_period) {
+    std::cerr << "sightline-cmd: disturbance: give --wind, --gust and/or --gust-period\n";
     return app::kExitBadInput;
   }
   if (*task && !altitude && target.empty()) {
@@ -106,7 +105,7 @@ int main(int argc, char** argv) {
     remote.wait_command_channel(remaining());
     CommandBody body;
     const bool partial = (*gains && given_gains < kGainCount) || (*task && (!altitude || target.empty())) ||
-                         (*wind && (wind_force.empty() || gust.empty() || !gust_frequency));
+                         (*wind && (wind_force.empty() || gust.empty() || !gust_period));
     std::optional<Sample> current;
     if (partial && !(current = remote.settled_latest(remaining()))) {
       std::cerr << fmt::format(
@@ -122,9 +121,9 @@ int main(int argc, char** argv) {
       body = SetGains{g};
     } else if (*wind) {
       Disturbance d = current ? current->disturbance : Disturbance{};
-      if (!wind_force.empty()) d.force = Vec3(wind_force[0], wind_force[1], wind_force[2]);
+      if (!wind_force.empty()) d.wind = Vec3(wind_force[0], wind_force[1], wind_force[2]);
       if (!gust.empty()) d.gust_amplitude = Vec3(gust[0], gust[1], gust[2]);
-      if (gust_frequency) d.gust_frequency = *gust_frequency;
+      if (gust_period) d.gust_period = *gust_period;
       body = SetDisturbance{d};
     } else if (*task) {
       Task t = current ? current->task : Task{};

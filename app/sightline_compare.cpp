@@ -40,10 +40,14 @@ std::string header(bool markdown) {
   const char* names[] = {"law", "regular", "max e_pt", "rms e_pt", "max e_z [m]", "rms e_z [m]",
                          "t to 1e-6 [s]", "min |e3'b3|", "radius [m]", "peak f [N]", "peak |tau|"};
   std::string out, rule;
-  for (std::string n : names) {
-    if (markdown)  // a bare '|' would end the cell
-      for (std::size_t at = n.find('|'); at != std::string::npos; at = n.find('|', at + 2)) n.insert(at, "\\");
-    out += markdown ? fmt::format("| {} ", n) : fmt::format("{:>14} ", n);
+  for (const char* n : names) {
+    if (markdown) {
+      out += "| ";
+      for (const char* c = n; *c; ++c) out += *c == '|' ? std::string("\\|") : std::string(1, *c);  // a bare '|' ends the cell
+      out += " ";
+    } else {
+      out += fmt::format("{:>14} ", n);
+    }
     rule += "|---";
   }
   return markdown ? out + "|\n" + rule + "|" : out;

@@ -15,26 +15,28 @@ void add_scenario_options(CLI::App& app, ScenarioOptions& o) {
   app.add_option("--law", o.law,
                  fmt::format("control law: {} (default: the scenario's sim.law; a built-in scenario "
                              "flies {})", law_list(), law_name(o.default_law)));
-  for (int i = 0; i < kGainCount; ++i) {
-    const GainSpec& g = kGainSpecs[i];
-    std::string laws;
-    for (LawKind k : kAllLaws)
-      if (law_uses(k, g)) laws += (laws.empty() ? "" : ", ") + std::string(law_name(k));
-    app.add_option(cli_flag(g), o.gains[i],
-                   fmt::format("{} [{}], >= 0; used by {} (default: the scenario's, else the law's)",
-                               g.meaning, unit_text(g.unit), laws))
+  for (int i = 0; i < kGainCount; ++i)
+    app.add_option(cli_flag(kGainSpecs[i]), o.gains[i],
+                   gain_help(kGainSpecs[i]) + " (default: the scenario's, else the law's)")
         ->group("Gains");
-  }
   app.add_option("--wind", o.wind, "constant wind force X,Y,Z, world frame [N] (the law does not see it)")
       ->delimiter(',')->expected(3)->group("Disturbance");
-  app.add_option("--gust", o.gust, "gust amplitude X,Y,Z [N]: adds gust * sin(2 pi f t)")
+  app.add_option("--gust", o.gust, "gust amplitude X,Y,Z [N]: adds gust * sin(2 pi t / T)")
       ->delimiter(',')->expected(3)->group("Disturbance");
-  app.add_option("--gust-frequency", o.gust_frequency, "gust frequency f [Hz]")->group("Disturbance");
+  app.add_option("--gust-period", o.gust_period, "gust period T [s], at least 10 dt (default: scenario, 2)")
+      ->group("Disturbance");
   app.add_option("--dt", o.dt, "physics step [s] (default: scenario, 0.001)");
   app.add_option("--duration", o.duration, "simulated time [s] (default: scenario, 10)");
   app.add_option("--control-period", o.control_period,
                  "sampled-data mode: hold the input for this long [s]; 0 (default) evaluates the "
                  "law at every RK4 stage");
+}
+
+std::string gain_help(const GainSpec& g) {
+  std::string laws;
+  for (LawKind k : kAllLaws)
+    if (law_uses(k, g)) laws += (laws.empty() ? "" : ", ") + std::string(law_name(k));
+  return fmt::format("{} [{}], >= 0; used by {}", g.meaning, unit_text(g.unit), laws);
 }
 
 Scenario resolve_scenario(const ScenarioOptions& o) {
@@ -60,12 +62,17 @@ Scenario resolve_scenario(const ScenarioOptions& o) {
   const auto vec3 = [&](const char* flag, const std::vector<double>& v) {
     return Vec3(finite(flag, v[0]), finite(flag, v[1]), finite(flag, v[2]));
   };
-  if (!o.wind.empty()) s.disturbance.force = vec3("--wind", o.wind);
+  if (!o.wind.empty()) s.disturbance.wind = vec3("--wind", o.wind);
   if (!o.gust.empty()) s.disturbance.gust_amplitude = vec3("--gust", o.gust);
-  if (o.gust_frequency) s.disturbance.gust_frequency = finite("--gust-frequency", *o.gust_frequency);
+  if (o.gust_period) s.disturbance.gust_period = finite("--gust-period", *o.gust_period);
   if (o.dt) s.sim.dt = finite("--dt", *o.dt);
   if (o.duration) s.sim.duration = finite("--duration", *o.duration);
   if (o.control_period) s.sim.control_period = finite("--control-period", *o.control_period);
+  // A gain a flag gave and validation refuses: the message names the flag too.
+  if (const auto problem = gains_problem(s.gains, control_step(s.sim), s.sim.law))
+    for (int i = 0; i < kGainCount; ++i)
+      if (o.gains[i] && problem->starts_with("gains." + std::string(kGainSpecs[i].key) + " "))
+        throw ConfigError(cli_flag(kGainSpecs[i]) + ": " + *problem);
   validate(s);
   return s;
 }

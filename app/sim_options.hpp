@@ -22,12 +22,15 @@ struct ScenarioOptions {
   std::array<std::optional<double>, kGainCount> gains;  // one per kGainSpecs row
   std::optional<double> dt, duration, control_period;
   std::vector<double> wind, gust;  // 3 numbers each when given
-  std::optional<double> gust_frequency;
+  std::optional<double> gust_period;
 };
 
 // Registers --scenario, --law, one flag per gain (--k-z, --k-roll, --lambda-z, --k-position, ...),
-// --dt, --duration, --control-period, --wind, --gust, --gust-frequency.
+// --dt, --duration, --control-period, --wind, --gust, --gust-period.
 void add_scenario_options(CLI::App& app, ScenarioOptions& o);
+
+// "<meaning> [unit], >= 0; used by <laws>": the --help line of a gain flag (sim, GUI, cmd).
+std::string gain_help(const GainSpec& g);
 
 // Loads the scenario and applies the flags; throws ConfigError naming the flag and value.
 Scenario resolve_scenario(const ScenarioOptions& o);

@@ -33,9 +33,10 @@ Scenario resolve_named_reset(const std::string& name) {
 namespace {
 
 struct Checker {
-  double dt;
-  LawKind law;
-  std::optional<std::string> operator()(const SetGains& c) const { return gains_problem(c.gains, dt, law); }
+  const SimSettings& sim;
+  std::optional<std::string> operator()(const SetGains& c) const {
+    return gains_problem(c.gains, control_step(sim), sim.law);
+  }
   std::optional<std::string> operator()(const SetTask& c) const { return task_problem(c.task); }
   std::optional<std::string> operator()(const ResetScenario& c) const {
     try {
@@ -75,14 +76,14 @@ struct Checker {
     return std::nullopt;
   }
   std::optional<std::string> operator()(const SetDisturbance& c) const {
-    return disturbance_problem(c.disturbance, dt);
+    return disturbance_problem(c.disturbance, sim.dt);
   }
 };
 
 }  // namespace
 
-std::optional<std::string> command_problem(const CommandBody& c, double dt, LawKind law) {
-  return std::visit(Checker{dt, law}, c);
+std::optional<std::string> command_problem(const CommandBody& c, const SimSettings& sim) {
+  return std::visit(Checker{sim}, c);
 }
 
 }  // namespace sightline

@@ -48,10 +48,11 @@ inline constexpr double kMaxKickSpeed = 10.0;   // m/s
 inline constexpr double kMaxKickAngle = 1.0;    // rad
 inline constexpr std::uint32_t kMaxStepCount = 1000000;
 
-// Why `c` cannot be applied to a simulation whose control step (control_step()) is `step` and
-// whose law is `law`; nullopt if it can. A ResetNamed is checked by resolving it
-// (resolve_named_reset). A SetLaw is checked against the gains in force when it is applied.
-std::optional<std::string> command_problem(const CommandBody& c, double step, LawKind law);
+// Why `c` cannot be applied to a simulation with settings `sim` (its dt, control period and law:
+// the gains' stiff limit uses control_step(sim) and the law, the gust period dt); nullopt if it
+// can. A ResetNamed is checked by resolving it (resolve_named_reset). A SetLaw is checked
+// against the gains in force when it is applied.
+std::optional<std::string> command_problem(const CommandBody& c, const SimSettings& sim);
 
 // The scenario a ResetNamed names: a built-in, or a YAML file given relative to the sim's
 // working directory, without ".." (a remote peer does not choose arbitrary files on this host).

@@ -36,15 +36,17 @@ std::string_view law_summary(LawKind law) {
   switch (law) {
     case LawKind::Vnhc:
     case LawKind::VnhcGeneric:
-      return "the paper's law: tau1 = 0 leaves the roll about b1 free (unstable zero dynamics), "
-             "rates damped, errors stay";
+      return "the paper's law: tau1 = 0 leaves the roll about b1 free (unstable zero dynamics); "
+             "rates damped, errors stay, horizontal motion free";
     case LawKind::VnhcLevel:
     case LawKind::VnhcLevelGeneric:
-      return "roll held level through tau1 (zero dynamics stabilized); rates damped, errors stay";
+      return "roll held level through tau1 (the unstable zero dynamics stabilized); rates damped, errors "
+             "stay, horizontal motion free";
     case LawKind::VnhcAttract:
-      return "errors converge (configuration level), roll held level (zero dynamics stabilized)";
+      return "errors converge (configuration level), roll held level through tau1; horizontal motion free";
     case LawKind::LeeSe3:
-      return "tracks the orbit as a position reference; b1 on the line of sight only on the orbit";
+      return "tracks the orbit as a position reference (position regulated); b1 on the line of sight "
+             "only on the orbit";
   }
   return "";
 }

@@ -27,7 +27,9 @@ inline constexpr LawKind kAllLaws[] = {LawKind::Vnhc,        LawKind::VnhcGeneri
 std::optional<LawKind> parse_law(std::string_view name);
 std::string_view law_name(LawKind law);
 std::string law_list();  // "vnhc, vnhc-generic, ...": the one list messages and --help print
-// Whether the law stabilizes what the paper's law leaves free (the roll about b1 with tau1 = 0).
+// Whether the law stabilizes the unstable part of the paper's zero dynamics: the roll about b1,
+// which tau1 = 0 leaves free. (The VNHC laws leave the horizontal motion free: it is neutral,
+// and a wind moves it; lee-se3 regulates it.)
 bool stabilizes_zero_dynamics(LawKind law);
 // One line for a status bar: what the law holds and what it leaves free.
 std::string_view law_summary(LawKind law);

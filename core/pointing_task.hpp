@@ -88,7 +88,7 @@ struct AttractivePointingTask {
     const Eigen::Matrix<S, 3, 1> p_hat_dot = (x.v - p_hat * p_hat.dot(x.v)) / rho;
     const S c1 = x.R.col(0).dot(p_hat), c2 = x.R.col(1).dot(p_hat), c3 = x.R.col(2).dot(p_hat);
     const S w1 = x.omega.x(), w2 = x.omega.y(), w3 = x.omega.z();
-    const Eigen::Matrix<S, 4, 1> y{x.p.z() - S(task.altitude), c2, -c3, x.R(2, 1)};
+    const Eigen::Matrix<S, 4, 1> y = outputs(x);  // the same y the rate below differentiates
     const Eigen::Matrix<S, 4, 1> y_dot{x.v.z(), -w3 * c1 + w1 * c3 + x.R.col(1).dot(p_hat_dot),
                                        -w2 * c1 + w1 * c2 - x.R.col(2).dot(p_hat_dot),
                                        w1 * x.R(2, 2) - w3 * x.R(2, 0)};

@@ -266,10 +266,10 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   }
   choose_law(s, s.sim.law);  // gains the file does not give take the law's defaults
   if (const YAML::Node n = root["disturbance"]) {
-    r.only_keys(n, "disturbance", {"wind_force", "gust_amplitude", "gust_frequency"});
-    r.read(n, "disturbance", "wind_force", s.disturbance.force);
+    r.only_keys(n, "disturbance", {"wind", "gust_amplitude", "gust_period"});
+    r.read(n, "disturbance", "wind", s.disturbance.wind);
     r.read(n, "disturbance", "gust_amplitude", s.disturbance.gust_amplitude);
-    r.read(n, "disturbance", "gust_frequency", s.disturbance.gust_frequency);
+    r.read(n, "disturbance", "gust_period", s.disturbance.gust_period);
   }
   if (const YAML::Node n = root["regularity"]) {
     r.only_keys(n, "regularity", {"min_abs_s3", "min_rho", "max_cond"});
@@ -306,22 +306,22 @@ double control_step(const SimSettings& sim) { return std::max(sim.dt, sim.contro
 
 std::optional<std::string> disturbance_problem(const Disturbance& d, double dt) {
   const auto vec = [](const Vec3& v) { return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z()); };
-  if (!d.force.allFinite()) return fmt::format("disturbance.wind_force must be finite, got {}", vec(d.force));
+  if (!d.wind.allFinite()) return fmt::format("disturbance.wind must be finite, got {}", vec(d.wind));
   if (!d.gust_amplitude.allFinite())
     return fmt::format("disturbance.gust_amplitude must be finite, got {}", vec(d.gust_amplitude));
-  if (!std::isfinite(d.gust_frequency) || d.gust_frequency < 0)
-    return fmt::format("disturbance.gust_frequency must be >= 0 [Hz], got {}", d.gust_frequency);
-  if (d.gust_frequency * dt > 0.1)
-    return fmt::format("disturbance.gust_frequency = {} Hz is too fast for dt = {} s (at most {:.6g} Hz)",
-                       d.gust_frequency, dt, 0.1 / dt);
+  if (!std::isfinite(d.gust_period) || !(d.gust_period > 0))
+    return fmt::format("disturbance.gust_period must be a positive number of seconds, got {}", d.gust_period);
+  if (d.gust_period < 10 * dt)
+    return fmt::format("disturbance.gust_period = {} s is too short for dt = {} s: RK4 needs at least 10 "
+                       "steps per period (gust_period >= {:.6g} s)", d.gust_period, dt, 10 * dt);
   return std::nullopt;
 }
 
 std::string describe_disturbance(const Disturbance& d) {
-  std::string out = fmt::format("[{}, {}, {}] N", d.force.x(), d.force.y(), d.force.z());
+  std::string out = fmt::format("[{}, {}, {}] N", d.wind.x(), d.wind.y(), d.wind.z());
   if (!d.gust_amplitude.isZero(0))
-    out += fmt::format(" + [{}, {}, {}] N sin(2 pi {} Hz t)", d.gust_amplitude.x(), d.gust_amplitude.y(),
-                       d.gust_amplitude.z(), d.gust_frequency);
+    out += fmt::format(" + [{}, {}, {}] N sin(2 pi t / {} s)", d.gust_amplitude.x(), d.gust_amplitude.y(),
+                       d.gust_amplitude.z(), d.gust_period);
   return out;
 }
 
@@ -388,8 +388,10 @@ void validate(const Scenario& s) {
   const Inputs u =
       compute_inputs(s.sim.law, k, {s.vehicle, s.task, s.gains, orbit_reference_through(x, s.task)});
   if (!(std::isfinite(u.f) && u.tau.allFinite()))
-    bad(fmt::format("{}: the law's inputs at the initial state are not finite (f = {}); check the "
-                    "vehicle's magnitudes", what, u.f));
+    bad(fmt::format("{}: the inputs of {} at the initial state are not finite (f = {}): the state is "
+                    "singular for this law (lee-se3 right above the target, where the line of sight "
+                    "is along the thrust), or the vehicle's magnitudes overflow", what,
+                    law_name(s.sim.law), u.f));
 }
 
 }  // namespace sightline

@@ -68,7 +68,7 @@ State initial_state(const Scenario& s);
 //   yaw-offset     b1 10 deg off the line of sight and 0.1 m above z0 (configuration errors)
 inline constexpr std::string_view kBuiltinScenarios[] = {"orbit", "vertical-kick", "yaw-offset"};
 bool is_builtin_scenario(std::string_view name);
-std::string builtin_scenario_list();  // "orbit, vertical-kick"
+std::string builtin_scenario_list();  // "orbit, vertical-kick, yaw-offset"
 
 // A built-in name, or a path to a YAML file.
 Scenario load_scenario(const std::string& name_or_path);
@@ -83,8 +83,8 @@ constexpr double kMinVehicleValue = 1e-9, kMaxVehicleValue = 1e9;
 // The period at which the input changes: dt, or the control period in sampled-data mode.
 double control_step(const SimSettings& sim);
 // Gains: gains_problem(g, control_step(), law) (core/gains.hpp).
-// Disturbance: finite, the gust frequency at most 1/(10 dt) so RK4 resolves it.
-std::string describe_disturbance(const Disturbance& d);  // "force [..] N + [..] N sin(2 pi f t)"
+// Disturbance: finite, the gust period at least 10 dt so RK4 resolves it.
+std::string describe_disturbance(const Disturbance& d);  // "[..] N + [..] N sin(2 pi t / T s)"
 std::optional<std::string> disturbance_problem(const Disturbance& d, double dt);
 std::optional<std::string> task_problem(const Task& t);
 

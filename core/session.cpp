@@ -21,9 +21,10 @@ Session::Session(Scenario scenario, SessionOptions options)
     : sim_(std::move(scenario)),
       options_(options),
       ring_(options.ring_capacity, options.ring_staging),
-      control_step_(control_step(sim_.scenario().sim)),
+      dt_(sim_.scenario().sim.dt),
+      control_period_(sim_.scenario().sim.control_period),
       law_(sim_.scenario().sim.law) {
-  if (auto problem = command_problem(SetSpeed{options.speed}, control_step_, law_)) throw ConfigError(*problem);
+  if (auto problem = command_problem(SetSpeed{options.speed}, sim_.scenario().sim)) throw ConfigError(*problem);
   if (!(options.max_lag > 0)) throw ConfigError(fmt::format("max_lag must be positive, got {}", options.max_lag));
   paused_ = options.start_paused;
   speed_ = options.speed;
@@ -43,8 +44,7 @@ std::optional<CommandAck> Session::submit(Command c, int origin) {
       return refusal(e.what());
     }
   }
-  if (auto problem = command_problem(c.body, control_step_.load(std::memory_order_relaxed),
-                                     law_.load(std::memory_order_relaxed)))
+  if (auto problem = command_problem(c.body, validation_settings()))
     return refusal(*problem);
   {
     std::lock_guard lock(queue_mutex_);
@@ -105,6 +105,8 @@ bool Session::apply(const Queued& q) {
   if (const auto* l = std::get_if<SetLaw>(&body))
     if (auto problem = gains_problem(sim_.scenario().gains, control_step(sim), l->law))
       return refuse(q, "set-law: " + *problem);
+  if (const auto* d = std::get_if<SetDisturbance>(&body))
+    if (auto problem = disturbance_problem(d->disturbance, sim.dt)) return refuse(q, *problem);
   last_command_id_ = q.command.id;
   struct Visitor {
     Session& s;
@@ -112,15 +114,14 @@ bool Session::apply(const Queued& q) {
     void operator()(const SetTask& c) { s.sim_.set_task(c.task); }
     void operator()(const SetLaw& c) {
       s.sim_.set_law(c.law);
-      s.law_.store(c.law, std::memory_order_relaxed);
+      s.publish_validation_settings();
     }
     void operator()(const ApplyKick& c) { s.sim_.apply_kick(c.kick); }
     void operator()(const SetDisturbance& c) { s.sim_.set_disturbance(c.disturbance); }
     void operator()(const ResetScenario& c) {
       s.sim_.reset(c.scenario);  // validated on submit; the scenario cannot have changed since
       s.steps_.store(0, std::memory_order_relaxed);
-      s.control_step_.store(control_step(s.sim_.scenario().sim), std::memory_order_relaxed);
-      s.law_.store(s.sim_.scenario().sim.law, std::memory_order_relaxed);
+      s.publish_validation_settings();
       s.pending_steps_ = 0;
       s.reanchor();
       s.emit(SampleKind::Start);
@@ -140,6 +141,21 @@ bool Session::apply(const Queued& q) {
   std::visit(Visitor{*this}, body);
   outbox_.push_back(Answer{CommandAck{q.command.id, true, {}}, q.origin});
   return true;
+}
+
+SimSettings Session::validation_settings() const {
+  SimSettings s;
+  s.dt = dt_.load(std::memory_order_relaxed);
+  s.control_period = control_period_.load(std::memory_order_relaxed);
+  s.law = law_.load(std::memory_order_relaxed);
+  return s;
+}
+
+void Session::publish_validation_settings() {
+  const SimSettings& s = sim_.scenario().sim;
+  dt_.store(s.dt, std::memory_order_relaxed);
+  control_period_.store(s.control_period, std::memory_order_relaxed);
+  law_.store(s.law, std::memory_order_relaxed);
 }
 
 void Session::pause(bool paused) {

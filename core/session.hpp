@@ -106,8 +106,12 @@ class Session {
   std::condition_variable queue_cv_;
   std::deque<Queued> queue_;          // guarded by queue_mutex_
   std::atomic<bool> stop_{false};
-  std::atomic<double> control_step_;  // for validation on producer threads
-  std::atomic<LawKind> law_;          // likewise; the sim thread re-checks when it applies
+  // The settings submit() validates against on producer threads; the sim thread re-checks
+  // when it applies (an earlier command in the queue may have changed them).
+  std::atomic<double> dt_, control_period_;
+  std::atomic<LawKind> law_;
+  SimSettings validation_settings() const;
+  void publish_validation_settings();  // sim thread, after a reset or a law switch
   std::atomic<std::uint64_t> steps_{0};
   std::mutex ack_mutex_;
   std::vector<Answer> acks_;          // guarded by ack_mutex_

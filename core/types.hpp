@@ -51,16 +51,16 @@ struct Gains {
 };
 
 // A force the law does not see: world-frame wind, constant plus a sinusoidal gust,
-// F(t) = force + gust_amplitude sin(2 pi gust_frequency t)  [N, N, Hz].
+// F(t) = wind + gust_amplitude sin(2 pi t / gust_period)  [N, N, s] (DESIGN.md Sec. 3).
 struct Disturbance {
-  Vec3 force = Vec3::Zero();
+  Vec3 wind = Vec3::Zero();
   Vec3 gust_amplitude = Vec3::Zero();
-  double gust_frequency = 0.0;
+  double gust_period = 2.0;
   friend bool operator==(const Disturbance&, const Disturbance&) = default;
-  bool none() const { return force.isZero(0) && gust_amplitude.isZero(0); }
+  bool none() const { return wind.isZero(0) && gust_amplitude.isZero(0); }
   Vec3 at(double t) const {
-    if (gust_amplitude.isZero(0)) return force;
-    return force + gust_amplitude * std::sin(2.0 * std::numbers::pi * gust_frequency * t);
+    if (gust_amplitude.isZero(0)) return wind;
+    return wind + gust_amplitude * std::sin(2.0 * std::numbers::pi * t / gust_period);
   }
 };
 

@@ -40,13 +40,13 @@ Gains gains(const wire::Gains& w) {
 
 wire::Disturbance disturbance(const Disturbance& d) {
   wire::Disturbance w;
-  w.force(vec(d.force));
+  w.wind(vec(d.wind));
   w.gust_amplitude(vec(d.gust_amplitude));
-  w.gust_frequency(d.gust_frequency);
+  w.gust_period(d.gust_period);
   return w;
 }
 Disturbance disturbance(const wire::Disturbance& w) {
-  return {vec(w.force()), vec(w.gust_amplitude()), w.gust_frequency()};
+  return {vec(w.wind()), vec(w.gust_amplitude()), w.gust_period()};
 }
 
 wire::Task task(const Task& t) {

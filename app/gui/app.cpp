@@ -137,7 +137,7 @@ void GuiApp::keyboard_shortcuts() {
   if (ImGui::IsKeyPressed(GLFW_KEY_S) && seam_.edited.paused)
     seam_.send(link_, StepOnce{std::uint32_t(std::max(panel_.step_count, 1))});
   if (ImGui::IsKeyPressed(GLFW_KEY_K, false)) seam_.send(link_, ApplyKick{make_kick(panel_.kick_vz, panel_.kick_deg, panel_.kick_axis)});
-  if (ImGui::IsKeyPressed(GLFW_KEY_R, false) && config_.know_scenario) reset_to(current_);
+  if (ImGui::IsKeyPressed(GLFW_KEY_R, false) && config_.know_scenario) reset_to(keep_tuning(current_, seam_.edited));
   if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) camera_.follow = !camera_.follow;
 }
 

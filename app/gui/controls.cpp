@@ -31,8 +31,14 @@ Scenario keep_tuning(Scenario s, const LiveSettings& live) {
   s.sim.law = live.law;
   s.gains = live.gains;
   s.gains_given = ~GainMask{0};
-  s.disturbance = live.wind;
   return s;
+}
+
+Gains gains_for_switch(LawKind law, double control_step) {
+  Gains g = default_gains(law);
+  for (const GainSpec& spec : kGainSpecs)
+    if (law_uses(law, spec)) g.*spec.field = std::min(g.*spec.field, max_gain(spec, control_step));
+  return g;
 }
 
 SliderRange gain_slider_range(const GainSpec& gain, double control_step) {

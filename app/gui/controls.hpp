@@ -42,9 +42,13 @@ struct SliderRange {
 SliderRange gain_slider_range(const GainSpec& gain, double control_step);
 SliderRange speed_slider_range();
 
-// A scenario picked in the panel flies with the user's tuning: the law, gains and wind in
-// the panel replace the scenario's own.
+// A scenario picked in the panel flies with the user's tuning: the law and gains in the panel
+// replace the scenario's own (its wind, part of the scenario, stays).
 Scenario keep_tuning(Scenario s, const LiveSettings& live);
+
+// Picking a law in the panel loads its default gains, each one it uses clamped to what the
+// control step allows, so the switch is never refused and the law flies as documented.
+Gains gains_for_switch(LawKind law, double control_step);
 
 // The kick button: `vertical_speed` (m/s) added along e3 and an attitude nudge of `nudge_deg`
 // about body axis `axis` (0: b1, 1: b2, 2: b3).

@@ -42,8 +42,11 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
   ImGui::TextUnformatted("Law");
   int law = int(std::find(std::begin(kAllLaws), std::end(kAllLaws), e.law) - std::begin(kAllLaws));
   ImGui::SetNextItemWidth(-1);
-  if (ImGui::Combo("##law", &law, law_combo_items()))
-    e.law = kAllLaws[std::clamp(law, 0, int(std::size(kAllLaws)) - 1)];
+  if (ImGui::Combo("##law", &law, law_combo_items())) {
+    const LawKind picked = kAllLaws[std::clamp(law, 0, int(std::size(kAllLaws)) - 1)];
+    if (picked != e.law) e.gains = gains_for_switch(picked, control_step_guess());
+    e.law = picked;
+  }
   ImGui::PushTextWrapPos(0);
   ImGui::TextDisabled("%s", std::string(law_summary(e.law)).c_str());
   ImGui::PopTextWrapPos();
@@ -96,8 +99,14 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
         reset_to(config_.scenario);
       else if (config_.know_scenario)
         reset_to(keep_tuning(load_scenario(name), seam_.edited));
-      else  // the remote sim resolves the name (a built-in, or a file relative to its directory)
+      else {
+        // The remote sim resolves the name (a built-in, or a file relative to its directory);
+        // then, as locally, the panel's gains and law (applied in this order, after the reset).
+        const LiveSettings tuning = seam_.edited;
         seam_.send(link_, ResetNamed{name});
+        seam_.send(link_, SetGains{tuning.gains});
+        seam_.send(link_, SetLaw{tuning.law});
+      }
     } catch (const ConfigError& err) {
       seam_.set_notice(Notice{std::string("Scenario refused: ") + err.what(), true});
     }
@@ -105,19 +114,19 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
 
   ImGui::Separator();
   ImGui::TextUnformatted("Wind (the law does not see it)");
-  float wind[2] = {float(e.wind.force.x()), float(e.wind.force.y())};
-  if (ImGui::SliderFloat2("force [N]", wind, -1.0f, 1.0f, "%.2f"))
-    e.wind.force = Vec3(wind[0], wind[1], e.wind.force.z());
+  float wind[2] = {float(e.wind.wind.x()), float(e.wind.wind.y())};
+  if (ImGui::SliderFloat2("wind [N]", wind, -1.0f, 1.0f, "%.2f"))
+    e.wind.wind = Vec3(wind[0], wind[1], e.wind.wind.z());
   float gust = float(e.wind.gust_amplitude.norm());
   if (ImGui::SliderFloat("gust [N]", &gust, 0.0f, 1.0f, "%.2f")) {
     // The gust blows across the wind (or along y in calm air).
-    const Vec3 across = e.wind.force.norm() > 1e-9 ? Vec3(-e.wind.force.y(), e.wind.force.x(), 0).normalized()
-                                                   : Vec3::UnitY().eval();
+    const Vec3 across = e.wind.wind.norm() > 1e-9 ? Vec3(-e.wind.wind.y(), e.wind.wind.x(), 0).normalized()
+                                                  : Vec3::UnitY().eval();
     e.wind.gust_amplitude = double(gust) * across;
-    if (e.wind.gust_frequency == 0 && gust > 0) e.wind.gust_frequency = 0.25;
   }
-  const double fmin = 0.0, fmax = std::min(5.0, 0.1 / control_step_guess());
-  ImGui::SliderScalar("gust f [Hz]", ImGuiDataType_Double, &e.wind.gust_frequency, &fmin, &fmax, "%.2f");
+  const double pmin = std::max(0.1, 10 * control_step_guess()), pmax = 20.0;
+  ImGui::SliderScalar("gust period [s]", ImGuiDataType_Double, &e.wind.gust_period, &pmin, &pmax, "%.1f",
+                      ImGuiSliderFlags_Logarithmic);
   if (ImGui::SmallButton("calm")) e.wind = Disturbance{};
 
   ImGui::Separator();
@@ -250,9 +259,9 @@ void GuiApp::status_bar(float x, float y, float w, float h) {
     ImGui::Text("%s", std::string(law_name(s.law)).c_str());
     ImGui::SameLine(0, 8);
     if (stabilizes_zero_dynamics(s.law))
-      ImGui::TextColored(ImVec4(0.45f, 0.9f, 0.5f, 1), "(zero dynamics stabilized)");
+      ImGui::TextColored(ImVec4(0.45f, 0.9f, 0.5f, 1), "(zero dynamics: roll stabilized)");
     else
-      ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "(zero dynamics free: roll about b1)");
+      ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "(zero dynamics: roll about b1 free, unstable)");
     if (!s.disturbance.none()) {
       ImGui::SameLine(0, 18);
       ImGui::Text("wind %.2f N", s.disturbance.at(s.t).norm());
@@ -289,7 +298,7 @@ void GuiApp::banner(const Viewport& vp) {
   ImGui::PopTextWrapPos();
   if (ImGui::Button("Reset scenario")) {
     if (config_.know_scenario) {
-      reset_to(current_);
+      reset_to(keep_tuning(current_, seam_.edited));
     } else {
       seam_.send(link_, ResetNamed{"orbit"});
     }

@@ -158,7 +158,13 @@ TEST(AttractLaw, RecoversFromAYawOffsetWithin6Seconds) {
   const State x0 = initial_state(s);
   const Metrics m0 = evaluate_metrics(to_kinematic(x0), s.vehicle, s.task);
   EXPECT_NEAR(m0.e_z, 0.1, 1e-12);
-  EXPECT_NEAR(m0.e_pt, 2 * std::sin(5.0 * M_PI / 180.0) * std::sqrt(1.0), 0.03);  // ~10 deg off
+  // Independently: b1 on the orbit's line of sight turned 10 deg about e3, against the line of
+  // sight from the raised position.
+  const State on = orbit_state(s.vehicle, s.task, OrbitPlacement{});
+  const Vec3 b1 = Eigen::AngleAxisd(10.0 * M_PI / 180.0, Vec3::UnitZ()) * on.q.toRotationMatrix().col(0);
+  const Vec3 raised = on.p + Vec3(0, 0, 0.1) - s.task.target;
+  EXPECT_NEAR(m0.e_pt, (b1 + raised.normalized()).norm(), 1e-12);
+  EXPECT_GT(m0.e_pt, 0.15);
   const RunSummary r = summarize_run(s, LawKind::VnhcAttract, 30.0);
   EXPECT_TRUE(r.stayed_regular) << r.left_because;
   EXPECT_LT(r.settle_time, 6.0);
@@ -244,7 +250,7 @@ TEST(Disturbance, AConstantWindAddsItsImpulse) {
   Scenario calm = builtin_scenario("orbit");
   calm.sim.control_period = calm.sim.dt;
   Scenario windy = calm;
-  windy.disturbance.force = Vec3(0.3, -0.2, 0.1);
+  windy.disturbance.wind = Vec3(0.3, -0.2, 0.1);
   windy.vehicle.mass = calm.vehicle.mass = 2.0;
   Simulation a(calm), b(windy);
   EXPECT_EQ(a.sample().u.f, b.sample().u.f);  // the law does not see the wind
@@ -252,7 +258,7 @@ TEST(Disturbance, AConstantWindAddsItsImpulse) {
   ASSERT_TRUE(a.step());
   ASSERT_TRUE(b.step());
   const double dt = calm.sim.dt;
-  const Vec3 acc = windy.disturbance.force / 2.0;
+  const Vec3 acc = windy.disturbance.wind / 2.0;
   EXPECT_LT((b.state().v - a.state().v - acc * dt).norm(), 1e-15);
   EXPECT_LT((b.state().p - a.state().p - 0.5 * acc * dt * dt).norm(), 1e-15);
   EXPECT_EQ(b.sample().disturbance, windy.disturbance);
@@ -260,9 +266,9 @@ TEST(Disturbance, AConstantWindAddsItsImpulse) {
 
 TEST(Disturbance, AGustIsASineInSimTime) {
   Disturbance d;
-  d.force = Vec3(0.1, 0, 0);
+  d.wind = Vec3(0.1, 0, 0);
   d.gust_amplitude = Vec3(0, 0.4, 0);
-  d.gust_frequency = 0.25;
+  d.gust_period = 4.0;
   EXPECT_LT((d.at(0.0) - Vec3(0.1, 0, 0)).norm(), 1e-15);
   EXPECT_LT((d.at(1.0) - Vec3(0.1, 0.4, 0)).norm(), 1e-15);  // a quarter period
   EXPECT_LT((d.at(3.0) - Vec3(0.1, -0.4, 0)).norm(), 1e-15);
@@ -272,17 +278,17 @@ TEST(Disturbance, AGustIsASineInSimTime) {
 
 TEST(Disturbance, BadValuesAreRefusedByName) {
   Disturbance d;
-  d.force = Vec3(std::nan(""), 0, 0);
-  EXPECT_NE(disturbance_problem(d, 1e-3).value_or("").find("disturbance.wind_force"), std::string::npos);
+  d.wind = Vec3(std::nan(""), 0, 0);
+  EXPECT_NE(disturbance_problem(d, 1e-3).value_or("").find("disturbance.wind must be finite"), std::string::npos);
   d = Disturbance{};
   d.gust_amplitude = Vec3(0, INFINITY, 0);
   EXPECT_NE(disturbance_problem(d, 1e-3).value_or("").find("disturbance.gust_amplitude"), std::string::npos);
   d = Disturbance{};
-  d.gust_frequency = -1;
-  EXPECT_NE(disturbance_problem(d, 1e-3).value_or("").find("disturbance.gust_frequency"), std::string::npos);
-  d.gust_frequency = 101;  // more than 0.1 / dt
-  EXPECT_NE(disturbance_problem(d, 1e-3).value_or("").find("too fast"), std::string::npos);
-  d.gust_frequency = 100;
+  d.gust_period = -1;
+  EXPECT_NE(disturbance_problem(d, 1e-3).value_or("").find("disturbance.gust_period must be a positive"), std::string::npos);
+  d.gust_period = 0.0099;  // fewer than 10 steps of 1 ms
+  EXPECT_NE(disturbance_problem(d, 1e-3).value_or("").find("too short"), std::string::npos);
+  d.gust_period = 0.01;
   EXPECT_FALSE(disturbance_problem(d, 1e-3));
 }
 
@@ -290,13 +296,15 @@ TEST(Disturbance, BadValuesAreRefusedByName) {
 // horizontal motion is zero dynamics), which the comparison table shows.
 TEST(Disturbance, LeeHoldsTheRadiusInWindWhereTheVnhcLawsDrift) {
   Scenario s = builtin_scenario("orbit");
-  s.disturbance.force = Vec3(0.3, 0, 0);
+  s.disturbance.wind = Vec3(0.3, 0, 0);
   const RunSummary lee = summarize_run(s, LawKind::LeeSe3, 120.0);
   const RunSummary level = summarize_run(s, LawKind::VnhcLevel, 120.0);
   EXPECT_TRUE(lee.stayed_regular);
   EXPECT_TRUE(level.stayed_regular);
-  EXPECT_LT(lee.max_radius - lee.min_radius, 0.3);     // measured 0.28 m
-  EXPECT_GT(level.max_radius - level.min_radius, 1.0);  // measured 1.40 m, and growing
+  // lee-se3 keeps the orbit's size (0.9 m) to well under half of it; vnhc-level's radius swings
+  // by more than the orbit itself, and keeps growing (measured 0.28 and 1.40 m).
+  EXPECT_LT(lee.max_radius - lee.min_radius, 0.45);
+  EXPECT_GT(level.max_radius - level.min_radius, 0.9);
 }
 
 }  // namespace

@@ -7,32 +7,28 @@
 #include <string>
 
 #include "core/session.hpp"
+#include "tests/core/scenario_error.hpp"
 
 namespace sightline {
 namespace {
-
-std::string error_of(const std::string& yaml) {
-  try {
-    parse_scenario_yaml(yaml, "test.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(GainTable, KeysFieldsAndFlagsAreDistinct) {
   std::set<std::string_view> keys;
   std::set<std::string> flags;
   Gains g;
-  for (const GainSpec& s : kGainSpecs) {
-    keys.insert(s.key);
-    flags.insert(cli_flag(s));
-    g.*s.field = -1.0;  // each row writes a field no other row wrote
+  for (int i = 0; i < kGainCount; ++i) {
+    keys.insert(kGainSpecs[i].key);
+    flags.insert(cli_flag(kGainSpecs[i]));
+    g.*kGainSpecs[i].field = 100.0 + i;  // each row writes its own field
   }
   EXPECT_EQ(keys.size(), std::size(kGainSpecs));
   EXPECT_EQ(flags.size(), std::size(kGainSpecs));
-  EXPECT_EQ(g.k_rate, -1.0);
-  EXPECT_EQ(g.lambda_roll, -1.0);
+  for (int i = 0; i < kGainCount; ++i) EXPECT_EQ(g.*kGainSpecs[i].field, 100.0 + i) << kGainSpecs[i].key;
+  // ... and the rows cover every field of the struct, in its order.
+  const double fields[] = {g.k_z, g.k_yaw, g.k_pitch, g.k_roll, g.lambda_z, g.lambda_yaw,
+                           g.lambda_pitch, g.lambda_roll, g.k_position, g.k_velocity, g.k_attitude, g.k_rate};
+  static_assert(sizeof(Gains) == sizeof(fields));
+  for (int i = 0; i < kGainCount; ++i) EXPECT_EQ(fields[i], 100.0 + i) << i;
   EXPECT_EQ(cli_flag(*find_gain("lambda_pitch")), "--lambda-pitch");
   EXPECT_EQ(find_gain("k_nope"), nullptr);
   for (LawKind law : kAllLaws) {
@@ -138,12 +134,14 @@ TEST(GainTable, OnlyTheGainsInUseMustSuitTheStep) {
 
 TEST(GainTable, DisturbanceBlockIsRead) {
   const Scenario s = parse_scenario_yaml(
-      "disturbance: {wind_force: [0.3, 0, 0], gust_amplitude: [0, 0.2, 0], gust_frequency: 0.25}\n", "w.yaml");
-  EXPECT_EQ(s.disturbance.force, Vec3(0.3, 0, 0));
+      "disturbance: {wind: [0.3, 0, 0], gust_amplitude: [0, 0.2, 0], gust_period: 4}\n", "w.yaml");
+  EXPECT_EQ(s.disturbance.wind, Vec3(0.3, 0, 0));
   EXPECT_EQ(s.disturbance.gust_amplitude, Vec3(0, 0.2, 0));
-  EXPECT_EQ(s.disturbance.gust_frequency, 0.25);
-  EXPECT_NE(error_of("disturbance: {wind: [1, 0, 0]}\n").find("disturbance.wind: unknown key"), std::string::npos);
-  EXPECT_NE(error_of("disturbance: {gust_frequency: 1000}\n").find("disturbance.gust_frequency"), std::string::npos);
+  EXPECT_EQ(s.disturbance.gust_period, 4.0);
+  EXPECT_EQ(parse_scenario_yaml("disturbance: {wind: [1, 0, 0]}\n", "d.yaml").disturbance.gust_period, 2.0);  // DESIGN default
+  EXPECT_NE(error_of("disturbance: {wind_force: [1, 0, 0]}\n").find("disturbance.wind_force: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("disturbance: {gust_period: 0}\n").find("disturbance.gust_period must be a positive"), std::string::npos);
+  EXPECT_NE(error_of("disturbance: {wind: [1, .inf, 0]}\n").find("disturbance.wind"), std::string::npos);
 }
 
 }  // namespace

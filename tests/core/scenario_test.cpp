@@ -9,18 +9,10 @@
 
 #include "core/laws.hpp"
 #include "core/scenario.hpp"
+#include "tests/core/scenario_error.hpp"
 
 namespace sightline {
 namespace {
-
-std::string error_of(const std::string& yaml) {
-  try {
-    parse_scenario_yaml(yaml, "test.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(Scenario, EmptyFileIsThePaperSetup) {
   const Scenario s = parse_scenario_yaml("", "empty.yaml");

@@ -49,12 +49,14 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-Result run_sim(const std::string& args) {
+Result run(const std::string& binary, const std::string& args) {
   const fs::path out = temp_dir() / "stdout", err = temp_dir() / "stderr";
-  const std::string cmd = std::string(SIGHTLINE_SIM_BIN) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string cmd = binary + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
+
+Result run_sim(const std::string& args) { return run(SIGHTLINE_SIM_BIN, args); }
 
 std::vector<std::vector<double>> read_csv(const fs::path& p, std::string* header = nullptr) {
   std::ifstream f(p);
@@ -224,12 +226,7 @@ TEST(SimCli, RealtimeRunWritesEveryRow) {
 
 // --- the flight laws from the command line ----------------------------------------------------
 
-Result run_compare(const std::string& args) {
-  const fs::path out = temp_dir() / "cmp.stdout", err = temp_dir() / "cmp.stderr";
-  const std::string cmd = std::string(SIGHTLINE_COMPARE_BIN) + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+Result run_compare(const std::string& args) { return run(SIGHTLINE_COMPARE_BIN, args); }
 
 std::string line_with(const std::string& text, const std::string& start) {
   std::stringstream ss(text);
@@ -242,7 +239,7 @@ std::string line_with(const std::string& text, const std::string& start) {
 }
 
 TEST(SimCli, ANewLawFliesWithItsDefaultGains) {
-  const Result r = run_sim("--scenario vertical-kick --law vnhc-level --duration 20");
+  const Result r = run_sim("--scenario vertical-kick --law vnhc-level --duration 600");  // the acceptance run
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("law vnhc-level  dt 0.001 s  gains k_z 5 k_yaw 5 k_pitch 5 k_roll 5 lambda_roll 5"),
             std::string::npos) << r.out;
@@ -262,9 +259,9 @@ TEST(SimCli, GainAndWindFlagsAreValidatedByName) {
   r = run_sim("--wind 0.3,0");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--wind"), std::string::npos) << r.err;
-  r = run_sim("--gust-frequency 200");
+  r = run_sim("--gust-period 0.005");  // less than 10 dt
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("disturbance.gust_frequency"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("disturbance.gust_period = 0.005 s is too short"), std::string::npos) << r.err;
   r = run_sim("--wind 0.3,0,0 --duration 1");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("wind [0.3, 0, 0] N"), std::string::npos) << r.out;
@@ -276,7 +273,14 @@ TEST(CompareCli, TabulatesEachLawOnTheScenario) {
   EXPECT_NE(line_with(r.out, "vnhc ").find("no, at 2.07 s"), std::string::npos) << r.out;
   const std::string attract = line_with(r.out, "vnhc-attract");
   EXPECT_NE(attract.find(" yes "), std::string::npos) << r.out;
-  EXPECT_NE(attract.find(" 3.35 "), std::string::npos) << attract;  // time to 1e-6 [s]
+  // Column 7 is the time to 1e-6: a recovery (> 1 s), within the 6 s.
+  std::stringstream cells(attract);
+  std::string cell;
+  for (int i = 0; i < 7; ++i) cells >> cell;
+  const double settle = std::strtod(cell.c_str(), nullptr);
+  EXPECT_GT(settle, 1.0) << attract;
+  EXPECT_LT(settle, 6.0) << attract;
+  EXPECT_NE(line_with(r.out, "vnhc ").find(" never "), std::string::npos) << r.out;
   EXPECT_NE(line_with(r.out, "lee-se3").find(" yes "), std::string::npos) << r.out;
   EXPECT_EQ(line_with(r.out, "vnhc-level"), "");  // only the laws asked for
 }

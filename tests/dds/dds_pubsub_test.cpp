@@ -17,6 +17,11 @@ namespace {
 
 using std::chrono::milliseconds;
 
+// Twelve gains, no two equal (a swap in the conversion would show).
+Gains distinctive_gains() {
+  return {1.25, 2.5, 3.75, 4.125, 5.0625, 6.5, 7.75, 8.875, 9.25, 10.5, 11.75, 12.125};
+}
+
 // A sample whose every field holds a distinct, non-round value.
 Sample distinctive_sample(std::uint64_t seq) {
   Sample s;
@@ -29,7 +34,8 @@ Sample distinctive_sample(std::uint64_t seq) {
   s.u.f = 9.80665;
   s.u.tau = Vec3(0.0, -1e-300, 7.25);
   s.m = Metrics{0.11, 0.12, 0.13, 0.14, 0.15, 1.0708, 0.97, 12.5};
-  s.gains = Gains{1.25, 2.5, 3.75};
+  s.gains = distinctive_gains();
+  s.disturbance = Disturbance{Vec3(0.3, -0.1, 0.01), Vec3(-0.2, 0.4, 1e-3), 3.25};
   s.task = Task{Vec3(0.5, -0.5, 0.05), 0.61};
   s.law = LawKind::VnhcGeneric;
   s.regularity = kS3Low | kCondHigh;
@@ -62,6 +68,7 @@ void expect_same(const Sample& a, const Sample& b) {
   EXPECT_EQ(a.m.s3, b.m.s3);
   EXPECT_EQ(a.m.cond, b.m.cond);
   EXPECT_EQ(a.gains, b.gains);
+  EXPECT_EQ(a.disturbance, b.disturbance);
   EXPECT_EQ(a.task.target, b.task.target);
   EXPECT_EQ(a.task.altitude, b.task.altitude);
   EXPECT_EQ(a.law, b.law);
@@ -107,7 +114,8 @@ TEST(DdsConvert, CommandsRoundTrip) {
                                 StepOnce{17},
                                 SetSpeed{2.5},
                                 SetLaw{LawKind::VnhcGeneric},
-                                ApplyKick{Kick{Vec3(0.1, 0, 0), Vec3(0, 0.2, 0)}}};
+                                ApplyKick{Kick{Vec3(0.1, 0, 0), Vec3(0, 0.2, 0)}},
+                                SetDisturbance{Disturbance{Vec3(0.3, 0, 0), Vec3(0, 0.2, 0), 4.0}}};
   for (const CommandBody& b : bodies) {
     ASSERT_FALSE(wire_problem(b, "v"));
     const wire::Command w = to_wire(b, 99, "v");
@@ -117,8 +125,22 @@ TEST(DdsConvert, CommandsRoundTrip) {
     ASSERT_TRUE(back) << problem;
     EXPECT_EQ(back->index(), b.index());
   }
-  const auto g = std::get<SetGains>(*from_wire(to_wire(SetGains{Gains{1, 2, 3}}, 1, "v"), &problem));
-  EXPECT_EQ(g.gains, (Gains{1, 2, 3}));
+  const auto g = std::get<SetGains>(*from_wire(to_wire(SetGains{distinctive_gains()}, 1, "v"), &problem));
+  EXPECT_EQ(g.gains, distinctive_gains());
+  const Disturbance wind{Vec3(0.3, -0.1, 0.01), Vec3(-0.2, 0.4, 1e-3), 3.25};
+  const auto d = std::get<SetDisturbance>(*from_wire(to_wire(SetDisturbance{wind}, 1, "v"), &problem));
+  EXPECT_EQ(d.disturbance, wind);
+  for (LawKind law : kAllLaws) {  // every law, both directions, in commands and in states
+    const auto l = std::get<SetLaw>(*from_wire(to_wire(SetLaw{law}, 1, "v"), &problem));
+    EXPECT_EQ(l.law, law) << law_name(law);
+    Sample s = distinctive_sample(1);
+    s.law = law;
+    wire::VehicleState w;
+    to_wire(s, w);
+    const auto back = from_wire(w, &problem);
+    ASSERT_TRUE(back) << problem;
+    EXPECT_EQ(back->law, law) << law_name(law);
+  }
   const auto k = std::get<StepOnce>(*from_wire(to_wire(StepOnce{17}, 1, "v"), &problem));
   EXPECT_EQ(k.count, 17u);
 

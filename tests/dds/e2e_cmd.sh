@@ -66,14 +66,14 @@ expect 0 "accepted: kick"     -- "${D[@]}" kick --dv 0,0,0.05
 # The flight laws' gains and the wind travel too; omitted parts come from the state.
 expect 0 "accepted: set-law"  -- "${D[@]}" law vnhc-level
 expect 0 "accepted: set-gains" -- "${D[@]}" gains --k-roll 3 --lambda-roll 2
-expect 0 "accepted: wind"     -- "${D[@]}" wind --force 0.1,0,0
-expect 0 "accepted: wind"     -- "${D[@]}" wind --gust 0,0.2,0 --frequency 0.5
-expect 4 "disturbance.gust_frequency" -- "${D[@]}" wind --frequency -1
+expect 0 "accepted: wind"     -- "${D[@]}" disturbance --wind 0.1,0,0
+expect 0 "accepted: wind"     -- "${D[@]}" disturbance --gust 0,0.2,0 --gust-period 0.5
+expect 4 "disturbance.gust_period" -- "${D[@]}" disturbance --gust-period -1
 state=$(last_state); echo "state: $state"
 echo "$state" | grep -q "gains=(k_z 1 k_yaw 3 k_pitch 4 k_roll 3 lambda_roll 2) regular law=vnhc-level" \
   || fail "the level law's gains are not in the published state"
-echo "$state" | grep -q "wind=\[0.1, 0, 0\] N + \[0, 0.2, 0\] N sin(2 pi 0.5 Hz t)" || fail "the wind is not in the published state"
-expect 2 "give --force"       -- "${D[@]}" wind
+echo "$state" | grep -q "wind=\[0.1, 0, 0\] N + \[0, 0.2, 0\] N sin(2 pi t / 0.5 s)" || fail "the wind is not in the published state"
+expect 2 "give --wind"        -- "${D[@]}" disturbance
 expect 0 "accepted: speed"    -- "${D[@]}" speed 1
 # sightline-echo --csv - writes the CSV contract to stdout.
 header=$("$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 3 --timeout 20 --csv - | head -1)

@@ -61,18 +61,22 @@ TEST(SliderRanges, EndsAreTheLimitsValidationAccepts) {
           g.*spec.field = v;
           return SetGains{g};
         };
-        EXPECT_FALSE(command_problem(with(k.max), step, law)) << spec.key << " " << step;
-        EXPECT_FALSE(command_problem(with(k.min), step, law)) << spec.key << " " << step;
-        EXPECT_TRUE(command_problem(with(k.max * (1 + 1e-9)), step, law)) << spec.key << " " << step;
-        EXPECT_TRUE(command_problem(with(-1e-12), step, law)) << spec.key << " " << step;
+        SimSettings sim;
+        sim.dt = step;
+        sim.law = law;
+        EXPECT_FALSE(command_problem(with(k.max), sim)) << spec.key << " " << step;
+        EXPECT_FALSE(command_problem(with(k.min), sim)) << spec.key << " " << step;
+        EXPECT_TRUE(command_problem(with(k.max * (1 + 1e-9)), sim)) << spec.key << " " << step;
+        EXPECT_TRUE(command_problem(with(-1e-12), sim)) << spec.key << " " << step;
         ++checked;
       }
   EXPECT_EQ(checked, 4 * 28);  // 4 steps x 28 (gain, law) pairs in use
   const SliderRange sp = speed_slider_range();
-  EXPECT_FALSE(command_problem(SetSpeed{sp.min}, 1e-3, LawKind::Vnhc));
-  EXPECT_FALSE(command_problem(SetSpeed{sp.max}, 1e-3, LawKind::Vnhc));
-  EXPECT_TRUE(command_problem(SetSpeed{sp.min * (1 - 1e-9)}, 1e-3, LawKind::Vnhc));
-  EXPECT_TRUE(command_problem(SetSpeed{sp.max * (1 + 1e-9)}, 1e-3, LawKind::Vnhc));
+  const SimSettings sim;
+  EXPECT_FALSE(command_problem(SetSpeed{sp.min}, sim));
+  EXPECT_FALSE(command_problem(SetSpeed{sp.max}, sim));
+  EXPECT_TRUE(command_problem(SetSpeed{sp.min * (1 - 1e-9)}, sim));
+  EXPECT_TRUE(command_problem(SetSpeed{sp.max * (1 + 1e-9)}, sim));
 }
 
 TEST(MakeKick, VerticalSpeedAndNudgeAboutTheChosenAxis) {
@@ -352,4 +356,53 @@ TEST(History, StoresAbsoluteS3AndTheTwoTorques) {
   EXPECT_EQ(h.value(kTau2, 0), 2.0f);
   EXPECT_EQ(h.value(kTau3, 0), 3.0f);
   EXPECT_FLOAT_EQ(h.value(kThrust, 0), 9.8f);
+}
+
+// Picking a law in the panel loads its defaults clamped to the step: the switch is accepted at
+// any dt, where keeping the gains (k_rate 16 at dt 0.05 for lee-se3) would be refused.
+TEST(LawSwitch, TheNewLawsDefaultsClampedToTheStepAreAccepted) {
+  for (double step : {1e-3, 0.05, 0.1})
+    for (LawKind law : kAllLaws) {
+      const Gains g = gains_for_switch(law, step);
+      EXPECT_FALSE(gains_problem(g, step, law)) << law_name(law) << " " << step;
+      if (step == 1e-3) {
+        EXPECT_EQ(g, default_gains(law)) << law_name(law);  // nothing to clamp
+      }
+    }
+  EXPECT_DOUBLE_EQ(gains_for_switch(LawKind::LeeSe3, 0.05).k_rate, 10.0);  // 0.5 / 0.05
+  // In a session at dt 0.05: switching with the old gains is refused, with the new ones accepted.
+  Scenario s = builtin_scenario("orbit");
+  s.sim.dt = 0.05;
+  SteppedLink link(s, 0.05);
+  ControlSeam seam(settings_of(s));
+  seam.edited.law = LawKind::LeeSe3;  // as the combo would without loading the defaults
+  seam.sync(link);
+  frame(link, seam);
+  frame(link, seam);
+  EXPECT_EQ(link.session().simulation().scenario().sim.law, LawKind::Vnhc);
+  ASSERT_TRUE(seam.notice().has_value());
+  EXPECT_NE(seam.notice()->text.find("gains.k_rate"), std::string::npos) << seam.notice()->text;
+  seam.edited.law = LawKind::LeeSe3;
+  seam.edited.gains = gains_for_switch(LawKind::LeeSe3, 0.05);
+  seam.sync(link);
+  frame(link, seam);
+  frame(link, seam);
+  EXPECT_EQ(link.session().simulation().scenario().sim.law, LawKind::LeeSe3);
+  EXPECT_EQ(sim_gains(link).k_rate, 10.0);
+}
+
+// A scenario picked in the panel keeps the user's law and gains, and brings its own wind.
+TEST(LawSwitch, APickedScenarioKeepsTheTuningAndItsOwnWind) {
+  LiveSettings live;
+  live.law = LawKind::VnhcLevel;
+  live.gains = default_gains(LawKind::VnhcLevel);
+  live.gains.k_roll = 2.5;
+  live.wind.wind = Vec3(0.9, 0, 0);  // the wind flying now
+  Scenario windy = builtin_scenario("orbit");
+  windy.disturbance.wind = Vec3(0.3, 0, 0);
+  const Scenario s = keep_tuning(windy, live);
+  EXPECT_EQ(s.sim.law, LawKind::VnhcLevel);
+  EXPECT_EQ(s.gains.k_roll, 2.5);
+  EXPECT_EQ(s.disturbance.wind, Vec3(0.3, 0, 0));
+  EXPECT_NO_THROW(validate(s));
 }
