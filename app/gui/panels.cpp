@@ -125,7 +125,7 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
     e.wind.gust_amplitude = double(gust) * across;
   }
   const double pmin = std::max(0.1, 10 * control_step_guess()), pmax = 20.0;
-  ImGui::SliderScalar("gust period [s]", ImGuiDataType_Double, &e.wind.gust_period, &pmin, &pmax, "%.1f",
+  ImGui::SliderScalar("period [s]", ImGuiDataType_Double, &e.wind.gust_period, &pmin, &pmax, "%.1f",
                       ImGuiSliderFlags_Logarithmic);
   if (ImGui::SmallButton("calm")) e.wind = Disturbance{};
 

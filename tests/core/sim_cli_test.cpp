@@ -252,7 +252,7 @@ TEST(SimCli, ANewLawFliesWithItsDefaultGains) {
 TEST(SimCli, GainAndWindFlagsAreValidatedByName) {
   Result r = run_sim("--law lee-se3 --k-position -1");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("gains.k_position must be >= 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--k-position: gains.k_position must be >= 0"), std::string::npos) << r.err;
   r = run_sim("--law vnhc-attract --lambda-yaw 600");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("gains.lambda_yaw = 600 is too stiff"), std::string::npos) << r.err;
