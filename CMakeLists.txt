@@ -14,6 +14,7 @@ option(SIGHTLINE_WITH_DDS "Build the Fast DDS layer and tools" ON)
 option(SIGHTLINE_WITH_GUI "Build the ImGui/OpenGL front end" ON)
 option(SIGHTLINE_WITH_BENCH "Build the Google Benchmark targets" ON)
 set(SIGHTLINE_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+option(SIGHTLINE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; use with SIGHTLINE_SANITIZE)" OFF)
 
 # Warnings for our own code only (generated and third-party code keep their own).
 add_library(sightline_warnings INTERFACE)
@@ -25,6 +26,10 @@ if(SIGHTLINE_SANITIZE)
   if(SIGHTLINE_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)
   endif()
+endif()
+
+if(SIGHTLINE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in all of our code
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -86,6 +86,27 @@ void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle
       ->capture_default_str();
   app.add_option("--qos", o.qos_file, "Fast DDS XML profile file to load instead of the built-in one")
       ->check(CLI::ExistingFile);
+  app.add_option("--discovery-server", o.discovery_server,
+                 "HOST:PORT[;HOST:PORT...] of Fast DDS Discovery Servers (fast-discovery-server -i ID "
+                 "-l HOST -p PORT; the position in the list is the ID) to discover peers through, "
+                 "instead of multicast (default: the ROS_DISCOVERY_SERVER variable, if set)")
+      ->check([](const std::string& v) {
+        for (std::size_t start = 0; start <= v.size();) {
+          const std::size_t end = std::min(v.find(';', start), v.size());
+          const std::string one = v.substr(start, end - start);
+          const std::size_t colon = one.rfind(':');
+          if (colon == std::string::npos || colon == 0) return "expected HOST:PORT, got '" + one + "'";
+          try {
+            std::size_t used = 0;
+            const int port = std::stoi(one.substr(colon + 1), &used);
+            if (used != one.size() - colon - 1 || port < 1 || port > 65535) throw std::out_of_range("port");
+          } catch (const std::exception&) {
+            return "expected a port in [1, 65535] after ':' in '" + one + "'";
+          }
+          start = end + 1;
+        }
+        return std::string();
+      });
 }
 
 std::optional<int> parse_or_exit(CLI::App& app, int argc, char** argv) {

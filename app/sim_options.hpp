@@ -43,7 +43,8 @@ inline constexpr int kExitIrregular = 3;  // the run left the regular set
 inline constexpr int kExitRefused = 4;    // sightline-cmd: the sim refused the command
 inline constexpr int kExitNoAck = 5;      // sightline-cmd: no ack / echo: --timeout passed
 
-// The flags every DDS tool shares: --domain, --vehicle-id (alias --vehicle), --qos. `vehicle_help`
+// The flags every DDS tool shares: --domain, --vehicle-id (alias --vehicle), --qos,
+// --discovery-server. `vehicle_help`
 // says what the id means for this tool.
 void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle_help);
 

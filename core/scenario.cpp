@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/lee_se3.hpp"
@@ -163,20 +164,89 @@ void positive(const Reader& r, const std::string& path, double v) {
 
 Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source_name);
 
+// A YAML event handler that keeps nothing: parse_scenario_yaml counts documents with it.
+struct IgnoreEvents final : YAML::EventHandler {
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+struct BadByte {
+  int line, column;
+  std::string what;
+};
+
+// The first control character (but tab, LF, CR) or malformed UTF-8 (a stray continuation byte,
+// a truncated, overlong or surrogate sequence, or one past U+10FFFF), with its position.
+std::optional<BadByte> first_non_yaml_byte(const std::string& text) {
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
+        return BadByte{line, column, fmt::format("control character 0x{:02x}", c)};
+      if (c == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+      ++i;
+      continue;
+    }
+    const int n = c >= 0xf0 ? 4 : c >= 0xe0 ? 3 : c >= 0xc0 ? 2 : 0;
+    std::uint32_t cp = n == 4 ? c & 0x07u : n == 3 ? c & 0x0fu : c & 0x1fu;
+    bool ok = n > 0 && c < 0xf5 && i + std::size_t(n) <= text.size();
+    for (int k = 1; ok && k < n; ++k) {
+      const auto cc = static_cast<unsigned char>(text[i + std::size_t(k)]);
+      ok = (cc & 0xc0u) == 0x80u;
+      cp = (cp << 6) | (cc & 0x3fu);
+    }
+    const std::uint32_t min_cp = n == 2 ? 0x80u : n == 3 ? 0x800u : 0x10000u;
+    if (!ok || cp < min_cp || cp > 0x10ffffu || (cp >= 0xd800u && cp <= 0xdfffu))
+      return BadByte{line, column, fmt::format("byte 0x{:02x} (not UTF-8)", c)};
+    i += std::size_t(n);
+    ++column;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Scenario parse_scenario_yaml(const std::string& text, const std::string& source_name) {
   const Reader r(source_name);
-  std::vector<YAML::Node> docs;
+  // YAML is UTF-8 text without control characters but tab, LF and CR (spec 5.1, c-printable).
+  // yaml-cpp 0.7 refuses neither: a NUL, or a byte that is not UTF-8, inside a comment made
+  // LoadAll loop forever, allocating until the process died (both found by
+  // tests/fuzz/scenario_yaml_fuzz.cpp). So the text is checked first.
+  if (const auto bad = first_non_yaml_byte(text))
+    throw ConfigError(fmt::format("{}: line {}, column {}: {} is not allowed in YAML", source_name, bad->line,
+                                  bad->column, bad->what));
+  // One document. Counted with a bounded number of parser calls, not YAML::LoadAll: on some
+  // inputs (a lone ',') yaml-cpp 0.7 returns empty documents forever, and LoadAll collects
+  // them until memory runs out (found by the fuzzer too).
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    IgnoreEvents ignore;
+    int documents = 0;
+    while (documents < 2 && parser.HandleNextDocument(ignore)) ++documents;
+    if (documents > 1)
+      throw ConfigError(fmt::format("{}: holds more than one YAML document (or text after the document that "
+                                    "YAML cannot place); a scenario is one", source_name));
+    if (documents == 1) root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}: not valid YAML: {}", source_name, e.what()));
   }
-  if (docs.size() > 1)
-    throw ConfigError(fmt::format("{}: holds {} YAML documents; a scenario is one", source_name, docs.size()));
   try {
-    return read_scenario(r, docs.empty() ? YAML::Node() : docs.front(), source_name);
+    return read_scenario(r, root, source_name);
   } catch (const YAML::Exception& e) {  // anything the reader did not anticipate
     throw ConfigError(fmt::format("{}: {}", source_name, e.what()));
   }

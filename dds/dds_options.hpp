@@ -11,6 +11,10 @@ struct DdsOptions {
   std::string vehicle_id = "sim0";    // key of sightline/state; commands must name it
   bool allow_remote_commands = false; // sim side: without it every command is refused
   std::string qos_file;               // empty: the profile file shipped with Sightline
+  // "HOST:PORT[;HOST:PORT...]": be a client of these Fast DDS Discovery Servers (the position in
+  // the list is the server id, as in ROS_DISCOVERY_SERVER). Empty: Fast DDS's default, which is
+  // ROS_DISCOVERY_SERVER when that variable is set and simple (multicast) discovery otherwise.
+  std::string discovery_server;
   unsigned publish_every = 1;         // sim side: publish every N-th step's sample
   int hold_for_readers = 0;           // sim side: publish nothing until this many state readers
                                       // have matched (the sim waits meanwhile in batch mode)

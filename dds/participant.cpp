@@ -6,8 +6,10 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fmt/format.h>
 
+#include "dds/hardened_type.hpp"
 #include "sightlinePubSubTypes.h"
 
 namespace sightline::net {
@@ -21,7 +23,7 @@ std::string g_loaded_from;  // "" = embedded
 
 template <class PubSubType>
 void register_type(fdds::DomainParticipant* p, const char* wire_name) {
-  fdds::TypeSupport type(new PubSubType());
+  fdds::TypeSupport type(new Hardened<PubSubType>());  // a malformed sample is dropped, not fatal
   type->setName(wire_name);  // the contract's name, not the C++ namespace sightline::wire
   type->auto_fill_type_object(false);
   type->auto_fill_type_information(false);
@@ -64,6 +66,18 @@ Participant::Participant(const DdsOptions& o, const std::string& role) {
   if (f->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(fmt::format("DDS: no participant profile '{}' in the QoS profiles", profile));
   qos.name(fmt::format("sightline-{}:{}", role, o.vehicle_id));
+  if (!o.discovery_server.empty()) {
+    // The same list format as ROS_DISCOVERY_SERVER, parsed by Fast DDS itself, so that the
+    // servers' GUID prefixes follow fast-discovery-server's "-i ID" scheme.
+    eprosima::fastdds::rtps::RemoteServerList_t servers;
+    if (!eprosima::fastdds::rtps::load_environment_server_info(o.discovery_server, servers) || servers.empty())
+      throw std::runtime_error(fmt::format(
+          "--discovery-server: cannot use '{}' (expected HOST:PORT, or several separated by ';')",
+          o.discovery_server));
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    discovery.m_DiscoveryServers = servers;
+  }
   participant = f->create_participant(o.domain, qos);
   if (!participant) throw std::runtime_error(fmt::format("DDS: cannot create a participant on domain {}", o.domain));
   try {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test: Release (all labels), then AddressSanitizer +
-# UndefinedBehaviorSanitizer (whole suite), then ThreadSanitizer (label tsan).
+# UndefinedBehaviorSanitizer (whole suite), then ThreadSanitizer (label tsan), then the libFuzzer
+# targets of tests/fuzz (clang, ASan + UBSan) for SIGHTLINE_FUZZ_SECONDS (60) each.
 # SIGHTLINE_SKIP_SANITIZERS=1 runs the Release pass only.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -32,4 +33,32 @@ tlogs="$root/build-tsan/sanitizer-logs"; rm -rf "$tlogs"; mkdir -p "$tlogs"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:log_path=$tlogs/tsan${SIGHTLINE_TSAN_SUPPRESSIONS:+:suppressions=$SIGHTLINE_TSAN_SUPPRESSIONS}"
 (cd "$root/build-tsan" && ctest -j "$jobs" -L tsan --timeout 600)
 if compgen -G "$tlogs/*" >/dev/null; then echo "sanitizer reports:"; cat "$tlogs"/*; exit 1; fi
+unset TSAN_OPTIONS
+
+seconds="${SIGHTLINE_FUZZ_SECONDS:-60}"
+echo "== libFuzzer: scenario YAML and Command CDR, ${seconds} s each (clang, ASan + UBSan)"
+fuzz="$root/build-fuzz"
+CC=clang CXX=clang++ cmake -S "$root" -B "$fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DSIGHTLINE_FUZZ=ON -DSIGHTLINE_SANITIZE=address,undefined -DSIGHTLINE_WITH_GUI=OFF \
+  -DSIGHTLINE_WITH_BENCH=OFF >/dev/null
+ninja -C "$fuzz" -j "$jobs" fuzz_scenario_yaml fuzz_command_cdr make_command_seeds
+export ASAN_OPTIONS="new_delete_type_mismatch=0:detect_leaks=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+(cd "$fuzz" && ctest -L fuzz --timeout 120)   # the regression inputs, replayed
+scratch="$(mktemp -d)"; trap 'rm -rf "$scratch"' EXIT
+mkdir -p "$scratch"/{seeds,corpus}/{scenario_yaml,command_cdr} "$scratch/cwd" "$fuzz/artifacts"
+cp "$root"/scenarios/*.yaml "$root"/tests/fuzz/seeds/scenario_yaml/* "$scratch/seeds/scenario_yaml/"
+"$fuzz/bin/make_command_seeds" "$scratch/seeds/command_cdr"
+for name in scenario_yaml command_cdr; do
+  # In an empty working directory: a fuzzed reset resolves YAML paths relative to it.
+  if ! (cd "$scratch/cwd" && "$fuzz/bin/fuzz_$name" -max_total_time="$seconds" -timeout=10 -print_final_stats=1 \
+          -artifact_prefix="$fuzz/artifacts/$name-" "$scratch/corpus/$name" "$scratch/seeds/$name" \
+          >"$fuzz/fuzz_$name.log" 2>&1); then
+    tail -40 "$fuzz/fuzz_$name.log"
+    echo "fuzz_$name found a failing input (in $fuzz/artifacts/); fix it, then keep the input in" \
+         "tests/fuzz/regressions/$name/"
+    exit 1
+  fi
+  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|Done [0-9]+ runs" "$fuzz/fuzz_$name.log" | sed "s/^/fuzz_$name: /"
+done
 echo "== all test passes green"

@@ -171,7 +171,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"vehicle: {mass: 1", {"YAML"}},
         BadCase{"vehicle: {[1, 2]: 1}", {"vehicle", "plain names"}},
         BadCase{"vehicle: {mass: 1, mass: -5}", {"vehicle.mass", "twice"}},
-        BadCase{"gains: {k_z: 1}\n---\ngains: {k_z: 2}\n", {"2 YAML documents"}},
+        BadCase{"gains: {k_z: 1}\n---\ngains: {k_z: 2}\n", {"more than one YAML document"}},
         BadCase{"initial: {position: [0, 0, 0]}", {"initial", "regular set", "rho"}},
         BadCase{"initial: {quaternion: [0.70710678, 0, 0.70710678, 0]}", {"initial", "regular set", "e3'b3"}},
         BadCase{"initial: {orbit: {angle_deg: 1e308}}", {"initial.orbit", "non-finite"}},
@@ -206,6 +206,34 @@ TEST(Scenario, VerticalKickIsTheOrbitWithVerticalSpeed) {
   EXPECT_DOUBLE_EQ(a.v.z(), 0.2);
   EXPECT_EQ(a.p, b.p);
   EXPECT_EQ(a.v.head<2>(), b.v.head<2>());
+}
+
+// Bug (found by tests/fuzz/scenario_yaml_fuzz.cpp): a NUL byte inside a comment, with more
+// text after it, sent yaml-cpp's LoadAll into an endless loop that allocated until the process
+// was killed. Control characters are not YAML; they are refused first, with their position.
+TEST(Scenario, ControlCharactersAreRefusedWithTheirPosition) {
+  const std::string nul_in_comment("# x\0y]\n,0 wim: {du}\n", 22);
+  const std::string why = error_of(nul_in_comment);
+  EXPECT_NE(why.find("test.yaml: line 1, column 4: control character 0x00 is not allowed"), std::string::npos) << why;
+  EXPECT_NE(error_of("sim: {dt: 0.001}\ngains: {k_z: 1\x01}\n").find("line 2, column 15: control character 0x01"),
+            std::string::npos);
+  EXPECT_NE(error_of("task: {altitude: 1\x7f}\n").find("control character 0x7f"), std::string::npos);
+  EXPECT_EQ(error_of("sim:\t{dt: 0.001}\r\ngains: {k_z: 1}\n"), "");  // tab, CR, LF are fine
+  // ... and so is UTF-8 (a comment in another script); malformed UTF-8 is refused.
+  EXPECT_EQ(error_of("# vitesse \xc3\xa9" "lev\xc3\xa9" "e, \xe2\x86\x92 \xf0\x9f\x9a\x81\nsim: {dt: 0.001}\n"), "");
+  EXPECT_NE(error_of("# leavgu\x91" "arget\n").find("line 1, column 9: byte 0x91 (not UTF-8)"), std::string::npos)
+      << error_of("# leavgu\x91" "arget\n");
+  EXPECT_NE(error_of("# \xc0\xaf\n").find("byte 0xc0 (not UTF-8)"), std::string::npos);          // overlong '/'
+  EXPECT_NE(error_of("# \xed\xa0\x80\n").find("byte 0xed (not UTF-8)"), std::string::npos);      // a surrogate
+  EXPECT_NE(error_of("x: 1 # \xe2\x86").find("byte 0xe2 (not UTF-8)"), std::string::npos);       // truncated
+}
+
+// Bug (fuzzer): a lone ',' made yaml-cpp's LoadAll collect empty documents until memory ran out.
+TEST(Scenario, ALoneCommaIsRefusedNotAnEndlessParse) {
+  const std::string why = error_of(",");
+  EXPECT_FALSE(why.empty());
+  EXPECT_NE(why.find("test.yaml:"), std::string::npos) << why;
+  EXPECT_EQ(error_of(""), "");  // an empty file is the paper's setup
 }
 
 }  // namespace

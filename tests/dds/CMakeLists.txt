@@ -25,6 +25,7 @@ endfunction()
 
 sightline_dds_gtest(dds_pubsub_test)
 sightline_dds_gtest(dds_command_test)
+target_compile_definitions(dds_command_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Stand-in for `sightline-sim --realtime --dds` built from Runner + SimBridge (see the file).
 add_executable(dds_test_sim dds_test_sim.cpp ${_tsan_shim})
@@ -48,3 +49,8 @@ foreach(kind helper sim)
             $<TARGET_FILE:sightline-echo>)
   set_tests_properties(dds.e2e_echo_csv_${kind} dds.e2e_cmd_${kind} PROPERTIES LABELS "dds;e2e" TIMEOUT 90 RUN_SERIAL TRUE)
 endforeach()
+# A sim and an echo through a Fast DDS Discovery Server (fast-discovery-server, fastdds-tools).
+add_test(NAME dds.e2e_discovery_server
+  COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_discovery_server.sh $<TARGET_FILE:sightline-sim>
+          $<TARGET_FILE:sightline-echo>)
+set_tests_properties(dds.e2e_discovery_server PROPERTIES LABELS "dds;e2e" TIMEOUT 90 RUN_SERIAL TRUE)

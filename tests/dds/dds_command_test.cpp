@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -14,6 +15,12 @@
 #include "dds/remote_vehicle.hpp"
 #include "dds/sim_bridge.hpp"
 #include "dds_test_util.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include "dds/participant.hpp"
 
 namespace sightline::net {
 namespace {
@@ -246,6 +253,83 @@ TEST_F(DdsCommands, TheTargetSimAnswersAmongSeveral) {
   EXPECT_TRUE(ack->accepted) << ack->reason;
   runner2.stop();
   EXPECT_EQ(bridge2.stats().commands_accepted, 1u);
+}
+
+}  // namespace
+}  // namespace sightline::net
+
+namespace sightline::net {
+namespace {
+
+// A DDS type named sightline::Command whose samples are whatever bytes the test gives: a hostile
+// or broken peer.
+class RawCommandType : public eprosima::fastdds::dds::TopicDataType {
+ public:
+  RawCommandType() {
+    setName(kCommandType);
+    m_typeSize = 4096;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& bytes = *static_cast<std::vector<std::uint8_t>*>(data);
+    std::memcpy(payload->data, bytes.data(), bytes.size());
+    payload->length = static_cast<std::uint32_t>(bytes.size());
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    return [data] { return static_cast<std::uint32_t>(static_cast<std::vector<std::uint8_t>*>(data)->size()); };
+  }
+  void* createData() override { return new std::vector<std::uint8_t>(); }
+  void deleteData(void* data) override { delete static_cast<std::vector<std::uint8_t>*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+// Bug (found by tests/fuzz/command_cdr_fuzz.cpp): a Command sample whose encapsulation bytes are
+// wrong made the generated deserialize() throw Fast CDR's BadParamException in the reader
+// thread, and the sim died with std::terminate. Now the sample is dropped, and the sim keeps
+// flying and answering.
+TEST_F(DdsCommands, AMalformedCommandSampleIsDroppedAndTheSimKeepsAnswering) {
+  start(true);
+  namespace fdds = eprosima::fastdds::dds;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* p = factory->create_participant(opts_.domain, fdds::PARTICIPANT_QOS_DEFAULT);
+  ASSERT_NE(p, nullptr);
+  fdds::TypeSupport raw(new RawCommandType());
+  raw->auto_fill_type_object(false);
+  raw->auto_fill_type_information(false);
+  ASSERT_EQ(raw.register_type(p), ReturnCode_t::RETCODE_OK);
+  fdds::Topic* topic = p->create_topic(kCommandTopic, kCommandType, fdds::TOPIC_QOS_DEFAULT);
+  fdds::Publisher* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
+  wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  fdds::DataWriter* w = pub->create_datawriter(topic, wq);
+  ASSERT_NE(w, nullptr);
+  ASSERT_TRUE(test::wait_until(
+      [&] {
+        fdds::PublicationMatchedStatus st;
+        w->get_publication_matched_status(st);
+        return st.current_count >= 1;  // the sim's command reader
+      },
+      kAckTimeout));
+  // The kept regression input: a Command with 0xa7 as its first encapsulation byte.
+  std::ifstream in(std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "tests/fuzz/regressions/command_cdr/bad-encapsulation-byte",
+                   std::ios::binary);
+  std::vector<std::uint8_t> bad((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bad.size(), 100u);
+  std::vector<std::uint8_t> truncated(bad.begin(), bad.begin() + 7);  // and one cut short
+  ASSERT_TRUE(w->write(&bad));
+  ASSERT_TRUE(w->write(&truncated));
+  // Delivered (the sim's reader acknowledged both samples), so its listener has met them.
+  EXPECT_EQ(w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)), ReturnCode_t::RETCODE_OK);
+  // Still alive: a valid command is applied and answered.
+  const CommandAck ack = send(SetGains{Gains{1, 1, 1}});
+  EXPECT_TRUE(ack.accepted) << ack.reason;
+  expect_still_flying_with(Gains{1, 1, 1});
+  pub->delete_datawriter(w);
+  p->delete_publisher(pub);
+  p->delete_topic(topic);
+  factory->delete_participant(p);
 }
 
 }  // namespace

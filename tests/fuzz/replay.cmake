@@ -1,0 +1,11 @@
+# Replays every file of DIR through FUZZER once (libFuzzer runs the inputs given as arguments).
+file(GLOB inputs "${DIR}/*")
+list(FILTER inputs EXCLUDE REGEX "README")
+if(NOT inputs)
+  message(STATUS "no regression inputs in ${DIR}")
+  return()
+endif()
+execute_process(COMMAND "${FUZZER}" ${inputs} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "a regression input fails again:\n${out}\n${err}")
+endif()
