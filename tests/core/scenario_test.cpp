@@ -212,7 +212,8 @@ TEST(Scenario, VerticalKickIsTheOrbitWithVerticalSpeed) {
 // text after it, sent yaml-cpp's LoadAll into an endless loop that allocated until the process
 // was killed. Control characters are not YAML; they are refused first, with their position.
 TEST(Scenario, ControlCharactersAreRefusedWithTheirPosition) {
-  const std::string nul_in_comment("# x\0y]\n,0 wim: {du}\n", 22);
+  const char raw[] = "# x\0y]\n,0 wim: {du}\n";
+  const std::string nul_in_comment(raw, sizeof raw - 1);  // the NUL inside, not the terminator
   const std::string why = error_of(nul_in_comment);
   EXPECT_NE(why.find("test.yaml: line 1, column 4: control character 0x00 is not allowed"), std::string::npos) << why;
   EXPECT_NE(error_of("sim: {dt: 0.001}\ngains: {k_z: 1\x01}\n").find("line 2, column 15: control character 0x01"),
