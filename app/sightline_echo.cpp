@@ -21,11 +21,12 @@
 namespace {
 
 
-void print_human(const sightline::Sample& s) {
+// `vehicle`: printed first when the echo follows every vehicle on the domain.
+void print_human(const sightline::Sample& s, const std::string& vehicle) {
   fmt::print(
-      "{}t={:.3f} seq={} p=({:.4f},{:.4f},{:.4f}) v=({:.4f},{:.4f},{:.4f}) rho={:.4f} s3={:.4f} e_pt={:.3e} "
+      "{}{}t={:.3f} seq={} p=({:.4f},{:.4f},{:.4f}) v=({:.4f},{:.4f},{:.4f}) rho={:.4f} s3={:.4f} e_pt={:.3e} "
       "e_z={:.3e} mu=({:.3e},{:.3e},{:.3e}) f={:.4f} gains=({}) {} law={} z0={} speed={}{}{}\n",
-      s.kind == sightline::SampleKind::Update ? "update " : "", s.t, s.seq, s.x.p.x(), s.x.p.y(), s.x.p.z(), s.x.v.x(), s.x.v.y(), s.x.v.z(), s.m.rho, s.m.s3, s.m.e_pt,
+      vehicle.empty() ? std::string() : "vehicle=" + vehicle + " ", s.kind == sightline::SampleKind::Update ? "update " : "", s.t, s.seq, s.x.p.x(), s.x.p.y(), s.x.p.z(), s.x.v.x(), s.x.v.y(), s.x.v.z(), s.m.rho, s.m.s3, s.m.e_pt,
       s.m.e_z, s.m.mu_z, s.m.mu_yaw, s.m.mu_pitch, s.u.f, sightline::describe_gains(s.law, s.gains),
       s.regular() ? "regular" : "IRREGULAR", sightline::law_name(s.law), s.task.altitude, s.speed,
       s.paused ? " paused" : "",
@@ -46,8 +47,12 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout, "give up after S seconds (exit 5 if --count was not reached; 0: never)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--csv", csv, "write sightline-sim's CSV columns to PATH ('-': stdout) instead of text lines");
+  app.add_option("--csv", csv, "write sightline-sim's CSV columns to PATH ('-': stdout) instead of text lines (one vehicle)");
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
+  if (csv && dds.vehicle_id.empty()) {  // the CSV has no vehicle column: one file, one vehicle
+    std::cerr << "sightline-echo: --csv needs one --vehicle (got '', all vehicles)\n";
+    return app::kExitBadInput;
+  }
 
   app::install_shutdown_signals();
   try {
@@ -71,7 +76,7 @@ int main(int argc, char** argv) {
           // sightline-sim writes the logged samples and never a non-finite row.
           if (s.logged() && row_is_finite(s)) writer->write(s);
         } else {
-          print_human(s);
+          print_human(s, dds.vehicle_id.empty() ? remote.vehicle_of(s.source) : std::string());
         }
         if (s.logged()) ++printed;
       }

@@ -1,21 +1,34 @@
-// dds_latency_bench: DDS figures of DESIGN.md Sec. 4, measured, not asserted.
-//   latency  - from the sim-side push of a step's Sample into the SampleRing (what the sim thread
-//              does after each step) to a subscriber's on_data_available, at 1 kHz, over shared
-//              memory (default profile) and over UDPv4 (sightline_participant_udp); median, p99,
-//              max and losses. Publisher and subscriber are separate participants in this process
-//              with intra-process delivery off (dds/sightline_qos.xml), so samples cross the
-//              transport exactly as between processes, and both ends read one steady_clock.
-//   lateness - p99 of the real-time Runner's step start vs its deadline (Sample::lateness_p99), with DDS
-//              off and with DDS on (SimBridge + a reliable subscriber) over the same duration.
-// Usage: dds_latency_bench [--seconds S] [--domain N] [--poll-us US] [latency|lateness|all]
-//   --poll-us: DdsOptions::publish_poll for the latency runs: the longest the event-driven
-//              publisher sleeps with nothing new (default: the DdsOptions default)
+// dds_latency_bench: the DDS figures of DESIGN.md Sec. 4 on one page, measured, not asserted.
+//   latency - a real-time Runner at 1 kHz (orbit, vnhc-level) with its SimBridge, and a reliable
+//             subscriber in another participant of this process (intra-process delivery is off
+//             in dds/sightline_qos.xml, so samples cross the transport as between processes):
+//             VehicleState.stamp_ns (the sim thread's CLOCK_REALTIME at the end of the step) to
+//             the subscriber's on_data_available, over shared memory (the default profile) and
+//             over UDPv4 (sightline_participant_udp); median, p99, max, lost, and the publisher
+//             thread's CPU; and over SHM once more with DdsOptions::spin_for_push off.
+//   fleet   - N sightline-sim processes (--realtime --dds, 1 kHz, one --vehicle-id each) and one
+//             subscriber to all of them in this process: the same latency, samples lost (seq
+//             gaps per vehicle), and the subscriber's CPU (this process's, as % of one core).
+//   ddsperf - Cyclone DDS's `ddsperf ping 1000Hz` against `ddsperf pong` for the same time, if
+//             ddsperf is installed (package cyclonedds-tools): the round-trip median, for scale.
+//   lateness - p99 of the Runner's step start vs its deadline, DDS off and DDS on.
+// Usage: dds_latency_bench [--seconds S] [--domain N] [--vehicles N] [--sim PATH] [--qos FILE]
+//                          [latency|shm|fleet|ddsperf|lateness|all]...
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <atomic>
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,6 +37,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "core/runner.hpp"
+#include "core/scenario.hpp"
 #include "dds/participant.hpp"
 #include "dds/remote_vehicle.hpp"
 #include "dds/sim_bridge.hpp"
@@ -35,8 +49,16 @@ using namespace sightline;
 using namespace sightline::net;
 using Clock = std::chrono::steady_clock;
 
-std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+std::int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return std::int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 struct Stats {
@@ -54,80 +76,192 @@ Stats stats_of(std::vector<double> v) {
   return s;
 }
 
-// Records the arrival time of every sample, indexed by seq.
-struct ArrivalListener : fdds::DataReaderListener {
-  explicit ArrivalListener(std::size_t n) : arrival(n) {
-    for (auto& a : arrival) a.store(0, std::memory_order_relaxed);
-  }
+// Latency of every sample (after `measure_from` is set) and, per vehicle, the seqs seen.
+struct StampListener : fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
     while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-      const std::int64_t t = now_ns();
-      if (info.valid_data && msg.seq() < arrival.size()) arrival[msg.seq()].store(t, std::memory_order_relaxed);
+      const std::int64_t now = realtime_ns();
+      if (!info.valid_data) continue;
+      std::lock_guard lock(mutex);
+      ++received;
+      if (!measuring) continue;
+      latency_us.push_back(double(now - msg.stamp_ns()) / 1000.0);
+      if (msg.kind() == wire::SampleKind::SAMPLE_STEP) {
+        Seqs& s = seqs[msg.vehicle_id()];
+        s.first = std::min(s.first, msg.seq());
+        s.last = std::max(s.last, msg.seq());
+        ++s.count;
+      }
     }
   }
-  std::vector<std::atomic<std::int64_t>> arrival;
-  sightline::wire::VehicleState msg;
+  struct Seqs {
+    std::uint64_t first = UINT64_MAX, last = 0, count = 0;
+  };
+  std::mutex mutex;
+  bool measuring = false;
+  std::uint64_t received = 0;
+  std::vector<double> latency_us;
+  std::map<std::string, Seqs> seqs;
+  wire::VehicleState msg;
+
+  void start() {
+    std::lock_guard lock(mutex);
+    latency_us.reserve(1 << 20);
+    measuring = true;
+  }
+  void stop() {
+    std::lock_guard lock(mutex);
+    measuring = false;
+  }
+  // Steps missing between the first and last seq seen of each vehicle (a seq is one step).
+  std::uint64_t gaps() {
+    std::lock_guard lock(mutex);
+    std::uint64_t missing = 0;
+    for (const auto& [id, s] : seqs)
+      if (s.count > 0) missing += (s.last - s.first + 1) - std::min(s.count, s.last - s.first + 1);
+    return missing;
+  }
 };
 
-long g_poll_us = long(sightline::net::DdsOptions{}.publish_poll.count());
+void print_row(const char* label, const Stats& st, std::uint64_t lost, const std::string& extra) {
+  std::printf("%-22s %7zu samples  median %6.1f us  p99 %7.1f us  max %8.1f us  lost %llu  %s\n", label, st.n,
+              st.median_us, st.p99_us, st.max_us, (unsigned long long)lost, extra.c_str());
+  std::fflush(stdout);
+}
 
-void latency(const char* label, const std::string& profile, int domain, double seconds) {
-  const std::size_t steps = std::size_t(seconds * 1000);
+std::string g_qos;  // --qos
+
+Scenario bench_scenario(double seconds) {
+  Scenario s = load_scenario("orbit");
+  choose_law(s, LawKind::VnhcLevel);  // holds the orbit for any duration (the paper's law leaves at ~21 s)
+  s.sim.duration = seconds + 60;
+  return s;
+}
+
+void latency(const char* label, const std::string& profile, int domain, double seconds, bool spin = true) {
   DdsOptions o;
+  o.spin_for_push = spin;
+  o.qos_file = g_qos;
   o.domain = domain;
   o.vehicle_id = "bench";
   o.participant_profile = profile;
-  o.publish_poll = std::chrono::microseconds(g_poll_us);
-  SampleRing ring(1 << 16);
-  std::vector<std::int64_t> pushed(steps + 1, 0);
-
+  Runner runner(bench_scenario(seconds), RunnerOptions{});
   Participant sub(o, "bench-sub");
-  ArrivalListener listener(steps + 1);
-  fdds::DataReader* reader = sub.reader(sub.state_topic, "sightline_state_reader", &listener,
-                                        fdds::StatusMask::data_available());
-  (void)reader;
-  SimBridge bridge(ring, o);
-  // Warm-up: wait (bounded) for the match by sending a sample that is not measured.
-  Sample s;
-  s.seq = steps;  // warm-up samples use the slot after the measured range
-  const auto t0 = Clock::now();
-  while (listener.arrival[steps].load() == 0 && Clock::now() - t0 < std::chrono::seconds(10)) {
-    ring.push(s);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  StampListener listener;
+  sub.reader(sub.state_topic, "sightline_state_reader", &listener, fdds::StatusMask::data_available());
+  SimBridge bridge(runner, o);
+  if (!bridge.wait_for_readers(1, std::chrono::seconds(10))) throw std::runtime_error("the subscriber did not match");
+  runner.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // warm-up: discovery traffic settles
+  const BridgeStats before = bridge.stats();
+  std::uint64_t received_before;
+  {
+    std::lock_guard lock(listener.mutex);
+    received_before = listener.received;
   }
-  // 1 kHz "sim thread": push step n at start + n ms, note when.
-  auto next = Clock::now();
-  for (std::size_t n = 0; n < steps; ++n) {
-    next += std::chrono::milliseconds(1);
-    std::this_thread::sleep_until(next);
-    s.seq = n;
-    s.t = 0.001 * double(n);
-    pushed[n] = now_ns();
-    ring.push(s);
-  }
-  ring.flush();
+  listener.start();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  runner.stop();
   bridge.finish();
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  std::vector<double> lat;
-  std::size_t lost = 0;
-  for (std::size_t n = 0; n < steps; ++n) {
-    const std::int64_t a = listener.arrival[n].load();
-    if (a == 0) {
-      ++lost;
-      continue;
-    }
-    lat.push_back(double(a - pushed[n]) / 1000.0);
+  listener.stop();
+  const BridgeStats after = bridge.stats();
+  const std::uint64_t published = after.published - before.published;
+  std::uint64_t received;
+  {
+    std::lock_guard lock(listener.mutex);
+    received = listener.received - received_before;
   }
-  const Stats st = stats_of(lat);
-  std::printf("latency %-4s poll %3ld us, 1 kHz %5zu samples: median %7.1f us  p99 %7.1f us  max %8.1f us  lost %zu\n", label,
-              g_poll_us, st.n, st.median_us, st.p99_us, st.max_us, lost);
+  const std::uint64_t lost = published > received ? published - received : 0;
+  char extra[128];
+  std::snprintf(extra, sizeof extra, "publisher thread cpu %.1f%% of a core (whole run)",
+                100 * after.publisher_cpu_seconds / (seconds + 0.5));
+  print_row(label, stats_of(listener.latency_us), lost + after.lost, extra);
+}
+
+// N sims, each its own process, and one subscriber here.
+void fleet(const std::string& sim, int vehicles, int domain, double seconds) {
+  DdsOptions o;
+  o.domain = domain;
+  Participant sub(o, "bench-fleet");
+  StampListener listener;
+  sub.reader(sub.state_topic, "sightline_state_reader", &listener, fdds::StatusMask::data_available());
+  const double run = seconds + 3;  // 1.5 s to start and match, 1.5 s to spare
+  std::vector<pid_t> pids;
+  for (int i = 0; i < vehicles; ++i) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string id = "v" + std::to_string(i), dom = std::to_string(domain), dur = std::to_string(run);
+      execl(sim.c_str(), sim.c_str(), "--realtime", "--dds", "--quiet", "--law", "vnhc-level", "--duration",
+            dur.c_str(), "--domain", dom.c_str(), "--vehicle-id", id.c_str(), (char*)nullptr);
+      std::perror(sim.c_str());
+      _exit(127);
+    }
+    pids.push_back(pid);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const double cpu0 = process_cpu_seconds();
+  const auto t0 = Clock::now();
+  listener.start();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  listener.stop();
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double cpu = process_cpu_seconds() - cpu0;
+  int failed = 0;
+  for (pid_t p : pids) {
+    int status = 0;
+    waitpid(p, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failed;
+  }
+  std::size_t seen;
+  {
+    std::lock_guard lock(listener.mutex);
+    seen = listener.seqs.size();
+  }
+  char label[64], extra[160];
+  std::snprintf(label, sizeof label, "fleet %d x 1 kHz", vehicles);
+  std::snprintf(extra, sizeof extra, "vehicles seen %zu/%d, sims failed %d, subscriber cpu %.1f%% of a core", seen,
+                vehicles, failed, 100 * cpu / wall);
+  print_row(label, stats_of(listener.latency_us), listener.gaps(), extra);
+}
+
+// Cyclone's ddsperf ping/pong round trip at 1 kHz; the median of its per-second reports.
+void ddsperf(int domain, double seconds) {
+  if (std::system("command -v ddsperf > /dev/null 2>&1") != 0) {
+    std::printf("ddsperf                not installed (apt-get install cyclonedds-tools); skipped\n");
+    return;
+  }
+  const std::string secs = std::to_string(int(seconds + 1.5)), dom = std::to_string(domain);
+  const std::string pong = "ddsperf -D " + std::to_string(int(seconds + 3)) + " -i " + dom + " pong > /dev/null 2>&1 &";
+  const std::string ping = "ddsperf -D " + secs + " -i " + dom + " ping 1000Hz 2>&1";
+  std::system(pong.c_str());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  FILE* p = popen(ping.c_str(), "r");
+  if (!p) return;
+  std::vector<double> medians, p99s;
+  std::array<char, 512> line{};
+  while (std::fgets(line.data(), int(line.size()), p)) {
+    const char* m = std::strstr(line.data(), " 50% ");
+    const char* q = std::strstr(line.data(), " 99% ");
+    if (m && q) {
+      medians.push_back(std::atof(m + 5));
+      p99s.push_back(std::atof(q + 5));
+    }
+  }
+  pclose(p);
+  if (medians.size() > 1) medians.erase(medians.begin()), p99s.erase(p99s.begin());  // the first second warms up
+  const Stats m = stats_of(medians), q = stats_of(p99s);
+  std::printf("ddsperf round trip     %7zu reports  median %6.1f us  p99 %7.1f us  (Cyclone DDS 1 kHz ping/pong, "
+              "UDP loopback; one way is about half)\n",
+              m.n, m.median_us, q.median_us);
+  std::fflush(stdout);
 }
 
 // Runs a real-time Runner for `seconds`, sampling Sample::lateness_p99 (last 1024 steps)
 // every 0.5 s; returns the largest value seen after the first second.
 double lateness_run(bool with_dds, int domain, double seconds) {
-  Runner runner(load_scenario("orbit"), RunnerOptions{});
+  Runner runner(bench_scenario(seconds), RunnerOptions{});
   std::unique_ptr<RemoteVehicle> sub;
   std::unique_ptr<SimBridge> bridge;
   if (with_dds) {
@@ -150,35 +284,60 @@ double lateness_run(bool with_dds, int domain, double seconds) {
     if (!batch.empty() && Clock::now() > warm) worst = std::max(worst, batch.back().lateness_p99);
   }
   runner.stop();
-  if (bridge) {
-    bridge->finish();
-    std::printf("lateness run with DDS: published %llu, lost %llu, subscriber received %llu\n",
-                (unsigned long long)bridge->stats().published, (unsigned long long)bridge->stats().lost,
-                (unsigned long long)sub->received());
-  }
+  if (bridge) bridge->finish();
   return worst;
+}
+
+std::string default_sim_path(const char* argv0) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::canonical("/proc/self/exe", ec);
+  const std::filesystem::path dir = ec ? std::filesystem::path(argv0).parent_path() : self.parent_path();
+  return (dir / "sightline-sim").string();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  double seconds = 3;
-  int domain = 42;
-  std::string what = "all";
+  double seconds = 10;
+  int domain = 42, vehicles = 10;
+  std::string sim = default_sim_path(argv[0]);
+  std::vector<std::string> what;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--seconds") && i + 1 < argc) seconds = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--domain") && i + 1 < argc) domain = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--poll-us") && i + 1 < argc) g_poll_us = std::atol(argv[++i]);
-    else what = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--seconds") && has_value) seconds = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--domain") && has_value) domain = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--vehicles") && has_value) vehicles = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--sim") && has_value) sim = argv[++i];
+    else if (!std::strcmp(argv[i], "--qos") && has_value) g_qos = argv[++i];
+    else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::printf("usage: %s [--seconds S=10] [--domain N=42] [--vehicles N=10] [--sim PATH] [--qos FILE] "
+                  "[latency|shm|fleet|ddsperf|lateness|all]...\n",
+                  argv[0]);
+      return 0;
+    } else what.push_back(argv[i]);
   }
+  if (what.empty()) what.push_back("all");
+  if (seconds <= 0 || vehicles < 1 || domain < 0 || domain > 228) {
+    std::fprintf(stderr, "dds_latency_bench: --seconds must be > 0, --vehicles >= 1, --domain in [0, 228]\n");
+    return 2;
+  }
+  const auto wants = [&](const char* w) { return std::find(what.begin(), what.end(), w) != what.end() || what[0] == "all"; };
   try {
-    if (what == "all" || what == "latency") {
-      latency("shm", "sightline_participant", domain, seconds);
-      latency("udp", "sightline_participant_udp", domain + 1, seconds);
+    std::printf("dds_latency_bench: %.0f s per row, 1 kHz, reliable; latency = subscriber callback - stamp_ns\n", seconds);
+    if (wants("latency")) {
+      latency("step -> sub, SHM", "sightline_participant", domain, seconds);
+      latency("step -> sub, UDPv4", "sightline_participant_udp", domain + 1, seconds);
+      latency("SHM, publisher no spin", "sightline_participant", domain, seconds, false);
     }
-    if (what == "all" || what == "lateness") {
-      const double off = lateness_run(false, domain + 2, seconds);
-      const double on = lateness_run(true, domain + 2, seconds);
+    if (std::find(what.begin(), what.end(), "shm") != what.end()) {
+      latency("step -> sub, SHM", "sightline_participant", domain, seconds);
+      latency("SHM, publisher no spin", "sightline_participant", domain, seconds, false);
+    }
+    if (wants("ddsperf")) ddsperf(domain + 2, seconds);
+    if (wants("fleet")) fleet(sim, vehicles, domain + 3, seconds);
+    if (wants("lateness")) {
+      const double off = lateness_run(false, domain + 4, seconds);
+      const double on = lateness_run(true, domain + 4, seconds);
       std::printf("step lateness p99 (worst 1024-step window): DDS off %.1f us, DDS on %.1f us\n", off * 1e6, on * 1e6);
     }
   } catch (const std::exception& e) {

@@ -1,5 +1,8 @@
 #include "core/runner.hpp"
 
+#include <pthread.h>
+#include <sys/prctl.h>
+
 #include <chrono>
 
 namespace sightline {
@@ -22,6 +25,10 @@ void Runner::wait_finished() {
 }
 
 void Runner::run() {
+  // 1 us timer slack instead of Linux's default 50 us: a step is due at an exact time, and the
+  // sleep before it would otherwise end up to 50 us late (and jitter by as much).
+  prctl(PR_SET_TIMERSLACK, 1000UL);
+  pthread_setname_np(pthread_self(), "sl-sim");
   using Clock = std::chrono::steady_clock;
   const Clock::time_point t0 = Clock::now();
   const auto seconds = [&](Clock::time_point t) { return std::chrono::duration<double>(t - t0).count(); };

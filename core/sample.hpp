@@ -42,6 +42,8 @@ struct Sample {
   std::int64_t stamp_ns = 0;          // CLOCK_REALTIME when the sample was produced
   double real_time_factor = 0;        // sim time / clock time over the last ~0.5 s (0: unknown)
   double lateness_p99 = 0;            // s, step start vs its deadline, real-time steps only
+  // Which vehicle, for a DDS client that hears several (net::RemoteVehicle::vehicle_of); 0 locally.
+  std::uint32_t source = 0;
 
   bool regular() const { return regularity == kRegular; }
   bool logged() const { return kind != SampleKind::Update; }  // a CSV row / plot point

@@ -144,6 +144,18 @@ bool SampleRing::wait_for_new(const Cursor& c, std::chrono::microseconds timeout
   return fresh;
 }
 
+bool SampleRing::spin_for_new(const Cursor& c, std::chrono::steady_clock::time_point until) const {
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {  // ~64 pause instructions between clock reads
+      if (written_.load(std::memory_order_acquire) > c.next) return true;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    if (std::chrono::steady_clock::now() >= until) return written_.load(std::memory_order_acquire) > c.next;
+  }
+}
+
 SampleRing::Cursor SampleRing::cursor(bool latest) const {
   std::lock_guard lock(mutex_);
   Cursor c;

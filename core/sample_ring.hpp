@@ -61,6 +61,10 @@ class SampleRing {
   // atomic increment per push, plus a futex wake (no wait, ever) only while someone sleeps.
   bool wait_for_new(const Cursor& c, std::chrono::microseconds timeout) const;
   void wake_readers() const;  // any thread: every wait_for_new() returns now
+  // Reader: busy-waits (no syscall) until a sample this cursor has not read is moved in or
+  // `until` passes; true if there is something to read. For a reader that knows when the next
+  // push is due and cannot afford a futex wake-up's latency (the DDS publisher's spin window).
+  bool spin_for_new(const Cursor& c, std::chrono::steady_clock::time_point until) const;
 
   std::uint64_t written() const { return written_.load(std::memory_order_acquire); }
   std::uint64_t dropped_in_staging() const { return staging_dropped_.load(std::memory_order_relaxed); }

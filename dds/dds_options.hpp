@@ -19,7 +19,6 @@ struct DdsOptions {
   int hold_for_readers = 0;           // sim side: publish nothing until this many state readers
                                       // have matched (the sim waits meanwhile in batch mode)
 
-  // Additions (issue 3):
   // Participant profile of the QoS file: "sightline_participant" (SHM on the host + UDPv4, the
   // default when empty) or "sightline_participant_udp" (UDPv4 only).
   std::string participant_profile;
@@ -27,6 +26,10 @@ struct DdsOptions {
   // SampleRing::wait_for_new); this only bounds a sleep with nothing new, so that the ack of a
   // command refused at apply time (no sample follows it) goes out within it.
   std::chrono::microseconds publish_poll{2000};
+  // Sim side, real time: sleep only until just before the next step is due and busy-wait
+  // across it (dds/arrival_predictor.hpp), at most 1/10 of the step period; off: always sleep
+  // until woken (about 12 us more latency, a little less CPU).
+  bool spin_for_push = true;
 };
 
 }  // namespace sightline::net

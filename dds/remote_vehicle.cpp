@@ -46,7 +46,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     }
   };
 
-  explicit Impl(const DdsOptions& o) : opts_(o), ring_(1 << 16) {
+  explicit Impl(const DdsOptions& o) : opts_(o), ring_(1 << 16), followed_(o.vehicle_id) {
     std::random_device rd;
     id_base_ = (std::uint64_t(rd()) << 32 | rd()) & ~std::uint64_t(0xFFFFF);  // room for 2^20 ids
     if (id_base_ == 0) id_base_ = 1u << 20;
@@ -96,14 +96,18 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     std::lock_guard lock(state_mutex_);
     while (reader->take_next_sample(&state_msg_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (!opts_.vehicle_id.empty() && state_msg_.vehicle_id() != opts_.vehicle_id) continue;
+      const bool followed = followed_.empty() || state_msg_.vehicle_id() == followed_;
       std::string problem;
       std::optional<Sample> s = from_wire(state_msg_, &problem);
       if (!s) {  // counted and reported, never shown as something it is not
-        undecodable_.fetch_add(1, std::memory_order_relaxed);
-        last_problem_ = std::move(problem);
+        if (followed) {
+          undecodable_.fetch_add(1, std::memory_order_relaxed);
+          last_problem_ = std::move(problem);
+        }
         continue;
       }
+      s->source = note_in_fleet(state_msg_.vehicle_id(), *s);
+      if (!followed) continue;
       latest_ = std::move(s);
       // Waits only if the owner holds a lossless cursor (echo --count): the back-pressure then
       // reaches the sim through reliable flow control instead of a lost sample.
@@ -112,6 +116,47 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
       received_.fetch_add(1, std::memory_order_release);
     }
     state_cv_.notify_all();
+  }
+
+  // state_mutex_ held. Every vehicle heard on the domain, its newest sample (bounded: ids past
+  // kMaxFleet are not listed, so a peer inventing ids cannot grow our memory).
+  // Returns the vehicle's source number (Sample::source, 1-based in order of first hearing; 0
+  // past the bound).
+  std::uint32_t note_in_fleet(const std::string& id, const Sample& s) {
+    auto it = std::find_if(fleet_.begin(), fleet_.end(), [&](const FleetMember& m) { return m.vehicle_id == id; });
+    if (it == fleet_.end()) {
+      if (fleet_.size() >= kMaxFleet) return 0;
+      sources_.push_back(id);
+      it = fleet_.insert(std::upper_bound(fleet_.begin(), fleet_.end(), id,
+                                          [](const std::string& a, const FleetMember& m) { return a < m.vehicle_id; }),
+                         FleetMember{id, s, 0});
+    }
+    it->latest = s;
+    ++it->received;
+    const auto src = std::find(sources_.begin(), sources_.end(), id);
+    it->latest.source = std::uint32_t(src - sources_.begin()) + 1;
+    return it->latest.source;
+  }
+
+  std::string vehicle_of(std::uint32_t source) const {
+    std::lock_guard lock(state_mutex_);
+    return source >= 1 && source <= sources_.size() ? sources_[source - 1] : std::string();
+  }
+
+  std::vector<FleetMember> fleet() const {
+    std::lock_guard lock(state_mutex_);
+    return fleet_;
+  }
+
+  // Owner's thread. From now on the ring and latest() hold `id`'s samples, and commands name it.
+  void follow(const std::string& id) {
+    std::lock_guard lock(state_mutex_);
+    followed_ = id;
+    opts_.vehicle_id = id;
+    const auto it = std::find_if(fleet_.begin(), fleet_.end(), [&](const FleetMember& m) { return m.vehicle_id == id; });
+    latest_.reset();
+    if (it != fleet_.end()) latest_ = it->latest;
+    received_.store(0, std::memory_order_release);
   }
 
   void on_ack_data(fdds::DataReader* reader) {
@@ -329,6 +374,10 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   wire::VehicleState state_msg_;  // guarded by state_mutex_ (take buffer)
   std::optional<Sample> latest_;  // guarded by state_mutex_
   std::string last_problem_;      // guarded by state_mutex_
+  std::string followed_;          // guarded by state_mutex_ (the listener's copy of opts_.vehicle_id)
+  std::vector<FleetMember> fleet_;  // guarded by state_mutex_; sorted by vehicle_id
+  std::vector<std::string> sources_;  // guarded by state_mutex_; vehicle ids by Sample::source - 1
+  static constexpr std::size_t kMaxFleet = 64;
 
   std::mutex ack_mutex_;
   std::condition_variable ack_cv_;
@@ -366,6 +415,9 @@ bool RemoteVehicle::wait_command_channel(std::chrono::milliseconds timeout) {
 std::optional<Sample> RemoteVehicle::latest() const { return impl_->latest(); }
 bool RemoteVehicle::wait_for_state(std::chrono::milliseconds timeout) const { return impl_->wait_for_state(timeout); }
 void RemoteVehicle::rediscover() { impl_->rediscover(); }
+std::vector<FleetMember> RemoteVehicle::fleet() const { return impl_->fleet(); }
+std::string RemoteVehicle::vehicle_of(std::uint32_t source) const { return impl_->vehicle_of(source); }
+void RemoteVehicle::follow(const std::string& vehicle_id) { impl_->follow(vehicle_id); }
 std::uint64_t RemoteVehicle::received() const { return impl_->received_.load(std::memory_order_acquire); }
 
 }  // namespace sightline::net

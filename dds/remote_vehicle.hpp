@@ -9,12 +9,21 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "core/command.hpp"
 #include "core/sample_ring.hpp"
 #include "dds/dds_options.hpp"
 
 namespace sightline::net {
+
+// A vehicle heard on the domain: its sightline/state key and newest sample.
+struct FleetMember {
+  std::string vehicle_id;
+  Sample latest;
+  std::uint64_t received = 0;  // its samples received so far
+};
 
 class RemoteVehicle {
  public:
@@ -61,6 +70,13 @@ class RemoteVehicle {
   // The newest sample once the TRANSIENT_LOCAL history burst has settled (sightline-cmd fills
   // omitted values from it); nullopt if no state arrived within `timeout`.
   std::optional<Sample> settled_latest(std::chrono::milliseconds timeout);
+  // Every vehicle heard on the domain so far (at most 64), sorted by id, followed or not.
+  std::vector<FleetMember> fleet() const;
+  // Follow another vehicle (owner's thread): from now on only its samples enter samples(),
+  // latest() starts from its newest known sample, received() counts from 0, and commands name it.
+  void follow(const std::string& vehicle_id);
+  // The vehicle_id of a received sample's Sample::source ("" if unknown).
+  std::string vehicle_of(std::uint32_t source) const;
   // Received states that could not be decoded (an unknown law or kind), and why the last one.
   std::uint64_t undecodable() const;
   std::string last_problem() const;

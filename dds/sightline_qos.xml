@@ -86,6 +86,10 @@
       </qos>
       <times>
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+        <!-- Fast DDS's default 0 schedules a timer event on every write, which wakes the event
+             thread and contends the writer's lock: ~20 us more per sample at 1 kHz (measured
+             with bench/dds_latency_bench). 5 ms delays a NACKed sample's repair by as much. -->
+        <nackSupressionDuration><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
 

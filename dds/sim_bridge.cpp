@@ -1,6 +1,8 @@
 #include "dds/sim_bridge.hpp"
 
+#include <pthread.h>
 #include <sys/prctl.h>
+#include <time.h>
 
 #include <algorithm>
 #include <atomic>
@@ -18,6 +20,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fmt/format.h>
 
+#include "dds/arrival_predictor.hpp"
 #include "dds/convert.hpp"
 #include "dds/participant.hpp"
 
@@ -90,6 +93,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
 
   void publish_loop() {
     prctl(PR_SET_TIMERSLACK, 1000UL);  // 1 us: the wake-up after a push is not delayed by slack
+    pthread_setname_np(pthread_self(), "sl-publisher");  // for top -H, perf, gdb
     // A sample written before its reader matched would reach it only through the durability
     // history; holding the first write until the readers are there makes "every sample" hold.
     while (opts_.hold_for_readers > 0 && !stop_.load(std::memory_order_acquire) &&
@@ -105,6 +109,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
       if (stop_.load(std::memory_order_acquire)) break;
       batch.clear();
       const std::size_t n = ring_.read(cursor_, batch, kBatch);
+      if (n > 0) predictor_.arrived(ArrivalPredictor::Clock::now());
       for (const Sample& s : batch) {
         // Every status change is published; of the steps, every publish_every-th.
         if (s.kind == SampleKind::Step && s.seq % opts_.publish_every != 0) continue;
@@ -118,12 +123,33 @@ struct SimBridge::Impl : fdds::DataReaderListener {
       const bool acked = answer_applied();
       if (n == 0 && !acked) {
         if (finishing) break;  // everything written before finish() has been published
-        // Event-driven: the sim thread's next push wakes us (publish_poll only bounds the sleep,
-        // for acks of commands refused without a new sample, and for stop).
-        ring_.wait_for_new(cursor_, opts_.publish_poll);
+        wait_for_next_push();
       }
     }
     answer_applied();
+    timespec cpu{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
+    publisher_cpu_ns_.store(std::uint64_t(cpu.tv_sec) * 1'000'000'000u + std::uint64_t(cpu.tv_nsec),
+                            std::memory_order_relaxed);
+  }
+
+  // Event-driven: the sim thread's next push wakes us; publish_poll only bounds the sleep (for
+  // the acks of commands refused without a new sample, and for stop). In real time, when the
+  // step period is known, we sleep only until just before the next push is due and spin
+  // across it, which takes the futex wake-up off the step -> subscriber path.
+  void wait_for_next_push() {
+    if (!lossless_ && opts_.spin_for_push) {
+      if (const std::optional<ArrivalPredictor::Window> w = predictor_.next_window()) {
+        const auto now = ArrivalPredictor::Clock::now();
+        if (now < w->end) {
+          if (now < w->begin &&
+              ring_.wait_for_new(cursor_, std::chrono::duration_cast<std::chrono::microseconds>(w->begin - now)))
+            return;  // pushed early
+          if (ring_.spin_for_new(cursor_, w->end)) return;
+        }
+      }
+    }
+    ring_.wait_for_new(cursor_, opts_.publish_poll);
   }
 
   // Acks for the commands the sim thread has applied or refused since the last call.
@@ -210,6 +236,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     s.lost = lost_.load(std::memory_order_relaxed);
     s.commands_accepted = accepted_.load(std::memory_order_relaxed);
     s.commands_refused = refused_.load(std::memory_order_relaxed);
+    s.publisher_cpu_seconds = 1e-9 * double(publisher_cpu_ns_.load(std::memory_order_relaxed));
     return s;
   }
 
@@ -226,9 +253,11 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   fdds::DataReader* command_reader_ = nullptr;
 
   SampleRing::Cursor cursor_;  // publisher thread
+  ArrivalPredictor predictor_;  // publisher thread
   std::thread publisher_;
   std::atomic<bool> stop_{false}, finishing_{false};
   std::atomic<std::uint64_t> published_{0}, lost_{0}, write_failed_{0};
+  std::atomic<std::uint64_t> publisher_cpu_ns_{0};  // set when the publisher thread ends
 
   std::mutex command_mutex_;
   // Ids seen lately and their ack (nullopt: submitted, not yet applied); guarded by command_mutex_.

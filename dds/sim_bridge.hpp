@@ -23,6 +23,7 @@ struct BridgeStats {
   std::uint64_t lost = 0;  // samples the publisher fell too far behind to send
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_refused = 0;
+  double publisher_cpu_seconds = 0;  // CPU time of the publisher thread; set once it has stopped
 };
 
 class SimBridge {

@@ -50,6 +50,35 @@ void GuiApp::ingest(const std::vector<Sample>& fresh) {
   }
 }
 
+void GuiApp::follow(const std::string& vehicle_id) {
+  link_.follow(vehicle_id);
+  history_.clear();
+  trail_.clear();
+  other_trails_.erase(vehicle_id);
+  latest_.reset();
+  fresh_.clear();
+  if (auto s = link_.poll(fresh_)) latest_ = *s;
+  // The panel now edits this vehicle: start from its settings, forget the other's pending edits.
+  seam_ = latest_ ? ControlSeam(settings_of(*latest_)) : ControlSeam(seam_.edited);
+  camera_framed_ = false;
+}
+
+void GuiApp::track_fleet() {
+  fleet_ = link_.fleet();
+  others_.clear();
+  const std::string followed = link_.followed();
+  for (const FleetEntry& f : fleet_) {
+    if (f.vehicle_id == followed) continue;
+    Trail& trail = other_trails_.try_emplace(f.vehicle_id).first->second;
+    trail.push(f.latest);
+    others_.push_back(OtherVehicle{f.latest.x, {}});
+  }
+  // Spans only once the map is complete (try_emplace never moves elements, but keep it plain).
+  std::size_t i = 0;
+  for (const FleetEntry& f : fleet_)
+    if (f.vehicle_id != followed) others_[i++].trail = other_trails_.at(f.vehicle_id).ordered();
+}
+
 void GuiApp::reset_to(const Scenario& s) {
   seam_.send(link_, ResetScenario{s});
   current_ = s;
@@ -61,6 +90,7 @@ void GuiApp::frame(Framebuffer& fb, bool advance) {
   fresh_.clear();
   if (auto s = link_.poll(fresh_)) latest_ = *s;
   ingest(fresh_);
+  track_fleet();
   status_ = link_.status();
   if (latest_) seam_.observe(*latest_);
 
@@ -108,6 +138,7 @@ void GuiApp::frame(Framebuffer& fb, bool advance) {
     scene.pointing_error = latest_->m.e_pt;
     scene.trail = trail_.ordered();
     scene.regular = latest_->regular();
+    scene.others = others_;
     renderer_->draw(scene, camera_, vp, fb.height());
   }
   fb.bind();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -70,6 +71,7 @@ class GuiApp {
   void ingest(const std::vector<Sample>& fresh);
   // panels.cpp
   void controls_panel(float x, float y, float w, float h);
+  void vehicle_picker();
   void plots_panel(float x, float y, float w, float h);
   void status_bar(float x, float y, float w, float h);
   void banner(const Viewport& vp);
@@ -77,6 +79,8 @@ class GuiApp {
   void camera_input(const Viewport& vp);
   void keyboard_shortcuts();
   void reset_to(const Scenario& s);
+  void follow(const std::string& vehicle_id);  // --connect: plot and command another vehicle
+  void track_fleet();                          // the other vehicles' poses and trails
   double arc_radius() const;
   double control_step_guess() const;
 
@@ -92,6 +96,9 @@ class GuiApp {
   Scenario current_;               // the scenario last reset to (when known)
   ControlSeam seam_;
   LinkStatus status_;
+  std::vector<FleetEntry> fleet_;               // every vehicle on the domain (remote links)
+  std::map<std::string, Trail> other_trails_;   // by vehicle_id, the followed one excluded
+  std::vector<OtherVehicle> others_;            // what the renderer draws of them
   FrameReport report_;
 
   PanelState panel_;

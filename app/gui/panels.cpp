@@ -27,6 +27,29 @@ const char* law_combo_items() {
 
 }  // namespace
 
+// --connect: every vehicle on the domain; the picked one is plotted and commanded, the others
+// are drawn in the 3D view.
+void GuiApp::vehicle_picker() {
+  if (fleet_.empty()) return;
+  const std::string followed = link_.followed();
+  ImGui::Text("Vehicle (%zu on the domain)", fleet_.size());
+  ImGui::SetNextItemWidth(-1);
+  const bool known = std::any_of(fleet_.begin(), fleet_.end(), [&](const FleetEntry& f) { return f.vehicle_id == followed; });
+  const std::string preview = known ? followed : followed + " (not heard)";
+  if (ImGui::BeginCombo("##vehicle", preview.c_str())) {
+    for (const FleetEntry& f : fleet_) {
+      const bool selected = f.vehicle_id == followed;
+      const std::string label = f.vehicle_id + "   " + std::string(law_name(f.latest.law)) +
+                                (f.latest.regular() ? "" : "   (left the regular set)");
+      if (ImGui::Selectable(label.c_str(), selected) && !selected) follow(f.vehicle_id);
+      if (selected) ImGui::SetItemDefaultFocus();
+    }
+    ImGui::EndCombo();
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("The panels plot and command this vehicle; the others are drawn muted, with green trails");
+}
+
 void GuiApp::controls_panel(float x, float y, float w, float h) {
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
@@ -37,6 +60,7 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
   ImGui::TextColored(ImVec4(0.55f, 0.80f, 1.0f, 1), "SIGHTLINE");
   ImGui::SameLine();
   ImGui::TextDisabled("%s", status_.source.c_str());
+  vehicle_picker();
 
   ImGui::Separator();
   ImGui::TextUnformatted("Law");
@@ -322,6 +346,20 @@ void GuiApp::viewport_overlay(const Viewport& vp) {
     x += font;
     dl->AddText(ImVec2(x, y), IM_COL32(200, 205, 215, 255), it.label);
     x += ImGui::CalcTextSize(it.label).x + 0.7f * font;
+  }
+  if (!others_.empty()) {
+    dl->AddRectFilled(ImVec2(x, y + 0.3f * font), ImVec2(x + 0.8f * font, y + 0.7f * font), col(colors::other_trail));
+    dl->AddText(ImVec2(x + font, y), IM_COL32(200, 205, 215, 255), "other vehicles");
+  }
+  // Each vehicle's id next to it (last frame's camera: the scene is drawn after the panels).
+  const Mat4f& m = renderer_->view_projection();
+  for (const FleetEntry& f : fleet_) {
+    const Eigen::Vector4f c = m * Eigen::Vector4f(float(f.latest.x.p.x()), float(f.latest.x.p.y()), float(f.latest.x.p.z()), 1);
+    if (c.w() <= 1e-6f) continue;  // behind the camera
+    const float sx = float(vp.x) + (0.5f * c.x() / c.w() + 0.5f) * float(vp.width);
+    const float sy = float(vp.y) + (0.5f - 0.5f * c.y() / c.w()) * float(vp.height);
+    if (sx < float(vp.x) || sx > float(vp.x + vp.width) || sy < float(vp.y) || sy > float(vp.y + vp.height)) continue;
+    dl->AddText(ImVec2(sx + 10, sy - font - 4), IM_COL32(220, 225, 235, 220), f.vehicle_id.c_str());
   }
   if (latest_) {
     char buf[96];

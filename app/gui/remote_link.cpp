@@ -35,4 +35,17 @@ std::vector<CommandAck> RemoteLink::take_acks() {
   return out;
 }
 
+std::vector<FleetEntry> RemoteLink::fleet() const {
+  std::vector<FleetEntry> out;
+  for (net::FleetMember& m : remote_->fleet()) out.push_back(FleetEntry{std::move(m.vehicle_id), m.latest});
+  return out;
+}
+
+void RemoteLink::follow(const std::string& vehicle_id) {
+  remote_->follow(vehicle_id);
+  options_.vehicle_id = vehicle_id;
+  cursor_ = remote_->samples().cursor(true);  // the previous vehicle's samples are not this one's
+  latest_ = remote_->latest();
+}
+
 }  // namespace sightline::gui

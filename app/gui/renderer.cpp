@@ -154,6 +154,28 @@ void SceneRenderer::upload_and_draw(const std::vector<Vertex>& v, unsigned mode)
   vertex_count_ += v.size();
 }
 
+void SceneRenderer::quadrotor(const State& x, bool muted) {
+  const Vec3f p = x.p.cast<float>();
+  const Eigen::Matrix3f R = x.q.normalized().toRotationMatrix().cast<float>();
+  const Vec3f b1 = R.col(0), b2 = R.col(1), b3 = R.col(2);
+  const float dim = muted ? 0.6f : 1.0f;
+  const auto grey = [&](float r, float g, float b, float a = 1) { return Rgba{dim * r, dim * g, dim * b, a}; };
+  box(solid_, R, p, Vec3f(0.045f, 0.045f, 0.018f), grey(0.62f, 0.64f, 0.70f));
+  for (int k = 0; k < 4; ++k) {
+    const float ang = kPi / 4 + float(k) * kPi / 2;
+    const Vec3f dir = std::cos(ang) * b1 + std::sin(ang) * b2;
+    Eigen::Matrix3f Ra;
+    Ra.col(0) = dir;
+    Ra.col(1) = b3.cross(dir);
+    Ra.col(2) = b3;
+    box(solid_, Ra, p + 0.5f * kArmLength * dir, Vec3f(0.5f * kArmLength, 0.007f, 0.006f), grey(0.45f, 0.47f, 0.52f));
+    const Vec3f tip = p + kArmLength * dir;
+    box(solid_, Ra, tip + 0.012f * b3, Vec3f(0.012f, 0.012f, 0.014f), grey(0.30f, 0.31f, 0.35f));
+    const Rgba rotor = k < 2 ? grey(0.85f, 0.88f, 0.95f, 0.35f) : grey(0.95f, 0.75f, 0.55f, 0.35f);
+    disc(translucent_, tip + 0.028f * b3, b1, b2, 0.062f, rotor);
+  }
+}
+
 void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const Viewport& vp, int fb_height) {
   viewport_ = vp;
   view_projection_ = camera.view_projection(vp.aspect());
@@ -209,22 +231,9 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
   line(lines_, Vec3f(p.x(), p.y(), 0), p, Rgba{0.55f, 0.58f, 0.65f, 1});
 
   // Quadrotor: body, four arms in an X, motors and translucent rotor discs; then b1, b2, b3.
+  quadrotor(s.vehicle, false);
   const Eigen::Matrix3f R = s.vehicle.q.normalized().toRotationMatrix().cast<float>();
   const Vec3f b1 = R.col(0), b2 = R.col(1), b3 = R.col(2);
-  box(solid_, R, p, Vec3f(0.045f, 0.045f, 0.018f), Rgba{0.62f, 0.64f, 0.70f, 1});
-  for (int k = 0; k < 4; ++k) {
-    const float ang = kPi / 4 + float(k) * kPi / 2;
-    const Vec3f dir = std::cos(ang) * b1 + std::sin(ang) * b2;
-    Eigen::Matrix3f Ra;
-    Ra.col(0) = dir;
-    Ra.col(1) = b3.cross(dir);
-    Ra.col(2) = b3;
-    box(solid_, Ra, p + 0.5f * kArmLength * dir, Vec3f(0.5f * kArmLength, 0.007f, 0.006f), Rgba{0.45f, 0.47f, 0.52f, 1});
-    const Vec3f tip = p + kArmLength * dir;
-    box(solid_, Ra, tip + 0.012f * b3, Vec3f(0.012f, 0.012f, 0.014f), Rgba{0.30f, 0.31f, 0.35f, 1});
-    const Rgba rotor = k < 2 ? Rgba{0.85f, 0.88f, 0.95f, 0.35f} : Rgba{0.95f, 0.75f, 0.55f, 0.35f};
-    disc(translucent_, tip + 0.028f * b3, b1, b2, 0.062f, rotor);
-  }
   // Line of sight to the target, green on target through yellow to orange at e_pt >= 0.5.
   {
     const float e = std::clamp(float(s.pointing_error) / 0.5f, 0.0f, 1.0f);
@@ -246,6 +255,20 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
   for (std::size_t i = 1; i < n; ++i) {
     const float a0 = 0.95f * float(i - 1) / float(n), a1 = 0.95f * float(i) / float(n);
     ribbon(translucent_, eye, s.trail[i - 1], s.trail[i], 0.010f, rgb(colors::trail, a0), rgb(colors::trail, a1), 2.0f);
+  }
+
+  // The other vehicles on the domain: muted bodies, b1 only, their own trails.
+  for (const OtherVehicle& o : s.others) {
+    quadrotor(o.x, true);
+    const Vec3f q = o.x.p.cast<float>();
+    const Vec3f ob1 = o.x.q.normalized().toRotationMatrix().col(0).cast<float>();
+    ribbon(solid_, eye, q, q + kAxisLength * ob1, 0.6f * aw, rgb(colors::b1, 0.7f), rgb(colors::b1, 0.7f), 2.0f);
+    const std::size_t m = o.trail.size();
+    for (std::size_t i = 1; i < m; ++i) {
+      const float a0 = 0.8f * float(i - 1) / float(m), a1 = 0.8f * float(i) / float(m);
+      ribbon(translucent_, eye, o.trail[i - 1], o.trail[i], 0.008f, rgb(colors::other_trail, a0),
+             rgb(colors::other_trail, a1), 2.0f);
+    }
   }
 
   // Altitude plane z = z0 (translucent) with a faint outline.

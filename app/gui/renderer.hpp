@@ -14,6 +14,12 @@
 
 namespace sightline::gui {
 
+// Another vehicle on the domain (--connect): drawn muted, with its own trail.
+struct OtherVehicle {
+  State x;
+  std::span<const Vec3f> trail;  // oldest first
+};
+
 struct SceneInput {
   State vehicle;
   Vec3 target = Vec3::Zero();
@@ -22,6 +28,7 @@ struct SceneInput {
   double pointing_error = 0; // e_pt, colours the line of sight
   std::span<const Vec3f> trail;  // oldest first; faded towards the oldest
   bool regular = true;
+  std::span<const OtherVehicle> others;
 };
 
 // Colours of the scene (RGBA in [0,1]); the tests look for them.
@@ -34,6 +41,7 @@ inline constexpr float arc[3] = {0.35f, 0.90f, 1.00f};
 inline constexpr float plane[4] = {0.35f, 0.60f, 1.00f, 0.16f};
 inline constexpr float target[3] = {1.00f, 0.78f, 0.20f};
 inline constexpr float trail[3] = {0.95f, 0.55f, 1.00f};
+inline constexpr float other_trail[3] = {0.55f, 0.80f, 0.65f};  // trails of the vehicles not followed
 }  // namespace colors
 
 // Sizes of the drawn model (m).
@@ -61,6 +69,8 @@ class SceneRenderer {
 
  private:
   void upload_and_draw(const std::vector<Vertex>& v, unsigned mode);
+  // Body, arms, motors and rotor discs at p with attitude R; `muted` for a vehicle not followed.
+  void quadrotor(const State& x, bool muted);
 
   std::uint32_t program_ = 0, vao_ = 0, vbo_ = 0;
   int loc_vp_ = -1, loc_fog_color_ = -1, loc_fog_near_ = -1, loc_fog_far_ = -1;

@@ -5,6 +5,7 @@
 namespace sightline::gui {
 
 void Trail::push(const Sample& s) {
+  if (s.t < last_t_) clear();  // time went back: the vehicle was reset
   if (last_t_ >= 0 && s.t - last_t_ < spacing_ - 1e-9) return;
   ring_[head_ % ring_.size()] = s.x.p.cast<float>();
   ++head_;

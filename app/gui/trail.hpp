@@ -14,7 +14,8 @@ class Trail {
  public:
   explicit Trail(std::size_t points = 600, double spacing = 0.02) : ring_(points), spacing_(spacing) {}
 
-  void push(const Sample& s);  // keeps s.x.p if `spacing` has passed since the last kept one
+  void push(const Sample& s);  // keeps s.x.p if `spacing` has passed since the last kept one;
+                               // a time before the last kept one (a reset) starts a new trail
   void clear();
   std::span<const Vec3f> ordered();  // oldest first (valid until the next push/clear)
 

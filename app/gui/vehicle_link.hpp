@@ -28,6 +28,12 @@ struct LinkStatus {
   std::string problem;            // remote: why the last one could not be decoded
 };
 
+// Another vehicle on the same DDS domain (--connect): drawn in the 3D view, pickable.
+struct FleetEntry {
+  std::string vehicle_id;
+  Sample latest;
+};
+
 class VehicleLink {
  public:
   virtual ~VehicleLink() = default;
@@ -43,6 +49,12 @@ class VehicleLink {
   // by take_acks() once the sim has applied or refused it.
   virtual std::uint64_t submit(const CommandBody& body) = 0;
   virtual std::vector<CommandAck> take_acks() = 0;
+
+  // Remote only. Every vehicle heard on the domain, the followed one included, sorted by id.
+  virtual std::vector<FleetEntry> fleet() const { return {}; }
+  virtual std::string followed() const { return {}; }
+  // Follow (plot and command) another vehicle from now on: poll() then returns its samples only.
+  virtual void follow(const std::string& /*vehicle_id*/) {}
 };
 
 }  // namespace sightline::gui

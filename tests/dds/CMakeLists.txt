@@ -49,6 +49,11 @@ foreach(kind helper sim)
             $<TARGET_FILE:sightline-echo>)
   set_tests_properties(dds.e2e_echo_csv_${kind} dds.e2e_cmd_${kind} PROPERTIES LABELS "dds;e2e" TIMEOUT 90 RUN_SERIAL TRUE)
 endforeach()
+# Three sims on one domain: an echo of all, and commands that reach only the vehicle they name.
+add_test(NAME dds.e2e_fleet
+  COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_fleet.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-cmd>
+          $<TARGET_FILE:sightline-echo>)
+set_tests_properties(dds.e2e_fleet PROPERTIES LABELS "dds;e2e" TIMEOUT 120 RUN_SERIAL TRUE)
 # A sim and an echo through a Fast DDS Discovery Server (fast-discovery-server, fastdds-tools).
 add_test(NAME dds.e2e_discovery_server
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_discovery_server.sh $<TARGET_FILE:sightline-sim>

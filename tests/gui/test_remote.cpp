@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <memory>
 #include <thread>
 
 #include "app/gui/controls.hpp"
@@ -122,4 +123,81 @@ TEST(RemoteLink, ARefusedPauseLeavesTheRemoteRunningAndTheGuiSaysSo) {
   EXPECT_FALSE(latest->paused);
   EXPECT_FALSE(seam.edited.paused) << "the widget shows the remote's truth";
   runner.stop();
+}
+
+// A fleet: three sims on one domain, each with its own k_z. The link lists all three, follows
+// the one picked (its samples only from then on), and a gain edit reaches only that one.
+TEST(RemoteLink, ListsTheFleetFollowsThePickedVehicleAndCommandsOnlyIt) {
+  const int domain = test_domain(2);
+  const std::string base = "fleet-" + std::to_string(getpid()) + "-";
+  struct Sim {
+    std::unique_ptr<Runner> runner;
+    std::unique_ptr<net::SimBridge> bridge;
+  };
+  std::vector<Sim> sims;
+  for (int i = 0; i < 3; ++i) {
+    Scenario s = load_scenario("orbit");
+    choose_law(s, LawKind::VnhcLevel);
+    s.gains.k_z = 1.0 + i;  // a: 1, b: 2, c: 3
+    RunnerOptions ro;
+    ro.realtime = true;
+    net::DdsOptions o;
+    o.domain = domain;
+    o.vehicle_id = base + char('a' + i);
+    o.allow_remote_commands = true;
+    Sim sim;
+    sim.runner = std::make_unique<Runner>(s, ro);
+    sim.bridge = std::make_unique<net::SimBridge>(*sim.runner, o);
+    sim.runner->start();
+    sims.push_back(std::move(sim));
+  }
+  net::DdsOptions gui_side;
+  gui_side.domain = domain;
+  gui_side.vehicle_id = base + "a";
+  RemoteLink link(gui_side);
+  std::vector<Sample> fresh;
+  ASSERT_TRUE(wait_for([&] {
+    link.poll(fresh);
+    return link.fleet().size() == 3;
+  })) << "the link did not hear all three vehicles";
+  const std::vector<FleetEntry> fleet = link.fleet();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(fleet[i].vehicle_id, base + char('a' + i)) << "sorted by id";
+    EXPECT_EQ(fleet[i].latest.gains.k_z, 1.0 + i);
+  }
+
+  link.follow(base + "b");
+  EXPECT_EQ(link.followed(), base + "b");
+  fresh.clear();
+  ASSERT_TRUE(wait_for([&] {
+    link.poll(fresh);
+    return fresh.size() > 50;
+  }));
+  for (const Sample& s : fresh) ASSERT_EQ(s.gains.k_z, 2.0) << "a sample of another vehicle after follow()";
+
+  ControlSeam seam;
+  seam.observe(fresh.back());
+  seam.edited.gains.k_z = 6.5;
+  seam.sync(link);
+  ASSERT_TRUE(wait_for([&] {
+    seam.sync(link);
+    fresh.clear();
+    const std::optional<Sample> latest = link.poll(fresh);
+    return latest && latest->gains.k_z == 6.5;
+  })) << "the edit did not reach the followed vehicle";
+  EXPECT_FALSE(seam.notice().has_value());
+  // The others keep their own k_z (their newest samples, after b's change was seen).
+  wait_for([&] { return false; }, 20);  // 0.2 s of further samples
+  for (const FleetEntry& f : link.fleet()) {
+    if (f.vehicle_id == base + "a") {
+      EXPECT_EQ(f.latest.gains.k_z, 1.0);
+    }
+    if (f.vehicle_id == base + "b") {
+      EXPECT_EQ(f.latest.gains.k_z, 6.5);
+    }
+    if (f.vehicle_id == base + "c") {
+      EXPECT_EQ(f.latest.gains.k_z, 3.0);
+    }
+  }
+  for (Sim& s : sims) s.runner->stop();
 }

@@ -107,6 +107,56 @@ TEST(SceneRender, B1IsRedFromTheVehicleTowardTheTarget) {
   }
 }
 
+// --connect with a fleet: another vehicle is drawn where it is, with its b1 and its own trail.
+TEST(SceneRender, OtherVehiclesAreDrawnWithTheirTrails) {
+  const Scenario s = load_scenario("orbit");
+  Simulation sim(s);
+  State other = sim.state();
+  other.p = Vec3(-0.9, 0.0, s.task.altitude);  // across the target from the followed one
+  other.q = Quat(Eigen::AngleAxisd(0.0, Vec3::UnitZ()));  // b1 = +x: toward the target
+  std::vector<Vec3f> trail;
+  for (int i = 0; i < 40; ++i) {
+    const float a = float(M_PI) + 0.02f * float(i - 40);
+    trail.push_back(Vec3f(0.9f * std::cos(a), 0.9f * std::sin(a), float(s.task.altitude) + 0.15f));
+  }
+  const OtherVehicle others[] = {{other, trail}};
+  const auto shoot = [&](bool with_others) {
+    Framebuffer fb(kW, kH);
+    SceneRenderer r;
+    SceneInput in;
+    in.vehicle = sim.state();
+    in.target = s.task.target;
+    in.altitude = s.task.altitude;
+    in.arc_radius = 0.9;
+    if (with_others) in.others = others;
+    OrbitCamera cam;
+    const Viewport vp{0, 0, kW, kH};
+    cam.frame(s.task.target, s.task.altitude, 0.9, vp.aspect());
+    fb.bind();
+    r.draw(in, cam, vp, kH);
+    return SceneShot{fb.read(), r.view_projection(), vp};
+  };
+  const SceneShot with = shoot(true), without = shoot(false);
+  const auto greenish = [](const std::uint8_t* p) { return p[1] > p[0] + 15 && p[1] > p[2] + 5 && p[1] > 60; };
+  int on_trail = 0, before = 0;
+  for (std::size_t i = 20; i < trail.size(); i += 4) {  // the newer half (the trail fades toward its oldest)
+    const auto px = project(with.vp, with.viewport, trail[i]);
+    ASSERT_TRUE(px.has_value());
+    on_trail += any_near(with.img, px->x(), px->y(), 1, greenish);
+    before += any_near(without.img, px->x(), px->y(), 1, greenish);
+  }
+  EXPECT_GE(on_trail, 4) << "the other vehicle's trail is not drawn";
+  EXPECT_EQ(before, 0) << "the trail colour was there without the other vehicle";
+  // Its b1, reddish, from the body toward the target.
+  const Vec3f p = other.p.cast<float>();
+  int red = 0;
+  for (float d = 0.26f; d <= kAxisLength - 0.04f; d += 0.03f) {
+    const auto px = project(with.vp, with.viewport, p + d * Vec3f::UnitX());
+    red += px && any_near(with.img, px->x(), px->y(), 1, [](const std::uint8_t* c) { return c[0] > 120 && c[0] > c[1] + 50; });
+  }
+  EXPECT_GE(red, 3) << "the other vehicle's b1 is not drawn";
+}
+
 TEST(SceneRender, ArcAndAltitudePlaneAreVisible) {
   const Scenario s = load_scenario("orbit");
   Simulation sim(s);
