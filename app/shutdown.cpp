@@ -22,6 +22,9 @@ void install_shutdown_signals() {
   sa.sa_flags = 0;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A reader that closes the pipe (`--csv - | head`) makes the next write fail with EPIPE, which
+  // the writer reports and turns into exit 1, instead of a silent death by SIGPIPE (141).
+  signal(SIGPIPE, SIG_IGN);
 }
 
 bool shutdown_requested() { return g_shutdown.load(std::memory_order_relaxed); }

@@ -214,8 +214,9 @@ int main(int argc, char** argv) {
       "sightline-sim: simulate a quadrotor under the virtual-constraint pointing-altitude law\n"
       "(b1 locked on the line of sight to a target, altitude held) and write its CSV.\n"
       "Exit status: 0 ok; 1 an I/O failure (the CSV or a closed pipe, DDS samples lost in batch\n"
-      "mode, no reader for --wait-readers); 2 bad arguments or scenario; 3 the run left the\n"
-      "regular set (|e3'b3|, rho or cond(A) past their thresholds): the CSV up to there is complete.",
+      "mode, no reader for --wait-readers); 2 bad arguments or scenario, or a --csv path that\n"
+      "cannot be opened; 3 the run left the regular set (|e3'b3|, rho or cond(A) past their\n"
+      "thresholds): the CSV up to there is complete.",
       "sightline-sim"};
   app.get_formatter()->column_width(34);
   app::add_scenario_options(app, o.scenario);

@@ -299,3 +299,21 @@ TEST(CompareCli, MarkdownEscapesTheBarsAndBadInputExits2) {
 }
 
 }  // namespace
+
+// Bug: `sightline-sim --csv - | head -1` died of SIGPIPE (shell status 141, no message); the
+// README promises exit 1 for a closed pipe, with the reason.
+TEST(SimCli, AClosedPipeExitsOneWithTheReason) {
+  const fs::path err = temp_dir() / "pipe_stderr", rc = temp_dir() / "pipe_rc";
+  const std::string cmd = std::string("bash -c '") + SIGHTLINE_SIM_BIN + " --duration 5 -q --csv - 2>" + err.string() +
+                          " | head -1 >/dev/null; echo ${PIPESTATUS[0]} >" + rc.string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(std::stoi(slurp(rc)), 1);
+  EXPECT_NE(slurp(err).find("Broken pipe"), std::string::npos) << slurp(err);
+}
+
+// An unopenable --csv path is a bad argument: exit 2, the message names the flag and the path.
+TEST(SimCli, AnUnopenableCsvPathExitsTwoNamingIt) {
+  const Result r = run_sim("--duration 0.01 --csv /nonexistent-dir/x.csv");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--csv: cannot open '/nonexistent-dir/x.csv'"), std::string::npos) << r.err;
+}

@@ -25,6 +25,7 @@ endfunction()
 
 sightline_dds_gtest(dds_pubsub_test)
 sightline_dds_gtest(dds_command_test)
+sightline_dds_gtest(arrival_predictor_test)
 target_compile_definitions(dds_command_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Stand-in for `sightline-sim --realtime --dds` built from Runner + SimBridge (see the file).
