@@ -24,6 +24,7 @@
 int main(int argc, char** argv) {
   using namespace sightline;
   CLI::App app{"sightline-cmd: send one command to a Sightline sim over DDS and print its acknowledgement"};
+  app.footer(app::exit_status_help(app::kCmdExitCodes));
   app.require_subcommand(1, 1);
   net::DdsOptions dds;
   double timeout = 5.0;

@@ -64,10 +64,10 @@ int main(int argc, char** argv) {
       "sightline-compare: fly one scenario under several laws and print a table of the task\n"
       "errors (max and RMS e_pt, e_z; the time after which both stay below 1e-6), the smallest\n"
       "|e3'b3|, the horizontal radius range, peak thrust and torque, and whether the run stayed\n"
-      "regular. Gains not given by the scenario or a flag are each law's defaults.\n"
-      "Exit status: 0 ok (leaving the regular set is a result); 2 bad arguments or scenario.",
+      "regular. Gains not given by the scenario or a flag are each law's defaults.",
       "sightline-compare"};
   app.get_formatter()->column_width(34);
+  app.footer(app::exit_status_help(app::kCompareExitCodes));
   app::add_scenario_options(app, so);
   app.remove_option(app.get_option("--law"));
   app.remove_option(app.get_option("--scenario"));

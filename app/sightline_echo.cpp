@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   double timeout = 0;
   std::optional<std::string> csv;
   app::add_dds_flags(app, dds, "vehicle_id to follow (empty string: all vehicles)");
+  app.footer(app::exit_status_help(app::kEchoExitCodes));
   app.add_option("--count", count, "exit after N samples (0: run until SIGINT/SIGTERM)")->capture_default_str();
   app.add_option("--timeout", timeout, "give up after S seconds (exit 5 if --count was not reached; 0: never)")
       ->capture_default_str()
@@ -54,10 +55,15 @@ int main(int argc, char** argv) {
     return app::kExitBadInput;
   }
 
+  std::optional<CsvWriter> writer;
+  try {
+    if (csv) writer.emplace(*csv);
+  } catch (const std::exception& e) {  // a path that cannot be opened is a bad argument, as in the sim
+    std::cerr << "sightline-echo: " << e.what() << "\n";
+    return app::kExitBadInput;
+  }
   app::install_shutdown_signals();
   try {
-    std::optional<CsvWriter> writer;
-    if (csv) writer.emplace(*csv);
     net::RemoteVehicle remote(dds);
     SampleRing& ring = remote.samples();
     SampleRing::Cursor cursor = ring.lossless_cursor();

@@ -211,14 +211,12 @@ int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{
-      "sightline-sim: simulate a quadrotor under the virtual-constraint pointing-altitude law\n"
-      "(b1 locked on the line of sight to a target, altitude held) and write its CSV.\n"
-      "Exit status: 0 ok; 1 an I/O failure (the CSV or a closed pipe, DDS samples lost in batch\n"
-      "mode, no reader for --wait-readers); 2 bad arguments or scenario, or a --csv path that\n"
-      "cannot be opened; 3 the run left the regular set (|e3'b3|, rho or cond(A) past their\n"
-      "thresholds): the CSV up to there is complete.",
+      "sightline-sim: simulate a quadrotor that locks its body axis b1 on the line of sight to a\n"
+      "target at a held altitude, under one of six control laws (--law: the paper's virtual-\n"
+      "constraint law and five others), and write its CSV. Exit status: after the flags.",
       "sightline-sim"};
   app.get_formatter()->column_width(34);
+  app.footer(app::exit_status_help(app::kSimExitCodes));
   app::add_scenario_options(app, o.scenario);
   app.add_option("--csv", o.csv, "write the CSV here ('-' for stdout); columns: README, 'CSV'");
   app.add_option("--csv-every", o.csv_every, "log every N-th step (the first and last state are always logged)")

@@ -3,6 +3,8 @@
 // a flag gives follow the law's defaults (default_gains).
 #pragma once
 
+#include "app/exit_codes.hpp"
+
 #include <array>
 #include <optional>
 #include <string>
@@ -34,14 +36,6 @@ std::string gain_help(const GainSpec& g);
 
 // Loads the scenario and applies the flags; throws ConfigError naming the flag and value.
 Scenario resolve_scenario(const ScenarioOptions& o);
-
-// Exit codes of every Sightline executable (DESIGN.md Sec. 3); each program uses a subset.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitIoError = 1;    // a file, pipe or DDS participant failed at run time
-inline constexpr int kExitBadInput = 2;   // bad arguments or scenario (the message names them)
-inline constexpr int kExitIrregular = 3;  // the run left the regular set
-inline constexpr int kExitRefused = 4;    // sightline-cmd: the sim refused the command
-inline constexpr int kExitNoAck = 5;      // sightline-cmd: no ack / echo: --timeout passed
 
 // The flags every DDS tool shares: --domain, --vehicle-id (alias --vehicle), --qos,
 // --discovery-server. `vehicle_help`

@@ -14,7 +14,12 @@ namespace sightline {
 
 struct SetGains { Gains gains; };
 struct SetTask { Task task; };
-struct ResetScenario { Scenario scenario; };  // in-process: a whole scenario
+struct ResetScenario {  // in-process: a whole scenario
+  Scenario scenario;
+  // A built-in reset by name: fly its geometry with the law and gains in force (as the GUI's
+  // scenario picker does), not the built-in's defaults (the paper's law at k = 0).
+  bool keep_law_and_gains = false;
+};
 struct ResetNamed { std::string name; };      // travels: a built-in name or a YAML file under the
                                               // sim's working directory (resolve_named_reset)
 struct SetLaw { LawKind law; };

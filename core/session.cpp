@@ -39,7 +39,7 @@ std::optional<CommandAck> Session::submit(Command c, int origin) {
   // it is a ResetScenario like any other.
   if (const auto* named = std::get_if<ResetNamed>(&c.body)) {
     try {
-      c.body = ResetScenario{resolve_named_reset(named->name)};
+      c.body = ResetScenario{resolve_named_reset(named->name), is_builtin_scenario(named->name)};
     } catch (const std::exception& e) {  // ConfigError, or a YAML/IO error
       return refusal(e.what());
     }
@@ -107,9 +107,19 @@ bool Session::apply(const Queued& q) {
       return refuse(q, "set-law: " + *problem);
   if (const auto* d = std::get_if<SetDisturbance>(&body))
     if (auto problem = disturbance_problem(d->disturbance, sim.dt)) return refuse(q, *problem);
+  std::optional<Scenario> tuned;  // a built-in reset flown with the law and gains in force
+  if (const auto* r = std::get_if<ResetScenario>(&body); r && r->keep_law_and_gains) {
+    tuned = r->scenario;
+    tuned->sim.law = sim.law;
+    tuned->gains = sim_.scenario().gains;
+    tuned->gains_given = ~GainMask{0};
+    if (auto problem = gains_problem(tuned->gains, control_step(tuned->sim), tuned->sim.law))
+      return refuse(q, "reset: " + *problem);
+  }
   last_command_id_ = q.command.id;
   struct Visitor {
     Session& s;
+    const std::optional<Scenario>& tuned;
     void operator()(const SetGains& c) { s.sim_.set_gains(c.gains); }
     void operator()(const SetTask& c) { s.sim_.set_task(c.task); }
     void operator()(const SetLaw& c) {
@@ -119,7 +129,7 @@ bool Session::apply(const Queued& q) {
     void operator()(const ApplyKick& c) { s.sim_.apply_kick(c.kick); }
     void operator()(const SetDisturbance& c) { s.sim_.set_disturbance(c.disturbance); }
     void operator()(const ResetScenario& c) {
-      s.sim_.reset(c.scenario);  // validated on submit; the scenario cannot have changed since
+      s.sim_.reset(tuned ? *tuned : c.scenario);  // validated on submit (and, tuned, just above)
       s.steps_.store(0, std::memory_order_relaxed);
       s.publish_validation_settings();
       s.pending_steps_ = 0;
@@ -138,7 +148,7 @@ bool Session::apply(const Queued& q) {
       s.reanchor();
     }
   };
-  std::visit(Visitor{*this}, body);
+  std::visit(Visitor{*this, tuned}, body);
   outbox_.push_back(Answer{CommandAck{q.command.id, true, {}}, q.origin});
   return true;
 }
@@ -211,7 +221,11 @@ std::size_t Session::advance(double now, std::size_t max_steps) {
     ++n;
     steps_.store(sim_.steps(), std::memory_order_relaxed);
     if (!std::isnan(lateness)) record_lateness(lateness);
+    // Paused in the step's own sample, so a viewer sees the run end at the duration; resuming
+    // goes on (the same run does not pause there again).
+    if (options_.pause_at_duration && sim_.steps() == sim_.total_steps()) pause(true);
     emit(SampleKind::Step);
+    if (paused_ && pending_steps_ == 0) break;
   }
   update_rtf(now);
   return n;

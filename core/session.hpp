@@ -37,6 +37,7 @@ struct SessionOptions {
   double speed = 1.0;
   bool start_paused = false;
   bool stop_at_duration = false;  // done once the scenario's duration is reached (CLI runs)
+  bool pause_at_duration = false; // pause (once per run) when the scenario's duration is reached (GUI --duration)
   double max_lag = 0.2;           // s behind a deadline before pacing re-anchors (inf: never)
   std::size_t ring_capacity = 1 << 16;  // samples (a minute at 1 kHz for the plots and a slow reader)
   std::size_t ring_staging = 8192;      // samples the writer holds while a reader has the lock

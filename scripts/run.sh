@@ -11,10 +11,18 @@ mkdir -p "$out"
 echo "== sightline-sim: the line-of-sight orbit, 10 s (CSV: $out/orbit.csv)"
 "$bin/sightline-sim" --scenario orbit --csv "$out/orbit.csv"
 if [ -x "$bin/sightline" ]; then
-  if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+  # The GUI opens a window through GLFW's X11 backend (XWayland counts): DISPLAY, not
+  # WAYLAND_DISPLAY, decides. Without it, sightline renders headless by itself.
+  if [ -n "${DISPLAY:-}" ]; then
     echo "== sightline: opening the GUI"
     exec "$bin/sightline" "$@"
   fi
-  echo "== sightline --headless: no display, rendering a screenshot ($out/sightline.png)"
-  "$bin/sightline" --headless --frames 240 --size 1280x720 --screenshot "$out/sightline.png" "$@"
+  # The demo's defaults, each only where the caller's arguments do not set it.
+  defaults=()
+  given() { local f; for f in "${@:2}"; do [ "$f" = "$1" ] || [[ "$f" == "$1="* ]] && return 0; done; return 1; }
+  given --frames "$@" || defaults+=(--frames 240)
+  given --size "$@" || defaults+=(--size 1280x720)
+  given --screenshot "$@" || defaults+=(--screenshot "$out/sightline.png")
+  echo "== sightline --headless: no display (DISPLAY unset), rendering a screenshot"
+  "$bin/sightline" --headless "${defaults[@]}" "$@"
 fi

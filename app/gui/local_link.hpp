@@ -13,7 +13,8 @@ namespace sightline::gui {
 // sample ring with its own cursor; commands go through Runner::submit.
 class RunnerLink final : public VehicleLink {
  public:
-  RunnerLink(const Scenario& scenario, double speed = 1.0, bool start_paused = false);
+  // pause_at_duration: pause when sim time reaches the scenario's duration (--duration given).
+  RunnerLink(const Scenario& scenario, double speed = 1.0, bool start_paused = false, bool pause_at_duration = false);
   ~RunnerLink() override;
 
   std::optional<Sample> poll(std::vector<Sample>& fresh) override;
@@ -36,7 +37,7 @@ class RunnerLink final : public VehicleLink {
 // during a frame are applied at the start of the next.
 class SteppedLink final : public VehicleLink {
  public:
-  SteppedLink(const Scenario& scenario, double sim_time_per_frame);
+  SteppedLink(const Scenario& scenario, double sim_time_per_frame, bool pause_at_duration = false);
 
   void advance_frame() override;
   std::optional<Sample> poll(std::vector<Sample>& fresh) override;

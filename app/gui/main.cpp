@@ -63,7 +63,7 @@ int run_frames(Window* window, GuiApp& app, UiContext& ui, Framebuffer& fb, cons
     const Image img = fb.read();
     if (!write_png(*screenshot, img)) {
       std::cerr << "sightline: cannot write screenshot " << *screenshot << "\n";
-      return 1;
+      return app::kExitIoError;
     }
     std::cout << "sightline: wrote screenshot " << std::filesystem::absolute(*screenshot).string() << " ("
               << img.width << "x" << img.height << ")\n";
@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"sightline: quadrotor pointing-altitude simulator, GUI (windowed or headless)"};
   app::ScenarioOptions so;
   so.default_law = kGuiDefaultLaw;
+  cli.footer(app::exit_status_help(app::kGuiExitCodes));
   app::add_scenario_options(cli, so);
   GuiOptions o;
   cli.add_flag("--headless", o.headless, "render through EGL surfaceless into an image, no window (default without DISPLAY)");
@@ -144,9 +145,9 @@ int main(int argc, char** argv) {
 #endif
     if (!link) {
       if (o.headless)
-        link = std::make_unique<SteppedLink>(scenario, o.sim_time_per_frame);
+        link = std::make_unique<SteppedLink>(scenario, o.sim_time_per_frame, so.duration.has_value());
       else
-        link = std::make_unique<RunnerLink>(scenario);
+        link = std::make_unique<RunnerLink>(scenario, 1.0, false, so.duration.has_value());
     }
     if (o.headless) {
       EglContext context;
@@ -162,6 +163,6 @@ int main(int argc, char** argv) {
     return run_frames(&window, app, ui, fb, o, false, screenshot);
   } catch (const std::exception& e) {
     std::cerr << "sightline: " << e.what() << "\n";
-    return 1;
+    return app::kExitIoError;
   }
 }

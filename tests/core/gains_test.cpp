@@ -144,5 +144,31 @@ TEST(GainTable, DisturbanceBlockIsRead) {
   EXPECT_NE(error_of("disturbance: {wind: [1, .inf, 0]}\n").find("disturbance.wind"), std::string::npos);
 }
 
+// Bug (docs/dds.md's session): `sightline-cmd reset vertical-kick` flew the built-in's own
+// defaults, the paper's law at k = 0, so the sim left the regular set 2 s later. A built-in
+// reset by name keeps the law and gains in force, as the GUI's scenario picker does; a
+// ResetScenario built in-process flies exactly the scenario it carries.
+TEST(GainTable, ABuiltinResetByNameKeepsTheLawAndGainsInForce) {
+  Scenario s = builtin_scenario("orbit");
+  choose_law(s, LawKind::VnhcAttract);
+  s.gains.k_z = 3.5;
+  Session session(s, SessionOptions{.realtime = false});
+  ASSERT_FALSE(session.submit({1, ResetNamed{"vertical-kick"}}).has_value());
+  session.drain(0);
+  auto acks = session.take_acks();
+  ASSERT_EQ(acks.size(), 1u);
+  EXPECT_TRUE(acks[0].accepted) << acks[0].reason;
+  EXPECT_EQ(session.sample().law, LawKind::VnhcAttract);
+  EXPECT_EQ(session.sample().gains.k_z, 3.5);
+  EXPECT_GT(std::abs(session.sample().x.v.z()), 0.1) << "the kick's initial state";
+
+  ASSERT_FALSE(session.submit({2, ResetScenario{builtin_scenario("vertical-kick")}}).has_value());
+  session.drain(0);
+  acks = session.take_acks();
+  ASSERT_EQ(acks.size(), 1u);
+  EXPECT_EQ(session.sample().law, LawKind::Vnhc);
+  EXPECT_EQ(session.sample().gains.k_z, builtin_scenario("vertical-kick").gains.k_z);
+}
+
 }  // namespace
 }  // namespace sightline

@@ -167,7 +167,9 @@ TEST(Runner, EachCommandHasItsEffect) {
   ASSERT_TRUE(submit_and_wait(r, {6, ResetNamed{"vertical-kick"}}).accepted);
   EXPECT_TRUE(eventually([&] { return newest(r).kind == SampleKind::Start || newest(r).seq == 0; }));
   EXPECT_NEAR(newest(r).m.mu_z, 0.2, 1e-15);
-  EXPECT_EQ(newest(r).law, LawKind::Vnhc) << "a reset brings the scenario's settings";
+  EXPECT_EQ(newest(r).law, LawKind::VnhcGeneric) << "a built-in reset by name keeps the law in force";
+  ASSERT_TRUE(submit_and_wait(r, {7, ResetScenario{builtin_scenario("vertical-kick")}}).accepted);
+  EXPECT_TRUE(eventually([&] { return newest(r).law == LawKind::Vnhc; })) << "a whole scenario brings its own";
 }
 
 TEST(Runner, CommandsAfterTheEndAreRefused) {
@@ -381,6 +383,25 @@ TEST(Runner, ConcurrentReadersAndCommandSources) {
   for (const CommandAck& a : r.take_acks()) acks += a.accepted;
   EXPECT_EQ(acks, 55u);
   EXPECT_NEAR(newest(r).gains.k_z, 4.9, 1e-12);
+}
+
+// The GUI's --duration: the run pauses when sim time reaches it (the step's own sample says
+// paused), once; resuming goes on past it.
+TEST(Session, PauseAtDurationPausesOnceAtTheDuration) {
+  Scenario sc = builtin_scenario("orbit");
+  sc.sim.duration = 0.25;
+  SessionOptions o;
+  o.realtime = false;
+  o.pause_at_duration = true;
+  Session s(sc, o);
+  EXPECT_EQ(s.advance(0.0, 10000), 250u);
+  EXPECT_TRUE(s.sample().paused);
+  EXPECT_NEAR(s.sample().t, 0.25, 1e-12);
+  EXPECT_EQ(s.advance(0.0, 10000), 0u) << "stays paused";
+  ASSERT_FALSE(s.submit({1, Resume{}}).has_value());
+  s.drain(0.0);
+  EXPECT_EQ(s.advance(0.0, 100), 100u) << "resumed: no second pause past the duration";
+  EXPECT_FALSE(s.sample().paused);
 }
 
 }  // namespace

@@ -165,13 +165,16 @@ TEST_F(DdsCommands, BatchModeRefusesCommands) {
 
 TEST_F(DdsCommands, ResetByNameRestartsTheScenario) {
   start(true, true, 16);
-  ASSERT_TRUE(wait_state([](const Sample& s) { return s.seq >= 200; }));
+  const auto before = wait_state([](const Sample& s) { return s.seq >= 200; });
+  ASSERT_TRUE(before);
   const CommandAck ack = send(ResetNamed{"vertical-kick"});
   ASSERT_TRUE(ack.accepted) << ack.reason;
-  // vertical-kick starts with mu_z = e3'v = 0.2 at seq 0 and resets the gains to its own (0).
+  // vertical-kick starts with mu_z = e3'v = 0.2 at seq 0; a built-in reset keeps the law and
+  // gains in force (the built-in's own would be the paper's law at k = 0).
   const auto s = wait_state([](const Sample& x) { return x.seq < 100 && std::abs(x.m.mu_z) > 0.1; });
   ASSERT_TRUE(s);
-  EXPECT_EQ(s->gains, Gains{});
+  EXPECT_EQ(s->gains, before->gains);
+  EXPECT_EQ(s->law, before->law);
 }
 
 // A YAML file given relative to the sim's working directory travels (the GUI's default path).
