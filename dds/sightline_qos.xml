@@ -4,7 +4,8 @@
   binaries (dds/CMakeLists.txt embeds this file's text and loads it with
   DomainParticipantFactory::load_XML_profiles_string), so no runtime search path is involved.
   To experiment, copy this file, edit it and point the tools at the copy (DdsOptions::qos_file,
-  `--qos FILE` on sightline-echo / sightline-cmd); the profile names below must stay.
+  `--qos FILE` on sightline-sim, sightline-echo, sightline-cmd and sightline --connect); the
+  profile names below must stay.
   See docs/dds.md for the reasoning behind each value.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
