@@ -47,6 +47,7 @@ inline constexpr ExitCode kGuiExitCodes[] = {
 };
 inline constexpr ExitCode kCompareExitCodes[] = {
     {kExitOk, "the table was printed (leaving the regular set is a result, not an error)"},
+    {kExitIoError, "the table could not be written (a closed pipe, disk full)"},
     {kExitBadInput, "bad arguments or scenario"},
 };
 

@@ -4,10 +4,14 @@
 // Exit: 0 ok (a law leaving the regular set is a result, not an error), 2 bad arguments or scenario.
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <fmt/format.h>
@@ -55,6 +59,11 @@ std::string header(bool markdown) {
 
 }  // namespace
 
+namespace {
+int compare(const std::vector<std::string>& scenarios, const std::vector<LawKind>& kinds, app::ScenarioOptions so,
+            bool markdown);
+}  // namespace
+
 int main(int argc, char** argv) {
   std::vector<std::string> scenarios;
   std::vector<std::string> laws;
@@ -87,6 +96,19 @@ int main(int argc, char** argv) {
   }
   if (kinds.empty()) kinds.assign(std::begin(kAllLaws), std::end(kAllLaws));
 
+  // A closed pipe (`| head`) makes a write fail with EPIPE (fmt::print throws), not SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
+  try {
+    return compare(scenarios, kinds, so, markdown);
+  } catch (const std::system_error& e) {
+    std::cerr << "sightline-compare: the table could not be written: " << e.what() << "\n";
+    return app::kExitIoError;
+  }
+}
+
+namespace {
+int compare(const std::vector<std::string>& scenarios, const std::vector<LawKind>& kinds, app::ScenarioOptions so,
+            bool markdown) {
   const bool tty = isatty(STDERR_FILENO);
   for (const std::string& name : scenarios) {
     Scenario base;
@@ -116,5 +138,10 @@ int main(int argc, char** argv) {
     for (const RunSummary& r : rows) fmt::print("{}\n", row(r, markdown));
     std::fputs("\n", stdout);
   }
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << "sightline-compare: the table could not be written: " << std::strerror(errno) << "\n";
+    return app::kExitIoError;
+  }
   return app::kExitOk;
 }
+}  // namespace

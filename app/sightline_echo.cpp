@@ -82,7 +82,12 @@ int main(int argc, char** argv) {
           // sightline-sim writes the logged samples and never a non-finite row.
           if (s.logged() && row_is_finite(s)) writer->write(s);
         } else {
-          print_human(s, dds.vehicle_id.empty() ? remote.vehicle_of(s.source) : std::string());
+          if (dds.vehicle_id.empty()) {
+            const std::string id = remote.vehicle_of(s.source);
+            print_human(s, id.empty() ? "?" : id);  // "?": past the 64 vehicles a client tracks
+          } else {
+            print_human(s, {});
+          }
         }
         if (s.logged()) ++printed;
       }

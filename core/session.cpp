@@ -130,6 +130,7 @@ bool Session::apply(const Queued& q) {
     void operator()(const SetDisturbance& c) { s.sim_.set_disturbance(c.disturbance); }
     void operator()(const ResetScenario& c) {
       s.sim_.reset(tuned ? *tuned : c.scenario);  // validated on submit (and, tuned, just above)
+      s.paused_at_once_ = false;  // a new run pauses at options_.pause_at again
       s.steps_.store(0, std::memory_order_relaxed);
       s.publish_validation_settings();
       s.pending_steps_ = 0;
@@ -221,9 +222,15 @@ std::size_t Session::advance(double now, std::size_t max_steps) {
     ++n;
     steps_.store(sim_.steps(), std::memory_order_relaxed);
     if (!std::isnan(lateness)) record_lateness(lateness);
-    // Paused in the step's own sample, so a viewer sees the run end at the duration; resuming
-    // goes on (the same run does not pause there again).
-    if (options_.pause_at_duration && sim_.steps() == sim_.total_steps()) pause(true);
+    // Paused in the step's own sample, so a viewer sees the run stop there; resuming goes on
+    // (the same run does not pause there again). Single steps already asked for still run.
+    if (options_.pause_at && !paused_at_once_ && sim_.time() >= *options_.pause_at - 0.5 * dt) {
+      paused_at_once_ = true;
+      if (!paused_) {
+        paused_ = true;
+        reanchor();
+      }
+    }
     emit(SampleKind::Step);
     if (paused_ && pending_steps_ == 0) break;
   }

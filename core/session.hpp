@@ -37,7 +37,7 @@ struct SessionOptions {
   double speed = 1.0;
   bool start_paused = false;
   bool stop_at_duration = false;  // done once the scenario's duration is reached (CLI runs)
-  bool pause_at_duration = false; // pause (once per run) when the scenario's duration is reached (GUI --duration)
+  std::optional<double> pause_at{};  // s of sim time: pause there, once per run (the GUI's --duration)
   double max_lag = 0.2;           // s behind a deadline before pacing re-anchors (inf: never)
   std::size_t ring_capacity = 1 << 16;  // samples (a minute at 1 kHz for the plots and a slow reader)
   std::size_t ring_staging = 8192;      // samples the writer holds while a reader has the lock
@@ -121,6 +121,7 @@ class Session {
   std::vector<Answer> outbox_;  // acks not yet handed over (the ack lock was busy)
   Sample out_;
   bool paused_ = false;
+  bool paused_at_once_ = false;  // this run has reached options_.pause_at
   double speed_ = 1.0;
   std::uint64_t pending_steps_ = 0;  // single steps requested while paused
   std::uint64_t last_command_id_ = 0;

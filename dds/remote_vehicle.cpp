@@ -126,20 +126,28 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     auto it = std::find_if(fleet_.begin(), fleet_.end(), [&](const FleetMember& m) { return m.vehicle_id == id; });
     if (it == fleet_.end()) {
       if (fleet_.size() >= kMaxFleet) return 0;
-      sources_.push_back(id);
+      {
+        std::lock_guard sources_lock(sources_mutex_);
+        sources_.push_back(id);
+      }
       it = fleet_.insert(std::upper_bound(fleet_.begin(), fleet_.end(), id,
                                           [](const std::string& a, const FleetMember& m) { return a < m.vehicle_id; }),
                          FleetMember{id, s, 0});
     }
     it->latest = s;
     ++it->received;
-    const auto src = std::find(sources_.begin(), sources_.end(), id);
-    it->latest.source = std::uint32_t(src - sources_.begin()) + 1;
+    {
+      std::lock_guard sources_lock(sources_mutex_);
+      const auto src = std::find(sources_.begin(), sources_.end(), id);
+      it->latest.source = std::uint32_t(src - sources_.begin()) + 1;
+    }
     return it->latest.source;
   }
 
+  // Not under state_mutex_: the listener may hold that one while it waits for a lossless reader
+  // (the echo), and that reader calls this for every line it prints.
   std::string vehicle_of(std::uint32_t source) const {
-    std::lock_guard lock(state_mutex_);
+    std::lock_guard lock(sources_mutex_);
     return source >= 1 && source <= sources_.size() ? sources_[source - 1] : std::string();
   }
 
@@ -376,7 +384,8 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   std::string last_problem_;      // guarded by state_mutex_
   std::string followed_;          // guarded by state_mutex_ (the listener's copy of opts_.vehicle_id)
   std::vector<FleetMember> fleet_;  // guarded by state_mutex_; sorted by vehicle_id
-  std::vector<std::string> sources_;  // guarded by state_mutex_; vehicle ids by Sample::source - 1
+  mutable std::mutex sources_mutex_;  // taken after state_mutex_ (note_in_fleet) or alone (vehicle_of)
+  std::vector<std::string> sources_;  // guarded by sources_mutex_; vehicle ids by Sample::source - 1
   static constexpr std::size_t kMaxFleet = 64;
 
   std::mutex ack_mutex_;

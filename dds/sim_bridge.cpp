@@ -141,11 +141,15 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     if (!lossless_ && opts_.spin_for_push) {
       if (const std::optional<ArrivalPredictor::Window> w = predictor_.next_window()) {
         const auto now = ArrivalPredictor::Clock::now();
+        if (now < w->begin) {
+          // Sleep until the window opens; back to the loop either way (a push, stop/finish,
+          // or the window), which comes here again and spins once inside the window.
+          ring_.wait_for_new(cursor_, std::chrono::duration_cast<std::chrono::microseconds>(w->begin - now));
+          return;
+        }
         if (now < w->end) {
-          if (now < w->begin &&
-              ring_.wait_for_new(cursor_, std::chrono::duration_cast<std::chrono::microseconds>(w->begin - now)))
-            return;  // pushed early
-          if (ring_.spin_for_new(cursor_, w->end)) return;
+          ring_.spin_for_new(cursor_, w->end);
+          return;
         }
       }
     }

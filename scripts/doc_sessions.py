@@ -8,10 +8,12 @@ line states what the command does:
 
     build/bin/sightline-cmd gains --k-z -1   # exit 4; prints 'must be >= 0'
 
-* `exit N`: the exit status (default 0). `prints 'TEXT'`: stdout or stderr contains TEXT (several
-  may be given). Anything else in the comment is prose for the reader.
+* `exit N` at the start of the comment or after a `;`: the exit status (default 0; a pipeline's
+  is its first failing command's, as with `set -o pipefail`). `prints 'TEXT'`: stdout or stderr
+  contains TEXT (several may be given). Anything else in the comment is prose for the reader.
 * A command ending in `&` runs in the background for the rest of the session (a sim in its own
-  terminal); it is stopped with SIGTERM when the session ends.
+  terminal); it is stopped with SIGTERM when the session ends. A line `wait` waits (60 s at
+  most) until every background command has exited by itself.
 * The DDS tools get a domain of this run's own: `--domain N` becomes `--domain D+N`, and a DDS
   tool without `--domain` gets `--domain D`, so sessions never meet other tests or users.
 
@@ -65,15 +67,21 @@ def split_comment(line):
 
 
 def expectations(comment):
-    m = re.search(r"\bexit (\d+)\b", comment)
+    m = re.search(r"(?:^|;)\s*exit (\d+)\b", comment)
     return (int(m.group(1)) if m else 0), re.findall(r"prints '([^']*)'", comment)
 
 
 TOOL = re.compile(r"(?<![\w/.-])(build/bin/)?(sightline-sim|sightline-echo|sightline-cmd|sightline)(?![\w.-])")
 
 
+UNSEEN_TOOL = re.compile(r"[\w$./-]+/(sightline-sim|sightline-echo|sightline-cmd|sightline)(?![\w.-])")
+
+
 def with_domain(command, domain):
     """Gives every DDS tool in `command` this run's domain (see the module doc)."""
+    for m in UNSEEN_TOOL.finditer(command):
+        if not m.group(0).startswith("build/bin/"):
+            raise SystemExit(f"a session calls '{m.group(0)}': write build/bin/{m.group(1)} (the domain rewrite needs it)")
     out, pos = [], 0
     for m in TOOL.finditer(command):
         if m.start() < pos:
@@ -100,23 +108,36 @@ def run_session(path, start, lines, workdir, domain, env):
             command, comment = split_comment(line)
             if not command:
                 continue
+            if command == "wait":
+                print(f"  [{n}] wait")
+                for bn, bline, bp in background:
+                    try:
+                        bp.wait(timeout=60)
+                    except subprocess.TimeoutExpired:
+                        failures.append(f"{path}:{n}: wait\n    line {bn} ({bline}) still runs after 60 s")
+                continue
             bg = command.endswith("&")
             command = with_domain(command.rstrip("&").rstrip(), domain)
             if bg:
                 print(f"  [{n}] {command} &")
                 background.append((n, line.strip(), subprocess.Popen(
-                    ["bash", "-c", command], cwd=workdir, env=env, stdout=subprocess.DEVNULL,
+                    ["bash", "-o", "pipefail", "-c", command], cwd=workdir, env=env, stdout=subprocess.DEVNULL,
                     stderr=subprocess.DEVNULL, start_new_session=True)))
                 time.sleep(0.3)
                 continue
             code, texts = expectations(comment)
             t0 = time.time()
+            # Its own process group, so a command that times out is stopped with all it started.
+            p = subprocess.Popen(["bash", "-o", "pipefail", "-c", command], cwd=workdir, env=env,
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                 start_new_session=True)
             try:
-                r = subprocess.run(["bash", "-c", command], cwd=workdir, env=env, capture_output=True,
-                                   text=True, timeout=120)
-                rc, output = r.returncode, r.stdout + r.stderr
-            except subprocess.TimeoutExpired as e:
-                rc, output = None, (e.stdout or b"").decode() + (e.stderr or b"").decode()
+                output, _ = p.communicate(timeout=120)
+                rc = p.returncode
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                output, _ = p.communicate()
+                rc = None
             print(f"  [{n}] {command}  -> exit {rc} ({time.time() - t0:.1f} s)")
             problems = []
             if rc != code:

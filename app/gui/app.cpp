@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "app/gui/gl.hpp"
 #include "app/gui/gui_style.hpp"
@@ -86,6 +87,9 @@ void GuiApp::reset_to(const Scenario& s) {
 }
 
 void GuiApp::frame(Framebuffer& fb, bool advance) {
+  // A vehicle picked last frame: switched here, before anything reads the fleet or the trails
+  // (others_ holds spans into other_trails_ for the whole frame).
+  if (pending_follow_) follow(*std::exchange(pending_follow_, std::nullopt));
   if (advance) link_.advance_frame();
   fresh_.clear();
   if (auto s = link_.poll(fresh_)) latest_ = *s;

@@ -98,7 +98,8 @@ class GuiApp {
   LinkStatus status_;
   std::vector<FleetEntry> fleet_;               // every vehicle on the domain (remote links)
   std::map<std::string, Trail> other_trails_;   // by vehicle_id, the followed one excluded
-  std::vector<OtherVehicle> others_;            // what the renderer draws of them
+  std::vector<OtherVehicle> others_;            // what the renderer draws of them (spans into other_trails_)
+  std::optional<std::string> pending_follow_;   // picked in the panel; applied before the next frame's poll
   FrameReport report_;
 
   PanelState panel_;

@@ -25,13 +25,13 @@ std::vector<CommandAck> merge(std::vector<CommandAck> refused, std::vector<Comma
 
 // ---------------------------------------------------------------------------- RunnerLink
 
-RunnerLink::RunnerLink(const Scenario& scenario, double speed, bool start_paused, bool pause_at_duration) {
+RunnerLink::RunnerLink(const Scenario& scenario, double speed, bool start_paused, std::optional<double> pause_at) {
   RunnerOptions o;
   o.realtime = true;
   o.speed = speed;
   o.start_paused = start_paused;
   o.stop_at_duration = false;  // the GUI flies on until the user resets or quits
-  o.pause_at_duration = pause_at_duration;
+  o.pause_at = pause_at;
   runner_ = std::make_unique<Runner>(scenario, o);
   cursor_ = runner_->samples().cursor();
   runner_->start();
@@ -61,17 +61,17 @@ std::vector<CommandAck> RunnerLink::take_acks() { return merge(std::exchange(ref
 // ---------------------------------------------------------------------------- SteppedLink
 
 namespace {
-SessionOptions stepped_options(bool pause_at_duration) {
+SessionOptions stepped_options(std::optional<double> pause_at) {
   SessionOptions o;
-  o.pause_at_duration = pause_at_duration;
+  o.pause_at = pause_at;
   o.realtime = true;                                 // paced, by the frame clock
   o.max_lag = std::numeric_limits<double>::infinity();  // a frame's steps all run in that frame
   return o;
 }
 }  // namespace
 
-SteppedLink::SteppedLink(const Scenario& scenario, double sim_time_per_frame, bool pause_at_duration)
-    : session_(scenario, stepped_options(pause_at_duration)), sim_time_per_frame_(sim_time_per_frame) {
+SteppedLink::SteppedLink(const Scenario& scenario, double sim_time_per_frame, std::optional<double> pause_at)
+    : session_(scenario, stepped_options(pause_at)), sim_time_per_frame_(sim_time_per_frame) {
   cursor_ = session_.samples().cursor();
 }
 

@@ -2,6 +2,8 @@
 // core/session.hpp; they differ only in their clock.
 #pragma once
 
+#include <optional>
+
 #include <memory>
 
 #include "app/gui/vehicle_link.hpp"
@@ -13,8 +15,9 @@ namespace sightline::gui {
 // sample ring with its own cursor; commands go through Runner::submit.
 class RunnerLink final : public VehicleLink {
  public:
-  // pause_at_duration: pause when sim time reaches the scenario's duration (--duration given).
-  RunnerLink(const Scenario& scenario, double speed = 1.0, bool start_paused = false, bool pause_at_duration = false);
+  // pause_at: pause when sim time reaches it, once per run (--duration).
+  RunnerLink(const Scenario& scenario, double speed = 1.0, bool start_paused = false,
+             std::optional<double> pause_at = std::nullopt);
   ~RunnerLink() override;
 
   std::optional<Sample> poll(std::vector<Sample>& fresh) override;
@@ -37,7 +40,7 @@ class RunnerLink final : public VehicleLink {
 // during a frame are applied at the start of the next.
 class SteppedLink final : public VehicleLink {
  public:
-  SteppedLink(const Scenario& scenario, double sim_time_per_frame, bool pause_at_duration = false);
+  SteppedLink(const Scenario& scenario, double sim_time_per_frame, std::optional<double> pause_at = std::nullopt);
 
   void advance_frame() override;
   std::optional<Sample> poll(std::vector<Sample>& fresh) override;

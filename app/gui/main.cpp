@@ -145,9 +145,9 @@ int main(int argc, char** argv) {
 #endif
     if (!link) {
       if (o.headless)
-        link = std::make_unique<SteppedLink>(scenario, o.sim_time_per_frame, so.duration.has_value());
+        link = std::make_unique<SteppedLink>(scenario, o.sim_time_per_frame, so.duration);
       else
-        link = std::make_unique<RunnerLink>(scenario, 1.0, false, so.duration.has_value());
+        link = std::make_unique<RunnerLink>(scenario, 1.0, false, so.duration);
     }
     if (o.headless) {
       EglContext context;

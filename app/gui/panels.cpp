@@ -41,7 +41,7 @@ void GuiApp::vehicle_picker() {
       const bool selected = f.vehicle_id == followed;
       const std::string label = f.vehicle_id + "   " + std::string(law_name(f.latest.law)) +
                                 (f.latest.regular() ? "" : "   (left the regular set)");
-      if (ImGui::Selectable(label.c_str(), selected) && !selected) follow(f.vehicle_id);
+      if (ImGui::Selectable(label.c_str(), selected) && !selected) pending_follow_ = f.vehicle_id;
       if (selected) ImGui::SetItemDefaultFocus();
     }
     ImGui::EndCombo();

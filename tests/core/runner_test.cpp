@@ -386,13 +386,13 @@ TEST(Runner, ConcurrentReadersAndCommandSources) {
 }
 
 // The GUI's --duration: the run pauses when sim time reaches it (the step's own sample says
-// paused), once; resuming goes on past it.
-TEST(Session, PauseAtDurationPausesOnceAtTheDuration) {
-  Scenario sc = builtin_scenario("orbit");
-  sc.sim.duration = 0.25;
+// paused), once per run, whatever the scenario's own duration; resuming goes on past it, and
+// single steps asked for before it all run.
+TEST(Session, PauseAtPausesOnceAtThatTime) {
+  Scenario sc = builtin_scenario("orbit");  // its own duration: 10 s
   SessionOptions o;
   o.realtime = false;
-  o.pause_at_duration = true;
+  o.pause_at = 0.25;
   Session s(sc, o);
   EXPECT_EQ(s.advance(0.0, 10000), 250u);
   EXPECT_TRUE(s.sample().paused);
@@ -400,8 +400,15 @@ TEST(Session, PauseAtDurationPausesOnceAtTheDuration) {
   EXPECT_EQ(s.advance(0.0, 10000), 0u) << "stays paused";
   ASSERT_FALSE(s.submit({1, Resume{}}).has_value());
   s.drain(0.0);
-  EXPECT_EQ(s.advance(0.0, 100), 100u) << "resumed: no second pause past the duration";
+  EXPECT_EQ(s.advance(0.0, 100), 100u) << "resumed: no second pause past it";
   EXPECT_FALSE(s.sample().paused);
+  // A reset starts a new run, which pauses there again; a step request across it runs whole.
+  ASSERT_FALSE(s.submit({2, ResetScenario{sc}}).has_value());
+  ASSERT_FALSE(s.submit({3, Pause{}}).has_value());
+  ASSERT_FALSE(s.submit({4, StepOnce{300}}).has_value());
+  s.drain(0.0);
+  EXPECT_EQ(s.advance(0.0, 10000), 300u);
+  EXPECT_TRUE(s.sample().paused);
 }
 
 }  // namespace

@@ -16,7 +16,8 @@ done
 # state V: the newest published sample of vehicle V (its writer's history ends with it)
 state() { "$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE-$1" --count 1000 --timeout 3 | tail -1; }
 
-all=$("$ECHO" --domain "$DOMAIN" --vehicle "" --count 3000 --timeout 10)
+sleep 1  # all three up and announced: the history bursts of two must not fill --count alone
+all=$("$ECHO" --domain "$DOMAIN" --vehicle "" --count 9000 --timeout 15)
 for v in a b c; do
   n=$(echo "$all" | grep -c "^vehicle=$VEHICLE-$v t=")
   echo "echo of all vehicles: $n lines of $VEHICLE-$v"
