@@ -31,8 +31,7 @@ class ArrivalPredictor {
     if (last_) {
       const auto gap = t - *last_;
       if (gap < kMinPeriod || gap > kMaxPeriod) {
-        // A burst (several samples per wake) or a pause: start over.
-        regular_ = gap < kMinPeriod ? regular_ : 0;
+        regular_ = 0;  // faster than we predict (high --speed), or a pause: start over
       } else if (regular_ == 0) {
         period_ = gap;
         regular_ = 1;

@@ -49,3 +49,12 @@ TEST(ArrivalPredictor, FollowsASpeedChange) {
   const double period_us = std::chrono::duration<double, std::micro>(p.period()).count();
   EXPECT_NEAR(period_us, 2000.0, 20.0);
 }
+
+TEST(ArrivalPredictor, NothingWhileStepsComeFasterThanItPredicts) {
+  ArrivalPredictor p;
+  auto t = at(0us);
+  for (int i = 0; i < 20; ++i) p.arrived(t += 1000us);
+  ASSERT_TRUE(p.next_window());
+  p.arrived(t += 100us);  // --speed 10: a step every 100 us
+  EXPECT_FALSE(p.next_window()) << "a stale 1 ms window would spin for nothing";
+}
