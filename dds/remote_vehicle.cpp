@@ -126,22 +126,22 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     auto it = std::find_if(fleet_.begin(), fleet_.end(), [&](const FleetMember& m) { return m.vehicle_id == id; });
     if (it == fleet_.end()) {
       if (fleet_.size() >= kMaxFleet) return 0;
+      std::uint32_t fresh;
       {
         std::lock_guard sources_lock(sources_mutex_);
         sources_.push_back(id);
+        fresh = std::uint32_t(sources_.size());
       }
       it = fleet_.insert(std::upper_bound(fleet_.begin(), fleet_.end(), id,
                                           [](const std::string& a, const FleetMember& m) { return a < m.vehicle_id; }),
                          FleetMember{id, s, 0});
+      it->latest.source = fresh;
     }
+    const std::uint32_t source = it->latest.source;  // assigned once, at first hearing
     it->latest = s;
+    it->latest.source = source;
     ++it->received;
-    {
-      std::lock_guard sources_lock(sources_mutex_);
-      const auto src = std::find(sources_.begin(), sources_.end(), id);
-      it->latest.source = std::uint32_t(src - sources_.begin()) + 1;
-    }
-    return it->latest.source;
+    return source;
   }
 
   // Not under state_mutex_: the listener may hold that one while it waits for a lossless reader

@@ -70,14 +70,11 @@ void GuiApp::track_fleet() {
   const std::string followed = link_.followed();
   for (const FleetEntry& f : fleet_) {
     if (f.vehicle_id == followed) continue;
+    // std::map never moves its elements, so each span stays valid while others are added.
     Trail& trail = other_trails_.try_emplace(f.vehicle_id).first->second;
     trail.push(f.latest);
-    others_.push_back(OtherVehicle{f.latest.x, {}});
+    others_.push_back(OtherVehicle{f.latest.x, trail.ordered()});
   }
-  // Spans only once the map is complete (try_emplace never moves elements, but keep it plain).
-  std::size_t i = 0;
-  for (const FleetEntry& f : fleet_)
-    if (f.vehicle_id != followed) others_[i++].trail = other_trails_.at(f.vehicle_id).ordered();
 }
 
 void GuiApp::reset_to(const Scenario& s) {
