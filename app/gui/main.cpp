@@ -79,6 +79,8 @@ int main(int argc, char** argv) {
   so.default_law = kGuiDefaultLaw;
   cli.footer(app::exit_status_help(app::kGuiExitCodes));
   app::add_scenario_options(cli, so);
+  // The GUI flies until closed: here --duration is where the run pauses (SessionOptions::pause_at).
+  cli.get_option("--duration")->description("pause the run when sim time reaches S [s], once per run (default: never)");
   GuiOptions o;
   cli.add_flag("--headless", o.headless, "render through EGL surfaceless into an image, no window (default without DISPLAY)");
   cli.add_option("--frames", o.frames, "quit after N frames (headless default: 60)")->check(CLI::PositiveNumber);
