@@ -2,8 +2,10 @@
 //   human-readable lines by default; --csv PATH|- writes the columns of sightline-sim --csv
 //   (core/csv.hpp), so the two files compare row by row.
 // Every sample is kept: the echo reads with a lossless cursor, so a slow echo slows the stream
-// (reliable flow control) instead of losing samples. --count and the CSV count logged samples
-// (Start and Step); status updates (Update) are printed in the text mode only.
+// (reliable flow control) instead of losing samples. By default it starts with each sim's
+// current state and goes on with the live stream; --history first replays the last second.
+// --count counts what is written: every line in the text mode, logged samples (Start and Step)
+// in the CSV, which has no status updates.
 // Exit: 0 ok (--count reached, or SIGINT/SIGTERM), 1 runtime error, 2 bad arguments, 5 --timeout
 // passed before --count samples arrived.
 #include <cstdio>
@@ -48,6 +50,9 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout, "give up after S seconds (exit 5 if --count was not reached; 0: never)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--history", dds.state_history,
+               "start with each sim's last second of samples (up to 1000), oldest first; default: its current "
+               "state, then the live stream");
   app.add_option("--csv", csv, "write sightline-sim's CSV columns to PATH ('-': stdout) instead of text lines (one vehicle)");
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
   if (csv && dds.vehicle_id.empty()) {  // the CSV has no vehicle column: one file, one vehicle
@@ -89,7 +94,7 @@ int main(int argc, char** argv) {
             print_human(s, {});
           }
         }
-        if (s.logged()) ++printed;
+        if (s.logged() || !writer) ++printed;
       }
       if (!writer) std::fflush(stdout);
       if (count && printed >= count) break;

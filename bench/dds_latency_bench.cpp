@@ -12,8 +12,8 @@
 //   ddsperf - Cyclone DDS's `ddsperf ping 1000Hz` against `ddsperf pong` for the same time, if
 //             ddsperf is installed (package cyclonedds-tools): the round-trip median, for scale.
 //   lateness - p99 of the Runner's step start vs its deadline, DDS off and DDS on.
-// Usage: dds_latency_bench [--seconds S] [--domain N] [--vehicles N] [--sim PATH] [--qos FILE]
-//                          [latency|shm|fleet|ddsperf|lateness|all]...
+// Usage: dds_latency_bench [--seconds S] [--domain N] [--vehicles N] [--rounds N] [--sim PATH] [--qos FILE]
+//                          [latency|shm|fleet|late|ddsperf|lateness|all]...
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -180,14 +180,8 @@ void latency(const char* label, const std::string& profile, int domain, double s
   print_row(label, stats_of(listener.latency_us), lost + after.lost, extra);
 }
 
-// N sims, each its own process, and one subscriber here.
-void fleet(const std::string& sim, int vehicles, int domain, double seconds) {
-  DdsOptions o;
-  o.domain = domain;
-  Participant sub(o, "bench-fleet");
-  StampListener listener;
-  sub.reader(sub.state_topic, "sightline_state_reader", &listener, fdds::StatusMask::data_available());
-  const double run = seconds + 3;  // 1.5 s to start and match, 1.5 s to spare
+// N sightline-sim processes (--realtime --dds, 1 kHz), vehicle ids v0 .. v(N-1), for `run` s.
+std::vector<pid_t> spawn_sims(const std::string& sim, int vehicles, int domain, double run) {
   std::vector<pid_t> pids;
   for (int i = 0; i < vehicles; ++i) {
     const pid_t pid = fork();
@@ -200,30 +194,155 @@ void fleet(const std::string& sim, int vehicles, int domain, double seconds) {
     }
     pids.push_back(pid);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  const double cpu0 = process_cpu_seconds();
-  const auto t0 = Clock::now();
-  listener.start();
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  listener.stop();
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  const double cpu = process_cpu_seconds() - cpu0;
+  return pids;
+}
+
+// Waits for the sims; returns how many did not exit 0.
+int reap(const std::vector<pid_t>& pids) {
   int failed = 0;
   for (pid_t p : pids) {
     int status = 0;
     waitpid(p, &status, 0);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failed;
   }
+  return failed;
+}
+
+// CPU seconds (user + system) a process has used so far, from /proc/PID/stat; 0 if it is gone.
+double cpu_seconds_of(pid_t pid) {
+  FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+  if (!f) return 0;
+  std::array<char, 1024> buf{};
+  const std::size_t n = std::fread(buf.data(), 1, buf.size() - 1, f);
+  std::fclose(f);
+  buf[n] = 0;
+  const char* p = std::strrchr(buf.data(), ')');  // the command name may hold spaces
+  if (!p) return 0;
+  unsigned long utime = 0, stime = 0;
+  // Fields after ')': state(3) ... utime(14) stime(15).
+  if (std::sscanf(p + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &utime, &stime) != 2) return 0;
+  return double(utime + stime) / double(sysconf(_SC_CLK_TCK));
+}
+
+// Busy and total jiffies of the whole machine (/proc/stat's first line).
+std::pair<double, double> machine_jiffies() {
+  FILE* f = std::fopen("/proc/stat", "r");
+  if (!f) return {0, 0};
+  unsigned long long v[8] = {};
+  const int got = std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4],
+                              &v[5], &v[6], &v[7]);
+  std::fclose(f);
+  if (got < 5) return {0, 0};
+  double total = 0;
+  for (unsigned long long x : v) total += double(x);
+  return {total - double(v[3] + v[4]), total};  // idle + iowait are not busy
+}
+
+// N sims, each its own process, and one subscriber here.
+void fleet(const std::string& sim, int vehicles, int domain, double seconds) {
+  DdsOptions o;
+  o.domain = domain;
+  Participant sub(o, "bench-fleet");
+  StampListener listener;
+  sub.reader(sub.state_topic, "sightline_state_reader", &listener, fdds::StatusMask::data_available());
+  const double run = seconds + 3;  // 1.5 s to start and match, 1.5 s to spare
+  const std::vector<pid_t> pids = spawn_sims(sim, vehicles, domain, run);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const double cpu0 = process_cpu_seconds();
+  std::vector<double> sim_cpu0;
+  for (pid_t p : pids) sim_cpu0.push_back(cpu_seconds_of(p));
+  const auto [busy0, total0] = machine_jiffies();
+  const auto t0 = Clock::now();
+  listener.start();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  listener.stop();
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double cpu = process_cpu_seconds() - cpu0;
+  const auto [busy1, total1] = machine_jiffies();
+  double sims_cpu = 0, sim_max = 0;
+  for (std::size_t i = 0; i < pids.size(); ++i) {
+    const double c = cpu_seconds_of(pids[i]) - sim_cpu0[i];
+    sims_cpu += c;
+    sim_max = std::max(sim_max, c);
+  }
+  std::uint64_t received;
+  {
+    std::lock_guard lock(listener.mutex);
+    received = listener.latency_us.size();
+  }
+  const int failed = reap(pids);
   std::size_t seen;
   {
     std::lock_guard lock(listener.mutex);
     seen = listener.seqs.size();
   }
-  char label[64], extra[160];
+  char label[64], extra[400];
+  const double machine = total1 > total0 ? (busy1 - busy0) / (total1 - total0) : 0;
   std::snprintf(label, sizeof label, "fleet %d x 1 kHz", vehicles);
-  std::snprintf(extra, sizeof extra, "vehicles seen %zu/%d, sims failed %d, subscriber cpu %.1f%% of a core", seen,
-                vehicles, failed, 100 * cpu / wall);
+  std::snprintf(extra, sizeof extra,
+                "vehicles seen %zu/%d, sims failed %d, subscriber cpu %.1f%% of a core (%.1f us per sample), "
+                "sims %.1f%% together (max %.1f%%), machine %.0f%% busy of %ld cores%s",
+                seen, vehicles, failed, 100 * cpu / wall, received ? 1e6 * cpu / double(received) : 0.0,
+                100 * sims_cpu / wall, 100 * sim_max / wall, 100 * machine, sysconf(_SC_NPROCESSORS_ONLN),
+                machine > 0.9 ? " -- the machine is the limit" : "");
   print_row(label, stats_of(listener.latency_us), listener.gaps(), extra);
+}
+
+// A late joiner: N sims have flown for 2 s (their writers hold a full second of history) when a
+// client (RemoteVehicle, as sightline-echo and the GUI use it) starts following v1. Per round:
+// time from the client's construction to its first sample of v1, that sample's age
+// (CLOCK_REALTIME - stamp_ns), and the time to 1000 samples of v1; median and max over rounds.
+void late_joiner(const std::string& sim, int vehicles, int domain, int rounds, bool history) {
+  const double run = 2.5 + rounds * 2.5;
+  const std::vector<pid_t> pids = spawn_sims(sim, vehicles, domain, run);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  std::vector<double> created_ms, matched_ms, first_ms, age_ms, thousand_ms;
+  int timeouts = 0;
+  for (int r = 0; r < rounds; ++r) {
+    DdsOptions o;
+    o.domain = domain;
+    o.vehicle_id = "v1";
+    o.state_history = history;
+    const auto t0 = Clock::now();
+    RemoteVehicle client(o);
+    const auto ms_since_t0 = [&] { return 1e3 * std::chrono::duration<double>(Clock::now() - t0).count(); };
+    created_ms.push_back(ms_since_t0());
+    const auto deadline = t0 + std::chrono::seconds(2);
+    bool have_first = false, matched = false;
+    while (Clock::now() < deadline) {
+      client.keep_discovering();
+      if (!matched && client.state_writer_matched()) {
+        matched_ms.push_back(ms_since_t0());
+        matched = true;
+      }
+      if (!have_first) {
+        if (const std::optional<Sample> s = client.first()) {
+          first_ms.push_back(ms_since_t0());
+          age_ms.push_back(double(realtime_ns() - s->stamp_ns) / 1e6);
+          have_first = true;
+        }
+      }
+      if (client.received() >= 1000) {
+        thousand_ms.push_back(ms_since_t0());
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (client.received() < 1000) ++timeouts;
+    if (std::getenv("SIGHTLINE_BENCH_VERBOSE"))
+      std::printf("  round %d: participant %.1f matched %.1f first %.1f ms\n", r, created_ms.back(),
+                  matched ? matched_ms.back() : -1.0, have_first ? first_ms.back() : -1.0);
+  }
+  const int failed = reap(pids);
+  const Stats c = stats_of(created_ms), m = stats_of(matched_ms), f = stats_of(first_ms), a = stats_of(age_ms),
+              k = stats_of(thousand_ms);
+  // (Stats holds whatever unit it was given: milliseconds here.)
+  std::printf("late joiner, %2d sims%s %d rounds, median/max [ms]: participant %.1f/%.1f, a writer matched "
+              "%.1f/%.1f, first sample of v1 %.1f/%.1f (its age %.1f/%.1f), 1000 samples %.1f/%.1f; %d rounds short "
+              "of 1000 in 2 s; sims failed %d\n",
+              vehicles, history ? ", history" : "", rounds, c.median_us, c.max_us, m.median_us, m.max_us, f.median_us,
+              f.max_us, a.median_us, a.max_us, k.median_us, k.max_us, timeouts, failed);
+  std::fflush(stdout);
 }
 
 // Cyclone's ddsperf ping/pong round trip at 1 kHz; the median of its per-second reports.
@@ -299,7 +418,7 @@ std::string default_sim_path(const char* argv0) {
 
 int main(int argc, char** argv) {
   double seconds = 10;
-  int domain = 42, vehicles = 10;
+  int domain = 42, vehicles = 10, late_rounds = 8;
   std::string sim = default_sim_path(argv[0]);
   std::vector<std::string> what;
   for (int i = 1; i < argc; ++i) {
@@ -307,18 +426,19 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--seconds") && has_value) seconds = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--domain") && has_value) domain = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--vehicles") && has_value) vehicles = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--rounds") && has_value) late_rounds = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--sim") && has_value) sim = argv[++i];
     else if (!std::strcmp(argv[i], "--qos") && has_value) g_qos = argv[++i];
     else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
-      std::printf("usage: %s [--seconds S=10] [--domain N=42] [--vehicles N=10] [--sim PATH] [--qos FILE] "
-                  "[latency|shm|fleet|ddsperf|lateness|all]...\n",
+      std::printf("usage: %s [--seconds S=10] [--domain N=42] [--vehicles N=10] [--rounds N=8] [--sim PATH] [--qos FILE] "
+                  "[latency|shm|fleet|late|ddsperf|lateness|all]...\n",
                   argv[0]);
       return 0;
     } else what.push_back(argv[i]);
   }
   if (what.empty()) what.push_back("all");
-  if (seconds <= 0 || vehicles < 1 || domain < 0 || domain > 228) {
-    std::fprintf(stderr, "dds_latency_bench: --seconds must be > 0, --vehicles >= 1, --domain in [0, 228]\n");
+  if (seconds <= 0 || vehicles < 1 || late_rounds < 1 || domain < 0 || domain > 227) {
+    std::fprintf(stderr, "dds_latency_bench: --seconds must be > 0, --vehicles and --rounds >= 1, --domain in [0, 227]\n");
     return 2;
   }
   const auto wants = [&](const char* w) { return std::find(what.begin(), what.end(), w) != what.end() || what[0] == "all"; };
@@ -335,6 +455,12 @@ int main(int argc, char** argv) {
     }
     if (wants("ddsperf")) ddsperf(domain + 2, seconds);
     if (wants("fleet")) fleet(sim, vehicles, domain + 3, seconds);
+    if (wants("late")) {
+      for (const int n : {3, 10}) {
+        late_joiner(sim, n, domain + 5, late_rounds, false);
+        late_joiner(sim, n, domain + 5, late_rounds, true);
+      }
+    }
     if (wants("lateness")) {
       const double off = lateness_run(false, domain + 4, seconds);
       const double on = lateness_run(true, domain + 4, seconds);

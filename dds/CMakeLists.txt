@@ -4,6 +4,8 @@
 # QoS profiles: dds/sightline_qos.xml is the shipped profile file. Its text is compiled into
 # the library (configure_file below) and loaded with load_XML_profiles_string, so binaries
 # find it without any runtime search path; DdsOptions::qos_file loads an edited copy instead.
+# An edit of the XML re-runs the configure step (file(READ) alone would leave the old text in).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sightline_qos.xml)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/sightline_qos.xml SIGHTLINE_QOS_XML_TEXT)
 if(SIGHTLINE_QOS_XML_TEXT MATCHES "\\)SLQOSXML")
   message(FATAL_ERROR "sightline_qos.xml must not contain the raw-string delimiter")

@@ -19,6 +19,15 @@ struct DdsOptions {
   int hold_for_readers = 0;           // sim side: publish nothing until this many state readers
                                       // have matched (the sim waits meanwhile in batch mode)
 
+  // Client side: also ask every sim for its last second of samples (TRANSIENT_LOCAL; what the
+  // GUI backfills its plots from, sightline-echo --history). Off: the live stream from the
+  // moment of matching, preceded by each sim's current state (the sim sends it again, as an
+  // Update, to every reader that matches).
+  bool state_history = false;
+  // Client side, following one vehicle: also hear every other vehicle's live stream (fleet();
+  // the GUI draws them). Off: only the followed vehicle's sim sends us anything.
+  bool watch_fleet = false;
+
   // Participant profile of the QoS file: "sightline_participant" (SHM on the host + UDPv4, the
   // default when empty) or "sightline_participant_udp" (UDPv4 only).
   std::string participant_profile;
@@ -27,9 +36,10 @@ struct DdsOptions {
   // command refused at apply time (no sample follows it) goes out within it.
   std::chrono::microseconds publish_poll{2000};
   // Sim side, real time: sleep only until just before the next step is due and busy-wait
-  // across it (dds/arrival_predictor.hpp), at most 1/10 of the step period; off: always sleep
-  // until woken (about 12 us more latency, a little less CPU).
-  bool spin_for_push = true;
+  // across it (dds/arrival_predictor.hpp), at most 1/10 of the step period; off (the default):
+  // always sleep until woken. The spin took 12-32 us off the SHM median but cost each sim a
+  // third of its CPU, which ten sims on two cores cannot pay (docs/dds.md, Benchmarks).
+  bool spin_for_push = false;
 };
 
 }  // namespace sightline::net

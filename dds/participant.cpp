@@ -1,5 +1,6 @@
 #include "dds/participant.hpp"
 
+#include <cctype>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
@@ -32,6 +33,17 @@ void register_type(fdds::DomainParticipant* p, const char* wire_name) {
 }
 
 }  // namespace
+
+std::string vehicle_partition(const std::string& vehicle_id) {
+  std::string out = "sightline.vehicle.";
+  for (const unsigned char c : vehicle_id) {
+    if (std::isalnum(c) || c == '_' || c == '-')
+      out += char(c);
+    else
+      out += fmt::format("%{:02X}", unsigned(c));
+  }
+  return out;
+}
 
 void load_qos_profiles(const std::string& qos_file) {
   std::lock_guard lock(g_load_mutex);

@@ -39,6 +39,13 @@ void load_qos_profiles(const std::string& qos_file);
 // The embedded text of dds/sightline_qos.xml (generated at configure time).
 const char* embedded_qos_xml();
 
+// The DDS partition of one vehicle's sim: its publisher is in the default partition (every
+// reader, any vendor, matches it) and in this one, so a client that follows one vehicle matches
+// only that sim's writer and is sent only its samples and its history, not the whole fleet's.
+// Characters outside [A-Za-z0-9_-] are written as %XX: partition names are fnmatch patterns
+// in Fast DDS, and an id like "a*" must not match "ab".
+std::string vehicle_partition(const std::string& vehicle_id);
+
 class Participant {
  public:
   // role: a short name for the participant ("sim", "echo", ...). Throws std::runtime_error.

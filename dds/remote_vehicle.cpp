@@ -6,6 +6,7 @@
 #include <deque>
 #include <mutex>
 #include <random>
+#include <stdexcept>
 #include <thread>
 #include <unordered_set>
 #include <vector>
@@ -15,6 +16,8 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 
 #include "dds/convert.hpp"
 #include "dds/participant.hpp"
@@ -26,13 +29,15 @@ namespace sightline::net {
 // Fast DDS calls it from two receive threads; ack_mutex_ guards the ack queue.
 struct RemoteVehicle::Impl : fdds::DataWriterListener {
   // One listener per reader: a callback can run before create_datareader() has returned the
-  // reader's pointer, so callbacks never compare it.
+  // reader's pointer, so callbacks never compare it. The follow reader (in the followed
+  // vehicle's partition) feeds the ring; the fleet reader (default partition) hears everyone.
   struct StateListener : fdds::DataReaderListener {
     Impl* impl;
-    explicit StateListener(Impl* i) : impl(i) {}
-    void on_data_available(fdds::DataReader* r) override { impl->on_state_data(r); }
+    bool follow;  // the follow reader's listener, else the fleet reader's
+    StateListener(Impl* i, bool f) : impl(i), follow(f) {}
+    void on_data_available(fdds::DataReader* r) override { impl->on_state_data(r, follow); }
     void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
-      impl->state_writers_.store(s.current_count, std::memory_order_relaxed);
+      (follow ? impl->follow_writers_ : impl->fleet_writers_).store(s.current_count, std::memory_order_relaxed);
       impl->notify_ack_waiters();
     }
   };
@@ -59,21 +64,64 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   void connect() {
     part_ = std::make_unique<Participant>(opts_, "client");
     const auto reader_mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
-    state_reader_ = part_->reader(part_->state_topic, "sightline_state_reader", &state_listener_, reader_mask);
+    connect_state_readers();
     ack_reader_ = part_->reader(part_->ack_topic, "sightline_ack_reader", &ack_listener_, reader_mask);
     command_writer_ = part_->writer(part_->command_topic, "sightline_command_writer", this,
                                     fdds::StatusMask::publication_matched());
   }
 
+  const char* state_profile() const {
+    return opts_.state_history ? "sightline_state_reader_history" : "sightline_state_reader";
+  }
+
+  // Following one vehicle: a reader in its partition (only its sim's samples and history reach
+  // us), plus a live fleet reader if asked for. Following all: the fleet reader feeds the ring.
+  void connect_state_readers() {
+    const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
+    if (!opts_.vehicle_id.empty()) {
+      fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+      qos.partition().push_back(vehicle_partition(opts_.vehicle_id).c_str());
+      follow_subscriber_ = part_->participant->create_subscriber(qos);
+      if (!follow_subscriber_) throw std::runtime_error("DDS: cannot create the follow subscriber");
+      fdds::DataReaderQos rq;
+      if (follow_subscriber_->get_datareader_qos_from_profile(state_profile(), rq) != ReturnCode_t::RETCODE_OK)
+        throw std::runtime_error(std::string("DDS: no data_reader profile '") + state_profile() + "'");
+      follow_reader_ = follow_subscriber_->create_datareader(part_->state_topic, rq, &follow_listener_, mask);
+      if (!follow_reader_) throw std::runtime_error("DDS: cannot create a reader on sightline/state");
+    }
+    if (opts_.vehicle_id.empty() || opts_.watch_fleet)
+      fleet_reader_ = part_->reader(part_->state_topic,
+                                    opts_.vehicle_id.empty() ? state_profile() : "sightline_state_reader",
+                                    &fleet_listener_, mask);
+  }
+
+  // Owner's thread; no listener of the follow reader runs after this returns.
+  void disconnect_follow_reader() {
+    if (!follow_subscriber_) return;
+    abandon_.store(true, std::memory_order_release);  // a listener waiting for a lossless reader gives up
+    follow_subscriber_->delete_contained_entities();
+    part_->participant->delete_subscriber(follow_subscriber_);
+    abandon_.store(false, std::memory_order_release);
+    follow_subscriber_ = nullptr;
+    follow_reader_ = nullptr;
+    follow_writers_ = 0;
+  }
+
   void disconnect() {
     if (!part_) return;
+    disconnect_follow_reader();
     abandon_.store(true, std::memory_order_release);  // a listener waiting for a lossless reader gives up
     part_->delete_endpoints();  // no listener call after this
     abandon_.store(false, std::memory_order_release);
     part_.reset();
-    state_writers_ = 0;
+    fleet_reader_ = nullptr;
+    fleet_writers_ = 0;
     ack_writers_ = 0;
     command_readers_ = 0;
+  }
+
+  bool state_writer_matched() const {
+    return (opts_.vehicle_id.empty() ? fleet_writers_ : follow_writers_).load(std::memory_order_relaxed) > 0;
   }
 
   // Fast DDS 2.9 workaround (docs/dds.md, "Known issues"): a new participant occasionally never
@@ -86,17 +134,25 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   }
 
   void keep_discovering() {
-    if (received_.load(std::memory_order_relaxed) > 0 || state_writers_.load(std::memory_order_relaxed) > 0) return;
+    if (received_.load(std::memory_order_relaxed) > 0 || state_writer_matched()) return;
     if (std::chrono::steady_clock::now() - connected_at_ >= kRediscover) rediscover();
   }
 
   // --- listener callbacks ---------------------------------------------------------------------
-  void on_state_data(fdds::DataReader* reader) {
+  void on_state_data(fdds::DataReader* reader, bool from_follow_reader) {
     fdds::SampleInfo info;
     std::lock_guard lock(state_mutex_);
     while (reader->take_next_sample(&state_msg_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      const bool followed = followed_.empty() || state_msg_.vehicle_id() == followed_;
+      // The followed vehicle's samples come from its own reader, in order and complete; the
+      // fleet reader's copies of them are dropped.
+      bool followed = followed_.empty();
+      if (from_follow_reader) {
+        if (state_msg_.vehicle_id() != followed_) continue;  // a reader of the previous follow()
+        followed = true;
+      } else if (!followed && state_msg_.vehicle_id() == followed_) {
+        continue;
+      }
       std::string problem;
       std::optional<Sample> s = from_wire(state_msg_, &problem);
       if (!s) {  // counted and reported, never shown as something it is not
@@ -108,10 +164,13 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
       }
       s->source = note_in_fleet(state_msg_.vehicle_id(), *s);
       if (!followed) continue;
-      latest_ = std::move(s);
+      // latest() never goes back in time: history that arrives after a newer sample (the fleet's,
+      // at follow()) is plotted from the ring but is not the current state.
+      if (!latest_ || s->stamp_ns >= latest_->stamp_ns || s->seq == 0) latest_ = *s;
+      if (!first_) first_ = *s;
       // Waits only if the owner holds a lossless cursor (echo --count): the back-pressure then
       // reaches the sim through reliable flow control instead of a lost sample.
-      ring_.push_waiting(*latest_, abandon_);
+      ring_.push_waiting(*s, abandon_);
       ring_.flush();  // readers hold the ring's lock briefly; keeps written() current
       received_.fetch_add(1, std::memory_order_release);
     }
@@ -156,15 +215,40 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     return fleet_;
   }
 
-  // Owner's thread. From now on the ring and latest() hold `id`'s samples, and commands name it.
+  // Owner's thread. From now on the ring and latest() hold `id`'s samples, and commands name it:
+  // a new follow reader in its partition (with its history when asked for); latest() starts
+  // from its newest sample heard by the fleet reader.
   void follow(const std::string& id) {
-    std::lock_guard lock(state_mutex_);
-    followed_ = id;
-    opts_.vehicle_id = id;
-    const auto it = std::find_if(fleet_.begin(), fleet_.end(), [&](const FleetMember& m) { return m.vehicle_id == id; });
-    latest_.reset();
-    if (it != fleet_.end()) latest_ = it->latest;
-    received_.store(0, std::memory_order_release);
+    if (part_) disconnect_follow_reader();
+    {
+      std::lock_guard lock(state_mutex_);
+      followed_ = id;
+      opts_.vehicle_id = id;
+      const auto it = std::find_if(fleet_.begin(), fleet_.end(), [&](const FleetMember& m) { return m.vehicle_id == id; });
+      latest_.reset();
+      first_.reset();
+      if (it != fleet_.end()) latest_ = it->latest;
+      received_.store(0, std::memory_order_release);
+    }
+    if (part_ && !id.empty()) {
+      if (fleet_reader_ && !opts_.watch_fleet) {  // it fed the ring while following everyone
+        abandon_.store(true, std::memory_order_release);
+        part_->subscriber->delete_datareader(fleet_reader_);
+        abandon_.store(false, std::memory_order_release);
+        fleet_reader_ = nullptr;
+        fleet_writers_ = 0;
+      }
+      const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
+      fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+      qos.partition().push_back(vehicle_partition(id).c_str());
+      follow_subscriber_ = part_->participant->create_subscriber(qos);
+      fdds::DataReaderQos rq;
+      if (!follow_subscriber_ ||
+          follow_subscriber_->get_datareader_qos_from_profile(state_profile(), rq) != ReturnCode_t::RETCODE_OK ||
+          !(follow_reader_ = follow_subscriber_->create_datareader(part_->state_topic, rq, &follow_listener_, mask)))
+        throw std::runtime_error("DDS: cannot create the reader for vehicle '" + id + "'");
+    }
+    connected_at_ = std::chrono::steady_clock::now();
   }
 
   void on_ack_data(fdds::DataReader* reader) {
@@ -323,6 +407,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     using Clock = std::chrono::steady_clock;
     const auto deadline = Clock::now() + timeout;
     if (!wait_for_state(timeout)) return std::nullopt;
+    if (!opts_.state_history) return latest();  // live: the first sample is already the current state
     // The first samples are the writer's TRANSIENT_LOCAL history (up to a second old): let the
     // burst finish (20 ms without a new sample, as when the sim is paused) or, with a live
     // 1 kHz stream, take the newest after 300 ms.
@@ -365,14 +450,17 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
 
   DdsOptions opts_;
   SampleRing ring_;
-  StateListener state_listener_{this};
+  StateListener follow_listener_{this, true};
+  StateListener fleet_listener_{this, false};
   AckListener ack_listener_{this};
   std::unique_ptr<Participant> part_;  // owner's thread (connect/disconnect)
-  fdds::DataReader* state_reader_ = nullptr;
+  fdds::Subscriber* follow_subscriber_ = nullptr;  // owner's thread; in the followed vehicle's partition
+  fdds::DataReader* follow_reader_ = nullptr;        // the followed vehicle's samples (ring, latest)
+  fdds::DataReader* fleet_reader_ = nullptr;         // every vehicle (following all, or watch_fleet)
   fdds::DataReader* ack_reader_ = nullptr;
   fdds::DataWriter* command_writer_ = nullptr;
 
-  std::atomic<int> state_writers_{0}, ack_writers_{0}, command_readers_{0};
+  std::atomic<int> follow_writers_{0}, fleet_writers_{0}, ack_writers_{0}, command_readers_{0};
   std::atomic<std::uint64_t> received_{0}, undecodable_{0};
   std::atomic<bool> abandon_{false};
   std::chrono::steady_clock::time_point connected_at_ = std::chrono::steady_clock::now();
@@ -381,6 +469,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   mutable std::condition_variable state_cv_;
   wire::VehicleState state_msg_;  // guarded by state_mutex_ (take buffer)
   std::optional<Sample> latest_;  // guarded by state_mutex_
+  std::optional<Sample> first_;   // guarded by state_mutex_: the first sample since connecting / follow()
   std::string last_problem_;      // guarded by state_mutex_
   std::string followed_;          // guarded by state_mutex_ (the listener's copy of opts_.vehicle_id)
   std::vector<FleetMember> fleet_;  // guarded by state_mutex_; sorted by vehicle_id
@@ -411,7 +500,7 @@ std::string RemoteVehicle::last_problem() const {
   std::lock_guard lock(impl_->state_mutex_);
   return impl_->last_problem_;
 }
-bool RemoteVehicle::state_writer_matched() const { return impl_->state_writers_.load(std::memory_order_relaxed) > 0; }
+bool RemoteVehicle::state_writer_matched() const { return impl_->state_writer_matched(); }
 std::uint64_t RemoteVehicle::send(const CommandBody& body) { return impl_->send(body); }
 std::optional<CommandAck> RemoteVehicle::poll_ack() { return impl_->poll_ack(); }
 std::optional<CommandAck> RemoteVehicle::send_and_wait(const CommandBody& body, std::chrono::milliseconds timeout) {
@@ -422,6 +511,10 @@ bool RemoteVehicle::wait_command_channel(std::chrono::milliseconds timeout) {
   return impl_->wait_command_channel(timeout);
 }
 std::optional<Sample> RemoteVehicle::latest() const { return impl_->latest(); }
+std::optional<Sample> RemoteVehicle::first() const {
+  std::lock_guard lock(impl_->state_mutex_);
+  return impl_->first_;
+}
 bool RemoteVehicle::wait_for_state(std::chrono::milliseconds timeout) const { return impl_->wait_for_state(timeout); }
 void RemoteVehicle::rediscover() { impl_->rediscover(); }
 std::vector<FleetMember> RemoteVehicle::fleet() const { return impl_->fleet(); }

@@ -58,6 +58,9 @@ class RemoteVehicle {
   bool wait_command_channel(std::chrono::milliseconds timeout);
   // The newest received sample of the followed vehicle (what sightline-cmd fills gains from).
   std::optional<Sample> latest() const;
+  // The first sample of the followed vehicle received since construction or follow(): with
+  // DdsOptions::state_history the oldest of the sim's last second, else its current state.
+  std::optional<Sample> first() const;
   bool wait_for_state(std::chrono::milliseconds timeout) const;
   std::uint64_t received() const;  // samples of the followed vehicle received so far
   // Replaces the participant by a fresh one (new GUID); received samples stay in the ring.
@@ -67,8 +70,9 @@ class RemoteVehicle {
   void rediscover();
   // Call regularly (owner's thread): rediscovers when nothing has matched or arrived for 1.5 s.
   void keep_discovering();
-  // The newest sample once the TRANSIENT_LOCAL history burst has settled (sightline-cmd fills
-  // omitted values from it); nullopt if no state arrived within `timeout`.
+  // The current state (sightline-cmd fills omitted values from it): the first sample without
+  // DdsOptions::state_history, the newest once the history burst has settled with it; nullopt
+  // if no state arrived within `timeout`.
   std::optional<Sample> settled_latest(std::chrono::milliseconds timeout);
   // Every vehicle heard on the domain so far (at most 64), sorted by id, followed or not.
   std::vector<FleetMember> fleet() const;

@@ -41,7 +41,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>10</sec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <leaseAnnouncement><nanosec>250000000</nanosec></leaseAnnouncement>
             <initialAnnouncements>
               <count>10</count>
               <period><nanosec>50000000</nanosec></period>
@@ -63,7 +63,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration><sec>10</sec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <leaseAnnouncement><nanosec>250000000</nanosec></leaseAnnouncement>
             <initialAnnouncements>
               <count>10</count>
               <period><nanosec>50000000</nanosec></period>
@@ -86,7 +86,10 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <times>
-        <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><nanosec>20000000</nanosec></heartbeatPeriod>
+        <!-- 20 ms (was 100): a late joiner's history comes in rounds of at most 256 samples,
+             each started by a heartbeat (Fast DDS 2.9 WriterProxy::missing_changes), and a
+             sample lost before the reader matched waits for one. -->
         <!-- Fast DDS's default 0 schedules a timer event on every write, which wakes the event
              thread and contends the writer's lock: ~20 us more per sample at 1 kHz (measured
              with bench/dds_latency_bench). 5 ms delays a NACKed sample's repair by as much. -->
@@ -121,16 +124,43 @@
       </times>
     </data_writer>
 
-    <!-- sightline/state, client side (sightline-echo, the GUI's connect mode). TRANSIENT_LOCAL
-         asks the (TRANSIENT_LOCAL) sim writer for its history on matching. KEEP_ALL: a sample
-         the listener has not taken yet is never overwritten (a full history makes the writer
-         resend later instead). -->
+    <!-- sightline/state, client side (sightline-echo, sightline-cmd, your tools): the live stream
+         from the moment of matching. VOLATILE: a late joiner is not sent every sim's last second
+         (1000 samples a vehicle, most of them for vehicles it does not follow); each sim sends
+         its current state again to a reader that matches, so a paused sim is seen at once.
+         KEEP_ALL: a sample the listener has not taken yet is never overwritten (a full history
+         makes the writer resend later instead). -->
     <data_reader profile_name="sightline_state_reader">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>32000</max_samples>
-          <max_instances>16</max_instances>
+          <max_samples>128000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <!-- Fast DDS waits initialAcknackDelay (default 70 ms) after matching a writer before its
+           first ACKNACK, and a late joiner's first sample waits for it: measured 85-90 ms from
+           match to first sample in a third of the rounds (bench/dds_latency_bench late). -->
+      <times>
+        <initialAcknackDelay><nanosec>2000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><nanosec>2000000</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
+    <!-- sightline/state, client side with history (the GUI's connect mode, sightline-echo
+         history): TRANSIENT_LOCAL asks the (TRANSIENT_LOCAL) sim writers for their last second on
+         matching, then the live stream follows. -->
+    <data_reader profile_name="sightline_state_reader_history">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>128000</max_samples>
+          <max_instances>64</max_instances>
           <max_samples_per_instance>2000</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -138,6 +168,13 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <!-- Fast DDS waits initialAcknackDelay (default 70 ms) after matching a writer before its
+           first ACKNACK, and a late joiner's first sample waits for it: measured 85-90 ms from
+           match to first sample in a third of the rounds (bench/dds_latency_bench late). -->
+      <times>
+        <initialAcknackDelay><nanosec>2000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><nanosec>2000000</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- sightline/command, sim side: VOLATILE so that any writer matches (Cyclone's default

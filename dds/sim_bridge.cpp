@@ -16,6 +16,8 @@
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fmt/format.h>
@@ -35,12 +37,31 @@ namespace sightline::net {
 struct SimBridge::Impl : fdds::DataReaderListener {
   static constexpr int kOrigin = 1;  // our submissions (Session::submit's origin)
 
+  // A state reader that matches is sent our current state at once (as an Update: the same
+  // state as the sample before it), so a client without history sees a paused sim too.
+  struct StateWriterListener : fdds::DataWriterListener {
+    Impl* impl;
+    explicit StateWriterListener(Impl* i) : impl(i) {}
+    void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+      if (s.current_count_change <= 0) return;
+      impl->reader_joined_.store(true, std::memory_order_release);
+      impl->ring_.wake_readers();
+    }
+  };
+
   Impl(SampleRing& ring, Session* session, const DdsOptions& options)
       : ring_(ring), session_(session), opts_(options), lossless_(session && !session->realtime()), part_(options, "sim") {
     if (opts_.publish_every == 0) throw std::runtime_error("publish_every must be at least 1");
     if (opts_.vehicle_id.size() > kMaxWireString)
       throw std::runtime_error(fmt::format("vehicle id longer than {} characters", kMaxWireString));
-    state_writer_ = part_.writer(part_.state_topic, lossless_ ? "sightline_state_writer_batch" : "sightline_state_writer");
+    // Before any writer exists: a client following this vehicle matches only our writers.
+    fdds::PublisherQos pub_qos = part_.publisher->get_qos();
+    pub_qos.partition().push_back("");  // the default partition: every other reader
+    pub_qos.partition().push_back(vehicle_partition(opts_.vehicle_id).c_str());
+    if (part_.publisher->set_qos(pub_qos) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("DDS: cannot set the sim's publisher partition");
+    state_writer_ = part_.writer(part_.state_topic, lossless_ ? "sightline_state_writer_batch" : "sightline_state_writer",
+                                 &state_writer_listener_, fdds::StatusMask::publication_matched());
     ack_writer_ = part_.writer(part_.ack_topic, "sightline_ack_writer");
     command_reader_ = part_.reader(part_.command_topic, "sightline_command_reader", this,
                                    fdds::StatusMask::data_available());
@@ -102,26 +123,48 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     }
     std::vector<Sample> batch;
     batch.reserve(kBatch);
-    wire::VehicleState msg;
+    wire::VehicleState msg;  // the last sample written (sent again to a reader that joins)
     msg.vehicle_id(opts_.vehicle_id);
+    bool have_msg = false, join_pending = false;
+    auto last_write = std::chrono::steady_clock::now();
     for (;;) {
       const bool finishing = finishing_.load(std::memory_order_acquire);
       if (stop_.load(std::memory_order_acquire)) break;
       batch.clear();
       const std::size_t n = ring_.read(cursor_, batch, kBatch);
       if (n > 0) predictor_.arrived(ArrivalPredictor::Clock::now());
+      bool wrote = false;
       for (const Sample& s : batch) {
         // Every status change is published; of the steps, every publish_every-th.
         if (s.kind == SampleKind::Step && s.seq % opts_.publish_every != 0) continue;
         to_wire(s, msg);
+        wrote = true;
         if (write_state(msg))
           published_.fetch_add(1, std::memory_order_relaxed);
         else
           write_failed_.fetch_add(1, std::memory_order_relaxed);
       }
+      const auto now = std::chrono::steady_clock::now();
+      if (wrote) {
+        have_msg = true;
+        last_write = now;
+        join_pending = false;  // a fresh sample reaches the new reader anyway
+      }
+      if (reader_joined_.exchange(false, std::memory_order_acq_rel)) join_pending = true;
+      bool resent = false;
+      // Only once the stream has been quiet for a while (a paused sim): a sample written at the
+      // instant of matching usually precedes the reader's own match, is dropped and repaired,
+      // and every live sample after it would wait for that repair (~65 ms measured).
+      if (join_pending && have_msg && now - last_write >= kResendAfterQuiet) {
+        const wire::SampleKind kind = msg.kind();
+        msg.kind(wire::SampleKind::SAMPLE_UPDATE);
+        resent = write_state(msg);
+        msg.kind(kind);
+        join_pending = false;
+      }
       lost_.store(cursor_.lost + write_failed_.load(std::memory_order_relaxed), std::memory_order_relaxed);
       const bool acked = answer_applied();
-      if (n == 0 && !acked) {
+      if (n == 0 && !acked && !resent) {
         if (finishing) break;  // everything written before finish() has been published
         wait_for_next_push();
       }
@@ -245,6 +288,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   }
 
   static constexpr std::size_t kBatch = 256;
+  static constexpr std::chrono::milliseconds kResendAfterQuiet{20};
   static constexpr std::size_t kRecent = 256;
 
   SampleRing& ring_;
@@ -260,6 +304,8 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   ArrivalPredictor predictor_;  // publisher thread
   std::thread publisher_;
   std::atomic<bool> stop_{false}, finishing_{false};
+  std::atomic<bool> reader_joined_{false};  // set by the writer listener, taken by the publisher
+  StateWriterListener state_writer_listener_{this};
   std::atomic<std::uint64_t> published_{0}, lost_{0}, write_failed_{0};
   std::atomic<std::uint64_t> publisher_cpu_ns_{0};  // set when the publisher thread ends
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs every test: Release (all labels), then AddressSanitizer +
+# Sets up, builds and runs every test: Release (all labels; the e2e and docs labels three
+# more times with one core kept busy by a busy loop this script starts and stops), then AddressSanitizer +
 # UndefinedBehaviorSanitizer (whole suite), then ThreadSanitizer (label tsan), then the libFuzzer
 # targets of tests/fuzz (clang, ASan + UBSan) for SIGHTLINE_FUZZ_SECONDS (60) each.
 # SIGHTLINE_SKIP_SANITIZERS=1 runs the Release pass only.
@@ -12,6 +13,16 @@ export CTEST_OUTPUT_ON_FAILURE=1
 echo "== Release build and tests"
 "$root/scripts/build.sh" "$root/build" -DCMAKE_BUILD_TYPE=Release
 (cd "$root/build" && ctest -j "$jobs" --timeout 300)
+
+# The end-to-end tests and the documented sessions wait for conditions, never for time: they
+# must pass on a loaded machine too. Three more passes, with one core kept busy meanwhile.
+echo "== e2e and docs, three more passes, one core kept busy"
+bash -c 'while :; do :; done' &
+load_pid=$!
+trap 'kill "$load_pid" 2>/dev/null || true' EXIT
+(cd "$root/build" && ctest -L "e2e|docs" --repeat until-fail:3 --timeout 300)
+kill "$load_pid"; wait "$load_pid" 2>/dev/null || true
+trap - EXIT
 
 [ "${SIGHTLINE_SKIP_SANITIZERS:-0}" = 1 ] && exit 0
 

@@ -4,8 +4,17 @@
 
 namespace sightline::gui {
 
+namespace {
+// The viewer backfills its plots from the followed sim's last second and draws every vehicle.
+net::DdsOptions viewer_options(net::DdsOptions o) {
+  o.state_history = true;
+  o.watch_fleet = true;
+  return o;
+}
+}  // namespace
+
 RemoteLink::RemoteLink(const net::DdsOptions& options)
-    : options_(options), remote_(std::make_unique<net::RemoteVehicle>(options)) {
+    : options_(options), remote_(std::make_unique<net::RemoteVehicle>(viewer_options(options))) {
   cursor_ = remote_->samples().cursor();
 }
 
@@ -13,7 +22,8 @@ std::optional<Sample> RemoteLink::poll(std::vector<Sample>& fresh) {
   remote_->keep_discovering();  // the Fast DDS 2.9 discovery stall (docs/dds.md, "Known issues")
   const std::size_t before = fresh.size();
   remote_->samples().read(cursor_, fresh);
-  if (fresh.size() > before) latest_ = fresh.back();
+  // The newest state, not the last of the history a follow() replays into the plots.
+  if (fresh.size() > before) latest_ = remote_->latest().value_or(fresh.back());
   return latest_;
 }
 

@@ -164,6 +164,7 @@ TEST(DdsPubSub, EveryFieldSurvivesTheWire) {
   DdsOptions o;
   o.domain = test::unique_domain(1);
   o.vehicle_id = test::unique_vehicle("fields");
+  o.hold_for_readers = 1;  // every sample: the bridge writes once the reader has matched
   SampleRing ring(64);
   std::vector<Sample> sent;
   for (std::uint64_t i = 0; i < 5; ++i) sent.push_back(distinctive_sample(i));
@@ -198,6 +199,7 @@ TEST(DdsPubSub, PublishEveryNthStep) {
   o.domain = test::unique_domain(2);
   o.vehicle_id = test::unique_vehicle("every");
   o.publish_every = 10;
+  o.hold_for_readers = 1;  // every sample: the bridge writes once the reader has matched
   SampleRing ring(256);
   for (std::uint64_t i = 0; i < 100; ++i) {
     Sample x = distinctive_sample(i);
@@ -220,6 +222,7 @@ TEST(DdsPubSub, ReliableSubscriberLosesNothingAt1kHz) {
   DdsOptions o;
   o.domain = test::unique_domain(3);
   o.vehicle_id = test::unique_vehicle("rate");
+  o.hold_for_readers = 1;  // every sample: the bridge writes once the reader has matched
   Scenario s = load_scenario("orbit");
   RunnerOptions ro;
   ro.realtime = true;  // paced at dt = 1 ms: 1 kHz

@@ -3,6 +3,7 @@
 // end-to-end and interop tests do not depend on app/sightline_sim.cpp. The same scripts also
 // run against the real sightline-sim (tests named *_sim).
 //   dds_test_sim --domain N --vehicle-id ID --duration S [--csv PATH] [--allow-remote-commands]
+//                [--wait-readers N [--wait-readers-timeout S]]
 #include <iostream>
 #include <optional>
 #include <vector>
@@ -30,6 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration);
   app.add_option("--speed", speed);
   app.add_option("--csv", csv);
+  double wait_timeout = 10;
+  app.add_option("--wait-readers", dds.hold_for_readers);
+  app.add_option("--wait-readers-timeout", wait_timeout);
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
   app::install_shutdown_signals();
 
@@ -53,6 +57,12 @@ int main(int argc, char** argv) {
   };
   {
     net::SimBridge bridge(runner, dds);
+    // As sightline-sim: the run starts once the readers asked for have matched.
+    if (dds.hold_for_readers > 0 &&
+        !bridge.wait_for_readers(dds.hold_for_readers, std::chrono::milliseconds(int(1000 * wait_timeout)))) {
+      std::cerr << "dds_test_sim: --wait-readers: fewer than " << dds.hold_for_readers << " readers\n";
+      return 1;
+    }
     runner.start();
     while (!runner.finished() && !app::shutdown_requested()) {
       drain();

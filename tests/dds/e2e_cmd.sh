@@ -24,15 +24,14 @@ expect() {
   [ "$rc" -eq "$code" ] || fail "sightline-cmd $*: exit $rc, expected $code"
   echo "$out" | grep -q -- "$pattern" || fail "sightline-cmd $*: output lacks '$pattern'"
 }
-last_state() {  # the newest sample the sim published (the writer's history ends with it)
-  # (--timeout: while paused no new sample comes; the history burst still ends with the newest)
-  "$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 1000 --timeout 2 | tail -1
+last_state() {  # the sim's current state: a fresh echo starts with it (paused: an "update" line)
+  "$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 1 --timeout 20 | tail -1
 }
 
 D=(--domain "$DOMAIN" --vehicle "$VEHICLE" --timeout 10)
 expect 0 "accepted: set-gains" -- "${D[@]}" gains --k-z 2 --k-yaw 3 --k-pitch 4
 expect 0 "accepted: set-gains" -- "${D[@]}" gains --k-z 1   # k_yaw, k_pitch from the state
-sleep 0.2  # let a few samples with the new gains be published (checked below, not assumed)
+# (accepted = applied: every state published after the ack carries the new gains)
 state=$(last_state); echo "state: $state"
 echo "$state" | grep -q "gains=(k_z 1 k_yaw 3 k_pitch 4) regular" || fail "published state does not show gains (1,3,4)"
 

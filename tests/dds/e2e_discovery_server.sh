@@ -12,7 +12,12 @@ SERVER="127.0.0.1:$PORT"
 
 fast-discovery-server -i 0 -l 127.0.0.1 -p "$PORT" >"$WORK/server.out" 2>&1 &
 SERVER_PID=$!; PIDS+=("$SERVER_PID")
-sleep 0.5
+# The server is up once its UDP port is bound (clients would retry anyway; this keeps the
+# first echo's --timeout for discovery, not for the server's start).
+t=0
+until grep -qi ":$(printf '%04X' "$PORT") " /proc/net/udp; do
+  sleep 0.1; t=$((t + 1)); [ "$t" -lt 100 ] || fail "fast-discovery-server did not bind UDP port $PORT in 10 s"
+done
 
 "$SIM" --realtime --dds --domain "$DOMAIN" --vehicle-id "$VEHICLE" --duration 60 --discovery-server "$SERVER" \
   >"$WORK/sim.out" 2>&1 &

@@ -4,17 +4,17 @@
 # Usage: e2e_echo_csv.sh SIM ECHO [batch]
 SIM=$1 ECHO=$2 MODE=${3:-}
 source "$(dirname "$0")/e2e_lib.sh"
-DURATION=0.8                 # 801 rows: below the writer's KEEP_LAST 1000 history, so a late
-ROWS=801                     # match while the sim runs still delivers every row (TRANSIENT_LOCAL)
+DURATION=0.8
+ROWS=801
 
-"$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count "$ROWS" --timeout 40 --csv "$WORK/echo.csv" \
+"$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count "$ROWS" --timeout 60 --csv "$WORK/echo.csv" \
   2>"$WORK/echo.err" &
 ECHO_PID=$!; PIDS+=("$ECHO_PID")
-sleep 1   # not synchronization (history covers a late match): lets the echo's participant come up
-
-"$SIM" --realtime --dds --domain "$DOMAIN" --vehicle-id "$VEHICLE" --duration "$DURATION" --csv "$WORK/sim.csv" \
-  >"$WORK/sim.out" 2>&1 || { cat "$WORK/sim.out"; fail "sim exited with $?"; }
-wait_pid "$ECHO_PID" 40
+# --wait-readers 1: the sim publishes nothing until the echo's reader has matched (it waits for
+# that condition, however long discovery takes on a loaded machine), so every row reaches it.
+"$SIM" --realtime --dds --wait-readers 1 --wait-readers-timeout 30 --domain "$DOMAIN" --vehicle-id "$VEHICLE" \
+  --duration "$DURATION" --csv "$WORK/sim.csv" >"$WORK/sim.out" 2>&1 || { cat "$WORK/sim.out"; fail "sim exited with $?"; }
+wait_pid "$ECHO_PID" 60
 [ "$WAIT_RC" -eq 0 ] || { cat "$WORK/echo.err"; fail "echo exited with $WAIT_RC"; }
 
 sim_rows=$(( $(wc -l <"$WORK/sim.csv") - 1 ))

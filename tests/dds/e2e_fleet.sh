@@ -13,22 +13,28 @@ for v in a b c; do
   PIDS+=("$!")
 done
 
-# state V: the newest published sample of vehicle V (its writer's history ends with it)
-state() { "$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE-$1" --count 1000 --timeout 3 | tail -1; }
+# state V: vehicle V's current state (a fresh echo starts with it; for a paused sim it is the
+# "update" line the sim sends to a reader that joins)
+state() { "$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE-$1" --count 1 --timeout 20 | tail -1; }
 
-sleep 1  # all three up and announced: the history bursts of two must not fill --count alone
-all=$("$ECHO" --domain "$DOMAIN" --vehicle "" --count 9000 --timeout 15)
+# Each sim up and publishing (a condition, not a sleep).
 for v in a b c; do
-  n=$(echo "$all" | grep -c "^vehicle=$VEHICLE-$v t=")
-  echo "echo of all vehicles: $n lines of $VEHICLE-$v"
-  [ "$n" -gt 100 ] || fail "the echo of all vehicles shows $n lines of $VEHICLE-$v"
+  [ -n "$(state $v)" ] || fail "no state from $VEHICLE-$v"
 done
+# An echo of all vehicles: lines from each of the three, each line naming its vehicle.
+"$ECHO" --domain "$DOMAIN" --vehicle "" >"$WORK/all.out" 2>&1 &
+ALL_PID=$!; PIDS+=("$ALL_PID")
+for v in a b c; do wait_lines "$WORK/all.out" "^vehicle=$VEHICLE-$v t=" 100 30; done
+kill -TERM "$ALL_PID"; wait_pid "$ALL_PID" 20; PIDS=("${PIDS[@]:0:3}")  # the sims only
+[ "$WAIT_RC" -eq 0 ] || fail "the echo of all vehicles exited $WAIT_RC after SIGTERM"
+for v in a b c; do echo "echo of all vehicles: $(grep -c "^vehicle=$VEHICLE-$v t=" "$WORK/all.out") lines of $VEHICLE-$v"; done
+grep -v "^vehicle=$VEHICLE-[abc] " "$WORK/all.out" | head -3 | grep . && fail "a line of the echo names no vehicle of ours"
 
 before_a=$(state a); before_c=$(state c)
 echo "$before_a" | grep -q "k_z 7.5 " && fail "vehicle a already flies k_z 7.5 (pick another test value)"
 "$CMD" --domain "$DOMAIN" --vehicle "$VEHICLE-b" --timeout 10 gains --k-z 7.5 || fail "gains on b: exit $?"
 "$CMD" --domain "$DOMAIN" --vehicle "$VEHICLE-c" --timeout 10 pause || fail "pause on c: exit $?"
-sleep 0.3
+# (accepted = applied: every state published after the ack carries the command)
 sa=$(state a); sb=$(state b); sc=$(state c)
 printf 'a: %s\nb: %s\nc: %s\n' "$sa" "$sb" "$sc"
 echo "$sb" | grep -q "gains=(k_z 7.5 " || fail "b does not fly the k_z it was sent"

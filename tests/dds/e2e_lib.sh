@@ -23,6 +23,15 @@ wait_pid() {
   done
   wait "$pid"; WAIT_RC=$?
 }
+# wait_lines FILE PATTERN N SECONDS: waits until FILE has N lines matching PATTERN (grep -E);
+# fails after SECONDS. A condition to wait for, not a time: a loaded machine only takes longer.
+wait_lines() {
+  local file=$1 pattern=$2 n=$3 limit=$4 t=0
+  until [ "$(grep -cE -- "$pattern" "$file" 2>/dev/null || true)" -ge "$n" ]; do
+    sleep 0.1; t=$((t + 1))
+    [ "$t" -lt $((limit * 10)) ] || fail "$file: fewer than $n lines matching '$pattern' after ${limit}s"
+  done
+}
 # Every /dev/shm/fastrtps_* created during the test must be gone (participants deleted). Files
 # another live process still maps are that process's (a concurrent suite, another Fast DDS
 # user): only the new files nobody maps any more count as ours, left behind.
