@@ -8,6 +8,7 @@
 // in the CSV, which has no status updates.
 // Exit: 0 ok (--count reached, or SIGINT/SIGTERM), 1 runtime error, 2 bad arguments, 5 --timeout
 // passed before --count samples arrived.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -33,6 +34,15 @@ void print_human(const sightline::Sample& s, const std::string& vehicle) {
       s.regular() ? "regular" : "IRREGULAR", sightline::law_name(s.law), s.task.altitude, s.speed,
       s.paused ? " paused" : "",
       s.disturbance.none() ? std::string() : " wind=" + sightline::describe_disturbance(s.disturbance));
+}
+
+// Keeps, in order, only the newest sample of each vehicle (Sample::source).
+void keep_newest_per_vehicle(std::vector<sightline::Sample>& batch) {
+  std::vector<sightline::Sample> newest;
+  for (auto it = batch.rbegin(); it != batch.rend(); ++it)
+    if (std::none_of(newest.begin(), newest.end(), [&](const sightline::Sample& n) { return n.source == it->source; }))
+      newest.push_back(*it);
+  batch.assign(newest.rbegin(), newest.rend());
 }
 
 }  // namespace
@@ -77,10 +87,19 @@ int main(int argc, char** argv) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                                  std::chrono::duration<double>(timeout));
     int code = app::kExitOk;
+    // Text without --history starts with each vehicle's current state: of the first samples
+    // that arrive together (Fast DDS delivers a reader's first live samples in one burst, once
+    // a heartbeat has told it that nothing older is coming) only the newest is printed. The CSV
+    // keeps every row from the moment of matching.
+    bool at_start = !dds.state_history && !writer;
     while (!app::shutdown_requested()) {
       remote.keep_discovering();  // the Fast DDS 2.9 discovery stall (docs/dds.md, "Known issues")
       batch.clear();
       ring.read(cursor, batch, 4096);
+      if (at_start && !batch.empty()) {
+        keep_newest_per_vehicle(batch);
+        at_start = false;
+      }
       for (const Sample& s : batch) {
         if (count && printed >= count) break;
         if (writer) {

@@ -186,7 +186,10 @@ std::vector<pid_t> spawn_sims(const std::string& sim, int vehicles, int domain, 
   for (int i = 0; i < vehicles; ++i) {
     const pid_t pid = fork();
     if (pid == 0) {
-      const std::string id = "v" + std::to_string(i), dom = std::to_string(domain), dur = std::to_string(run);
+      // (appended, not "v" + to_string(i): GCC 12 reports a false -Wrestrict for that operator+)
+      std::string id = "v";
+      id += std::to_string(i);
+      const std::string dom = std::to_string(domain), dur = std::to_string(run);
       execl(sim.c_str(), sim.c_str(), "--realtime", "--dds", "--quiet", "--law", "vnhc-level", "--duration",
             dur.c_str(), "--domain", dom.c_str(), "--vehicle-id", id.c_str(), (char*)nullptr);
       std::perror(sim.c_str());
@@ -291,7 +294,8 @@ void fleet(const std::string& sim, int vehicles, int domain, double seconds) {
 // A late joiner: N sims have flown for 2 s (their writers hold a full second of history) when a
 // client (RemoteVehicle, as sightline-echo and the GUI use it) starts following v1. Per round:
 // time from the client's construction to its first sample of v1, that sample's age
-// (CLOCK_REALTIME - stamp_ns), and the time to 1000 samples of v1; median and max over rounds.
+// (CLOCK_REALTIME - stamp_ns; without history the newest sample at that moment, which is what
+// sightline-echo prints first), and the time to 1000 samples of v1; median and max over rounds.
 void late_joiner(const std::string& sim, int vehicles, int domain, int rounds, bool history) {
   const double run = 2.5 + rounds * 2.5;
   const std::vector<pid_t> pids = spawn_sims(sim, vehicles, domain, run);
@@ -316,8 +320,10 @@ void late_joiner(const std::string& sim, int vehicles, int domain, int rounds, b
         matched = true;
       }
       if (!have_first) {
-        if (const std::optional<Sample> s = client.first()) {
+        if (client.first()) {
           first_ms.push_back(ms_since_t0());
+          // What sightline-echo prints first: the newest of what has arrived (history: the oldest).
+          const std::optional<Sample> s = history ? client.first() : client.latest();
           age_ms.push_back(double(realtime_ns() - s->stamp_ns) / 1e6);
           have_first = true;
         }

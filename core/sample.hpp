@@ -49,4 +49,44 @@ struct Sample {
   bool logged() const { return kind != SampleKind::Update; }  // a CSV row / plot point
 };
 
+// The part of a Sample that a trail needs (a viewer keeps many of them for other vehicles).
+struct TrailPoint {
+  double t = 0;
+  std::uint64_t seq = 0;
+  SampleKind kind = SampleKind::Step;
+  Vec3 p = Vec3::Zero();
+};
+
+// Finds the holes in one vehicle's stream of logged samples: a step in `seq` larger than the
+// smallest seen since the last start (publish_every N makes N the normal step). Start samples
+// (seq 0, a reset) begin afresh. `missed` counts the steps that never arrived.
+class SeqGaps {
+ public:
+  // True if samples are missing between the previous sample and this one.
+  bool operator()(SampleKind kind, std::uint64_t seq) {
+    if (kind == SampleKind::Update) return false;
+    if (kind == SampleKind::Start || !have_ || seq <= prev_) {
+      have_ = true;
+      prev_ = seq;
+      if (kind == SampleKind::Start) step_ = 0;
+      return false;
+    }
+    const std::uint64_t d = seq - prev_;
+    prev_ = seq;
+    if (step_ == 0 || d < step_) {
+      step_ = d;
+      return false;
+    }
+    if (d == step_) return false;
+    missed_ += d / step_ - 1;
+    return true;
+  }
+  void reset() { *this = SeqGaps{}; }
+  std::uint64_t missed() const { return missed_; }
+
+ private:
+  bool have_ = false;
+  std::uint64_t prev_ = 0, step_ = 0, missed_ = 0;
+};
+
 }  // namespace sightline

@@ -193,13 +193,17 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
       }
       it = fleet_.insert(std::upper_bound(fleet_.begin(), fleet_.end(), id,
                                           [](const std::string& a, const FleetMember& m) { return a < m.vehicle_id; }),
-                         FleetMember{id, s, 0});
+                         FleetMember{id, s, 0, {}});
       it->latest.source = fresh;
     }
     const std::uint32_t source = it->latest.source;  // assigned once, at first hearing
     it->latest = s;
     it->latest.source = source;
     ++it->received;
+    if (opts_.watch_fleet) {
+      if (it->recent.size() >= kMaxRecent) it->recent.erase(it->recent.begin(), it->recent.begin() + kMaxRecent / 4);
+      it->recent.push_back(TrailPoint{s.t, s.seq, s.kind, s.x.p});
+    }
     return source;
   }
 
@@ -212,7 +216,17 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
 
   std::vector<FleetMember> fleet() const {
     std::lock_guard lock(state_mutex_);
-    return fleet_;
+    std::vector<FleetMember> out;
+    out.reserve(fleet_.size());
+    for (const FleetMember& m : fleet_) out.push_back(FleetMember{m.vehicle_id, m.latest, m.received, {}});
+    return out;
+  }
+
+  std::vector<FleetMember> take_fleet() {
+    std::lock_guard lock(state_mutex_);
+    std::vector<FleetMember> out = fleet_;
+    for (FleetMember& m : fleet_) m.recent.clear();
+    return out;
   }
 
   // Owner's thread. From now on the ring and latest() hold `id`'s samples, and commands name it:
@@ -476,6 +490,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   mutable std::mutex sources_mutex_;  // taken after state_mutex_ (note_in_fleet) or alone (vehicle_of)
   std::vector<std::string> sources_;  // guarded by sources_mutex_; vehicle ids by Sample::source - 1
   static constexpr std::size_t kMaxFleet = 64;
+  static constexpr std::size_t kMaxRecent = 4096;  // FleetMember::recent, per vehicle
 
   std::mutex ack_mutex_;
   std::condition_variable ack_cv_;
@@ -518,6 +533,7 @@ std::optional<Sample> RemoteVehicle::first() const {
 bool RemoteVehicle::wait_for_state(std::chrono::milliseconds timeout) const { return impl_->wait_for_state(timeout); }
 void RemoteVehicle::rediscover() { impl_->rediscover(); }
 std::vector<FleetMember> RemoteVehicle::fleet() const { return impl_->fleet(); }
+std::vector<FleetMember> RemoteVehicle::take_fleet() { return impl_->take_fleet(); }
 std::string RemoteVehicle::vehicle_of(std::uint32_t source) const { return impl_->vehicle_of(source); }
 void RemoteVehicle::follow(const std::string& vehicle_id) { impl_->follow(vehicle_id); }
 std::uint64_t RemoteVehicle::received() const { return impl_->received_.load(std::memory_order_acquire); }

@@ -23,6 +23,9 @@ struct FleetMember {
   std::string vehicle_id;
   Sample latest;
   std::uint64_t received = 0;  // its samples received so far
+  // With DdsOptions::watch_fleet: its samples since the last take_fleet() (at most 4096; older
+  // ones are dropped, and show as a gap in `seq`).
+  std::vector<TrailPoint> recent;
 };
 
 class RemoteVehicle {
@@ -74,8 +77,11 @@ class RemoteVehicle {
   // DdsOptions::state_history, the newest once the history burst has settled with it; nullopt
   // if no state arrived within `timeout`.
   std::optional<Sample> settled_latest(std::chrono::milliseconds timeout);
-  // Every vehicle heard on the domain so far (at most 64), sorted by id, followed or not.
+  // Every vehicle heard on the domain so far (at most 64), sorted by id, followed or not
+  // (`recent` left empty).
   std::vector<FleetMember> fleet() const;
+  // The same, with each member's `recent` points, which are handed out once (owner's thread).
+  std::vector<FleetMember> take_fleet();
   // Follow another vehicle (owner's thread): from now on only its samples enter samples(),
   // latest() starts from its newest known sample, received() counts from 0, and commands name it.
   void follow(const std::string& vehicle_id);

@@ -11,6 +11,7 @@ add_executable(core_math_tests
   core/integrator_test.cpp
   core/orbit_test.cpp
   core/scenario_test.cpp
+  core/seq_gaps_test.cpp
 )
 target_link_libraries(core_math_tests PRIVATE sightline_core GTest::gtest_main sightline_warnings)
 target_include_directories(core_math_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -46,8 +46,9 @@ void GuiApp::ingest(const std::vector<Sample>& fresh) {
       history_.clear();
       trail_.clear();
     }
-    history_.push(s);
-    trail_.push(s);
+    const bool gap = gaps_(s.kind, s.seq);
+    history_.push(s, gap);
+    trail_.push(s, gap);
   }
 }
 
@@ -55,6 +56,7 @@ void GuiApp::follow(const std::string& vehicle_id) {
   link_.follow(vehicle_id);
   history_.clear();
   trail_.clear();
+  gaps_.reset();
   other_trails_.erase(vehicle_id);
   latest_.reset();
   fresh_.clear();
@@ -71,9 +73,15 @@ void GuiApp::track_fleet() {
   for (const FleetEntry& f : fleet_) {
     if (f.vehicle_id == followed) continue;
     // std::map never moves its elements, so each span stays valid while others are added.
-    Trail& trail = other_trails_.try_emplace(f.vehicle_id).first->second;
-    trail.push(f.latest);
-    others_.push_back(OtherVehicle{f.latest.x, trail.ordered()});
+    OtherTrail& o = other_trails_.try_emplace(f.vehicle_id).first->second;
+    // From every sample heard (not one point per frame), with its holes.
+    for (const TrailPoint& p : f.recent) {
+      if (p.kind == SampleKind::Update) continue;
+      if (p.kind == SampleKind::Start) o.trail.clear();
+      o.trail.push(p.t, p.p, o.gaps(p.kind, p.seq));
+    }
+    const std::span<const Vec3f> points = o.trail.ordered();
+    others_.push_back(OtherVehicle{f.latest.x, points, o.trail.breaks()});
   }
 }
 
@@ -138,6 +146,7 @@ void GuiApp::frame(Framebuffer& fb, bool advance) {
     scene.arc_radius = arc_radius();
     scene.pointing_error = latest_->m.e_pt;
     scene.trail = trail_.ordered();
+    scene.trail_breaks = trail_.breaks();
     scene.regular = latest_->regular();
     scene.others = others_;
     renderer_->draw(scene, camera_, vp, fb.height());

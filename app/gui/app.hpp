@@ -49,6 +49,7 @@ struct FrameReport {
   std::array<PlotResult, 5> plots{};
   bool banner = false;
   std::optional<Sample> latest;
+  std::uint64_t missed = 0, others_missed = 0;  // samples never received (status line), followed / others
 };
 
 class GuiApp {
@@ -97,7 +98,12 @@ class GuiApp {
   ControlSeam seam_;
   LinkStatus status_;
   std::vector<FleetEntry> fleet_;               // every vehicle on the domain (remote links)
-  std::map<std::string, Trail> other_trails_;   // by vehicle_id, the followed one excluded
+  SeqGaps gaps_;                                // holes in the followed vehicle's samples
+  struct OtherTrail {
+    Trail trail;
+    SeqGaps gaps;
+  };
+  std::map<std::string, OtherTrail> other_trails_;  // by vehicle_id, the followed one excluded
   std::vector<OtherVehicle> others_;            // what the renderer draws of them (spans into other_trails_)
   std::optional<std::string> pending_follow_;   // picked in the panel; applied before the next frame's poll
   FrameReport report_;

@@ -8,9 +8,11 @@ namespace sightline::gui {
 History::History(std::size_t capacity, double span)
     : t_(std::max<std::size_t>(capacity, 2)), min_interval_(span / double(t_.size())) {
   for (auto& c : ch_) c.assign(t_.size(), 0.0f);
+  gap_.assign(t_.size(), 0);
 }
 
-void History::push(const Sample& s) {
+void History::push(const Sample& s, bool gap) {
+  pending_gap_ = pending_gap_ || gap;
   if (size_ > 0 && s.t - last_time() < min_interval_ * (1 - 1e-9)) return;  // finer than the span allows
   std::size_t k;
   if (size_ < t_.size()) {
@@ -21,6 +23,8 @@ void History::push(const Sample& s) {
     start_ = (start_ + 1) % t_.size();
   }
   t_[k] = s.t;
+  gap_[k] = size_ > 1 && pending_gap_;  // (the oldest point has nothing before it to join)
+  pending_gap_ = false;
   const float v[kChannelCount] = {float(s.m.e_pt),   float(s.m.e_z),       float(s.m.mu_z),
                                   float(s.m.mu_yaw), float(s.m.mu_pitch),  float(s.u.f),
                                   float(s.u.tau.x()), float(s.u.tau.y()), float(s.u.tau.z()), float(std::abs(s.m.s3)),
@@ -28,7 +32,10 @@ void History::push(const Sample& s) {
   for (int c = 0; c < kChannelCount; ++c) ch_[std::size_t(c)][k] = v[c];
 }
 
-void History::clear() { start_ = size_ = 0; }
+void History::clear() {
+  start_ = size_ = 0;
+  pending_gap_ = false;
+}
 
 std::size_t History::lower_bound(double t) const {
   std::size_t lo = 0, hi = size_;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "core/sample.hpp"
@@ -31,7 +32,9 @@ class History {
  public:
   explicit History(std::size_t capacity = 60000, double span = 60.0);
 
-  void push(const Sample& s);
+  // gap: samples are missing before this one (a hole, not a line, in the plots); kept for the
+  // next point kept if this one is skipped.
+  void push(const Sample& s, bool gap = false);
   void clear();
 
   std::size_t size() const { return size_; }
@@ -39,6 +42,7 @@ class History {
   // i in [0, size): 0 is the oldest kept sample.
   double time(std::size_t i) const { return t_[slot(i)]; }
   float value(int channel, std::size_t i) const { return ch_[std::size_t(channel)][slot(i)]; }
+  bool gap_before(std::size_t i) const { return gap_[slot(i)] != 0; }  // samples missing before i
   double last_time() const { return size_ ? time(size_ - 1) : 0.0; }
   // First index whose time is >= t (size() if none).
   std::size_t lower_bound(double t) const;
@@ -48,7 +52,9 @@ class History {
 
   std::vector<double> t_;
   std::array<std::vector<float>, kChannelCount> ch_;
+  std::vector<std::uint8_t> gap_;
   std::size_t start_ = 0, size_ = 0;
+  bool pending_gap_ = false;
   double min_interval_;
 };
 

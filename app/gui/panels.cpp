@@ -295,9 +295,20 @@ void GuiApp::status_bar(float x, float y, float w, float h) {
       ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "%llu states not decoded (%s)",
                          static_cast<unsigned long long>(status_.undecodable), status_.problem.c_str());
     }
-    if (status_.lost > 0) {
+    // What this viewer never received (a gap in seq: the network, a writer that overwrote them,
+    // or our own ring): drawn as holes in the trail and the plots, and counted here.
+    const std::uint64_t missed = std::max(gaps_.missed(), status_.lost);
+    std::uint64_t others_missed = 0;
+    for (const auto& [id, o] : other_trails_) others_missed += o.gaps.missed();
+    report_.missed = missed;
+    report_.others_missed = others_missed;
+    if (missed > 0 || others_missed > 0) {
+      char others[64] = "";
+      if (others_missed > 0)
+        std::snprintf(others, sizeof others, " (other vehicles: %llu)", static_cast<unsigned long long>(others_missed));
       ImGui::SameLine(0, 18);
-      ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "lost %llu samples", static_cast<unsigned long long>(status_.lost));
+      ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "missed %llu samples%s", static_cast<unsigned long long>(missed),
+                         others);
     }
     ImGui::SameLine(0, 18);
     if (s.regular())

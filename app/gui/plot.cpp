@@ -175,8 +175,18 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
   const int columns = int(fw);
   for (const PlotSeries& s : series) {
     pts.clear();
+    // Samples that never arrived are a hole in the curve, not a straight line across it.
+    const auto draw = [&] {
+      if (pts.size() >= 2) dl->AddPolyline(pts.data(), int(pts.size()), s.color, 0, 2.0f);
+      res.points_drawn += int(pts.size());
+      pts.clear();
+    };
     if (hi - lo <= std::size_t(2 * columns)) {
       for (std::size_t i = lo; i < hi; ++i) {
+        if (history.gap_before(i)) {
+          draw();
+          res.gaps += 1;
+        }
         const double y = transform(history.value(s.channel, i), o.log_abs);
         if (std::isfinite(y)) add(to_x(history.time(i)), to_y(y));
       }
@@ -199,6 +209,12 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
         }
       };
       for (std::size_t i = lo; i < hi; ++i) {
+        if (history.gap_before(i)) {
+          flush();
+          draw();
+          col = -1;
+          res.gaps += 1;
+        }
         const double y = transform(history.value(s.channel, i), o.log_abs);
         if (!std::isfinite(y)) continue;
         const int c = int(std::clamp((history.time(i) - t0) / (t1 - t0) * double(fw), -1.0, double(columns)));
@@ -214,8 +230,7 @@ PlotResult plot_widget(const char* id, const History& history, std::span<const P
       }
       flush();
     }
-    if (pts.size() >= 2) dl->AddPolyline(pts.data(), int(pts.size()), s.color, 0, 2.0f);
-    res.points_drawn += int(pts.size());
+    draw();
   }
   dl->PopClipRect();
   dl->AddRect(fmin, fmax, IM_COL32(255, 255, 255, 50));

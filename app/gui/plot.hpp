@@ -41,6 +41,7 @@ struct PlotResult {
   double y_min = 0, y_max = 0;  // the y range shown (log10 units if log_abs)
   bool hovered = false;
   int points_drawn = 0;
+  int gaps = 0;                 // holes drawn (samples missing), summed over the series
 };
 
 PlotResult plot_widget(const char* id, const History& history, std::span<const PlotSeries> series,

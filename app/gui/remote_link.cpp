@@ -45,9 +45,10 @@ std::vector<CommandAck> RemoteLink::take_acks() {
   return out;
 }
 
-std::vector<FleetEntry> RemoteLink::fleet() const {
+std::vector<FleetEntry> RemoteLink::fleet() {
   std::vector<FleetEntry> out;
-  for (net::FleetMember& m : remote_->fleet()) out.push_back(FleetEntry{std::move(m.vehicle_id), m.latest});
+  for (net::FleetMember& m : remote_->take_fleet())
+    out.push_back(FleetEntry{std::move(m.vehicle_id), m.latest, std::move(m.recent)});
   return out;
 }
 

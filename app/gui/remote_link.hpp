@@ -19,7 +19,7 @@ class RemoteLink final : public VehicleLink {
   LinkStatus status() const override;
   std::uint64_t submit(const CommandBody& body) override;
   std::vector<CommandAck> take_acks() override;
-  std::vector<FleetEntry> fleet() const override;
+  std::vector<FleetEntry> fleet() override;
   std::string followed() const override { return options_.vehicle_id; }
   void follow(const std::string& vehicle_id) override;
 

@@ -253,6 +253,7 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
   // Flown trail, fading towards its oldest point.
   const std::size_t n = s.trail.size();
   for (std::size_t i = 1; i < n; ++i) {
+    if (i < s.trail_breaks.size() && s.trail_breaks[i]) continue;  // samples missing: a hole, not a chord
     const float a0 = 0.95f * float(i - 1) / float(n), a1 = 0.95f * float(i) / float(n);
     ribbon(translucent_, eye, s.trail[i - 1], s.trail[i], 0.010f, rgb(colors::trail, a0), rgb(colors::trail, a1), 2.0f);
   }
@@ -265,6 +266,7 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
     ribbon(solid_, eye, q, q + kAxisLength * ob1, 0.6f * aw, rgb(colors::b1, 0.7f), rgb(colors::b1, 0.7f), 2.0f);
     const std::size_t m = o.trail.size();
     for (std::size_t i = 1; i < m; ++i) {
+      if (i < o.breaks.size() && o.breaks[i]) continue;
       const float a0 = 0.8f * float(i - 1) / float(m), a1 = 0.8f * float(i) / float(m);
       ribbon(translucent_, eye, o.trail[i - 1], o.trail[i], 0.008f, rgb(colors::other_trail, a0),
              rgb(colors::other_trail, a1), 2.0f);

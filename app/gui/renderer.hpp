@@ -17,7 +17,8 @@ namespace sightline::gui {
 // Another vehicle on the domain (--connect): drawn muted, with its own trail.
 struct OtherVehicle {
   State x;
-  std::span<const Vec3f> trail;  // oldest first
+  std::span<const Vec3f> trail;          // oldest first
+  std::span<const std::uint8_t> breaks;  // aligned with trail: non-zero = no segment into point i
 };
 
 struct SceneInput {
@@ -27,6 +28,7 @@ struct SceneInput {
   double arc_radius = 0.9;   // the line-of-sight orbit drawn at z0 about the target
   double pointing_error = 0; // e_pt, colours the line of sight
   std::span<const Vec3f> trail;  // oldest first; faded towards the oldest
+  std::span<const std::uint8_t> trail_breaks;  // aligned with trail (or empty): a hole before point i
   bool regular = true;
   std::span<const OtherVehicle> others;
 };

@@ -32,6 +32,7 @@ struct LinkStatus {
 struct FleetEntry {
   std::string vehicle_id;
   Sample latest;
+  std::vector<TrailPoint> recent;  // its samples since the last fleet() call, oldest first
 };
 
 class VehicleLink {
@@ -50,8 +51,9 @@ class VehicleLink {
   virtual std::uint64_t submit(const CommandBody& body) = 0;
   virtual std::vector<CommandAck> take_acks() = 0;
 
-  // Remote only. Every vehicle heard on the domain, the followed one included, sorted by id.
-  virtual std::vector<FleetEntry> fleet() const { return {}; }
+  // Remote only. Every vehicle heard on the domain, the followed one included, sorted by id;
+  // each with the samples heard since the last call (once per frame: they are handed out once).
+  virtual std::vector<FleetEntry> fleet() { return {}; }
   virtual std::string followed() const { return {}; }
   // Follow (plot and command) another vehicle from now on: poll() then returns its samples only.
   virtual void follow(const std::string& /*vehicle_id*/) {}

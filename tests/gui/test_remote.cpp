@@ -199,5 +199,16 @@ TEST(RemoteLink, ListsTheFleetFollowsThePickedVehicleAndCommandsOnlyIt) {
       EXPECT_EQ(f.latest.gains.k_z, 3.0);
     }
   }
+  // The other vehicles' trails are built from their samples, not one point per frame: 0.3 s
+  // of a at 1 kHz hands out about 300 points, contiguous in seq (each fleet() call drains them).
+  link.fleet();
+  wait_for([&] { return false; }, 30);
+  std::vector<TrailPoint> points;
+  for (FleetEntry& f : link.fleet())
+    if (f.vehicle_id == base + "a") points = std::move(f.recent);
+  EXPECT_GT(points.size(), 150u) << "one point per call, not per sample";
+  SeqGaps gaps;
+  for (const TrailPoint& p : points) gaps(p.kind, p.seq);
+  EXPECT_EQ(gaps.missed(), 0u);
   for (Sim& s : sims) s.runner->stop();
 }

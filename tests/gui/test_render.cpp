@@ -5,7 +5,10 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
+#include <span>
+#include <tuple>
 #include <map>
 #include <vector>
 #include <memory>
@@ -15,6 +18,7 @@
 #include "app/gui/gl.hpp"
 #include "app/gui/local_link.hpp"
 #include "app/gui/plot.hpp"
+#include "app/gui/trail.hpp"
 
 #include <backends/imgui_impl_opengl3.h>
 
@@ -119,7 +123,7 @@ TEST(SceneRender, OtherVehiclesAreDrawnWithTheirTrails) {
     const float a = float(M_PI) + 0.02f * float(i - 40);
     trail.push_back(Vec3f(0.9f * std::cos(a), 0.9f * std::sin(a), float(s.task.altitude) + 0.15f));
   }
-  const OtherVehicle others[] = {{other, trail}};
+  const OtherVehicle others[] = {{other, trail, {}}};
   const auto shoot = [&](bool with_others) {
     Framebuffer fb(kW, kH);
     SceneRenderer r;
@@ -155,6 +159,71 @@ TEST(SceneRender, OtherVehiclesAreDrawnWithTheirTrails) {
     red += px && any_near(with.img, px->x(), px->y(), 1, [](const std::uint8_t* c) { return c[0] > 120 && c[0] > c[1] + 50; });
   }
   EXPECT_GE(red, 3) << "the other vehicle's b1 is not drawn";
+}
+
+// A viewer that missed samples drew a chord across the orbit from the last point before the
+// hole to the first after it. With the hole marked, nothing is drawn across it.
+TEST(SceneRender, AHoleInATrailIsNotDrawnAsAChord) {
+  const Scenario s = load_scenario("orbit");
+  Simulation sim(s);
+  State other = sim.state();
+  other.p = Vec3(0.0, -0.9, s.task.altitude);
+  std::vector<Vec3f> trail;
+  std::vector<std::uint8_t> breaks;
+  Trail t(200, 0.0);
+  // Two arcs of a 0.9 m circle (0 .. 2 rad and 3.2 .. 3.6 rad); the samples between them never
+  // arrived. (The hole sits near the newest end: the trail fades toward its oldest point.)
+  for (int i = 0; i <= 60; ++i) {
+    const bool second = i > 50;
+    const double a = second ? 3.2 + 0.04 * (i - 51) : 0.04 * i;
+    t.push(0.01 * i, Vec3(0.9 * std::cos(a), 0.9 * std::sin(a), s.task.altitude + 0.15), i == 51);
+  }
+  trail.assign(t.ordered().begin(), t.ordered().end());
+  breaks.assign(t.breaks().begin(), t.breaks().end());
+  ASSERT_EQ(std::count(breaks.begin(), breaks.end(), 1), 1);
+  ASSERT_EQ(breaks[51], 1);
+  // 0: no trail at all, 1: the trail without its hole marked, 2: with the hole marked.
+  const auto shoot = [&](int variant) {
+    const std::span<const Vec3f> points = variant == 0 ? std::span<const Vec3f>() : std::span<const Vec3f>(trail);
+    const OtherVehicle others[] = {
+        {other, points, variant == 2 ? std::span<const std::uint8_t>(breaks) : std::span<const std::uint8_t>()}};
+    Framebuffer fb(kW, kH);
+    SceneRenderer r;
+    SceneInput in;
+    in.vehicle = sim.state();
+    in.target = s.task.target;
+    in.altitude = s.task.altitude;
+    in.arc_radius = 0.9;
+    in.others = others;
+    OrbitCamera cam;
+    cam.pitch_deg = 80;  // from above: the chord lies inside the circle, apart from the arcs
+    const Viewport vp{0, 0, kW, kH};
+    cam.frame(s.task.target, s.task.altitude, 0.9, vp.aspect());
+    fb.bind();
+    r.draw(in, cam, vp, kH);
+    return SceneShot{fb.read(), r.view_projection(), vp};
+  };
+  const SceneShot bare = shoot(0);
+  // Points along the middle of the chord from point 50 to 51 where the picture differs from
+  // the one without any trail.
+  const auto on_chord = [&](const SceneShot& shot) {
+    int n = 0;
+    for (float f = 0.3f; f <= 0.7f; f += 0.1f) {
+      const auto px = project(shot.vp, shot.viewport, (1 - f) * trail[50] + f * trail[51]);
+      if (!px) continue;
+      bool differs = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = int(std::lround(px->x())) + dx, y = int(std::lround(px->y())) + dy;
+          const std::uint8_t *a = shot.img.at(x, y), *b = bare.img.at(x, y);
+          differs = differs || std::abs(int(a[0]) - b[0]) + std::abs(int(a[1]) - b[1]) + std::abs(int(a[2]) - b[2]) > 30;
+        }
+      n += differs;
+    }
+    return n;
+  };
+  EXPECT_GE(on_chord(shoot(1)), 4) << "without the hole marked the chord is drawn (the test sees it)";
+  EXPECT_EQ(on_chord(shoot(2)), 0) << "a hole in the trail was drawn as a chord";
 }
 
 TEST(SceneRender, ArcAndAltitudePlaneAreVisible) {
@@ -291,6 +360,63 @@ TEST(PlotWidget, AConstantSignalDrawsAFlatLine) {
   for (const auto& [profile, n] : profiles) most = std::max(most, n);
   ASSERT_GT(columns, 400);
   EXPECT_GE(most, columns * 95 / 100) << profiles.size() << " different column profiles";
+}
+
+// Samples that never arrived (4 s .. 6 s here) are a hole in the curve, not a line across it.
+TEST(PlotWidget, MissingSamplesAreAHoleNotALine) {
+  UiContext ui(nullptr, 13.0f);
+  const auto draw = [&](bool mark_gap) {
+    Framebuffer fb(kW, kH);
+    History h(60000);
+    Sample s;
+    for (int i = 0; i <= 10000; ++i) {
+      if (i > 4000 && i < 6000) continue;
+      s.t = 0.001 * i;
+      s.u.tau.y() = 13.0;
+      h.push(s, mark_gap && i == 6000);
+    }
+    const PlotSeries series[] = {{"tau2", kTau2, IM_COL32(80, 220, 120, 255)}};
+    PlotResult r;
+    for (int frame = 0; frame < 3; ++frame) {
+      ui.new_frame(kW, kH, 1.0 / 60, true);
+      ImGui::SetNextWindowPos(ImVec2(0, 0));
+      ImGui::SetNextWindowSize(ImVec2(float(kW), float(kH)));
+      ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
+      PlotOptions o;
+      o.t_end = 10.0;
+      o.window = 10.0;
+      o.height = 300;
+      r = plot_widget("hole", h, series, {}, o);
+      ImGui::End();
+      fb.bind();
+      glClearColor(0, 0, 0, 1);
+      glClear(GL_COLOR_BUFFER_BIT);
+      ImGui::Render();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    }
+    const Image img = fb.read();
+    // Columns with curve pixels, inside the hole (4.2 .. 5.8 s) and outside it.
+    int inside = 0, outside = 0, outside_columns = 0;
+    const float x0 = r.frame_min.x, w = r.frame_max.x - r.frame_min.x;
+    for (int x = int(x0) + 4; x < int(r.frame_max.x) - 4; ++x) {
+      const double t = 10.0 * (x - x0) / w;
+      bool curve = false;
+      for (int y = int(r.frame_min.y) + 1; y < int(r.frame_max.y) - 1 && !curve; ++y) {
+        const std::uint8_t* p = img.at(x, y);
+        curve = p[1] > 60 && p[1] > p[0] + 30;
+      }
+      if (t > 4.2 && t < 5.8) inside += curve;
+      if (t < 3.8 || t > 6.2) outside += curve, ++outside_columns;
+    }
+    return std::make_tuple(inside, outside, outside_columns, r.gaps);
+  };
+  const auto [in_line, out_line, cols_line, gaps_line] = draw(false);
+  EXPECT_GT(in_line, 20) << "unmarked, the curve runs across the hole (the test sees a line)";
+  EXPECT_EQ(gaps_line, 0);
+  const auto [in_hole, out_hole, cols_hole, gaps_hole] = draw(true);
+  EXPECT_EQ(in_hole, 0) << "the hole was drawn as a line";
+  EXPECT_GE(out_hole, cols_hole * 95 / 100) << "the curve around the hole is missing";
+  EXPECT_EQ(gaps_hole, 1);
 }
 
 TEST(GuiFrame, BannerWhenTheRunLeavesTheRegularSet) {
