@@ -97,6 +97,10 @@ int main(int argc, char** argv) {
       batch.clear();
       ring.read(cursor, batch, 4096);
       if (at_start && !batch.empty()) {
+        // The listener may still be moving that burst in (its samples come microseconds apart,
+        // live ones a step apart): take the rest of it too.
+        for (int i = 0; i < 64 && ring.wait_for_new(cursor, std::chrono::microseconds(300)); ++i)
+          ring.read(cursor, batch, 4096);
         keep_newest_per_vehicle(batch);
         at_start = false;
       }
@@ -124,7 +128,9 @@ int main(int argc, char** argv) {
         }
         break;
       }
-      if (batch.empty()) app::sleep_unless_shutdown(std::chrono::milliseconds(5));
+      // Woken by the next sample (the state printed is as fresh as the link), or after 5 ms to
+      // check for a signal and the timeout.
+      if (batch.empty()) ring.wait_for_new(cursor, std::chrono::milliseconds(5));
     }
     ring.release(cursor);
     if (writer) writer->flush();

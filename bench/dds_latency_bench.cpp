@@ -5,7 +5,7 @@
 //             VehicleState.stamp_ns (the sim thread's CLOCK_REALTIME at the end of the step) to
 //             the subscriber's on_data_available, over shared memory (the default profile) and
 //             over UDPv4 (sightline_participant_udp); median, p99, max, lost, and the publisher
-//             thread's CPU; and over SHM once more with DdsOptions::spin_for_push off.
+//             thread's CPU; and over SHM once more with DdsOptions::spin_for_push on (opt-in).
 //   fleet   - N sightline-sim processes (--realtime --dds, 1 kHz, one --vehicle-id each) and one
 //             subscriber to all of them in this process: the same latency, samples lost (seq
 //             gaps per vehicle), and the subscriber's CPU (this process's, as % of one core).
@@ -139,7 +139,7 @@ Scenario bench_scenario(double seconds) {
   return s;
 }
 
-void latency(const char* label, const std::string& profile, int domain, double seconds, bool spin = true) {
+void latency(const char* label, const std::string& profile, int domain, double seconds, bool spin = false) {
   DdsOptions o;
   o.spin_for_push = spin;
   o.qos_file = g_qos;
@@ -227,20 +227,6 @@ double cpu_seconds_of(pid_t pid) {
   return double(utime + stime) / double(sysconf(_SC_CLK_TCK));
 }
 
-// Busy and total jiffies of the whole machine (/proc/stat's first line).
-std::pair<double, double> machine_jiffies() {
-  FILE* f = std::fopen("/proc/stat", "r");
-  if (!f) return {0, 0};
-  unsigned long long v[8] = {};
-  const int got = std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4],
-                              &v[5], &v[6], &v[7]);
-  std::fclose(f);
-  if (got < 5) return {0, 0};
-  double total = 0;
-  for (unsigned long long x : v) total += double(x);
-  return {total - double(v[3] + v[4]), total};  // idle + iowait are not busy
-}
-
 // N sims, each its own process, and one subscriber here.
 void fleet(const std::string& sim, int vehicles, int domain, double seconds) {
   DdsOptions o;
@@ -254,14 +240,12 @@ void fleet(const std::string& sim, int vehicles, int domain, double seconds) {
   const double cpu0 = process_cpu_seconds();
   std::vector<double> sim_cpu0;
   for (pid_t p : pids) sim_cpu0.push_back(cpu_seconds_of(p));
-  const auto [busy0, total0] = machine_jiffies();
   const auto t0 = Clock::now();
   listener.start();
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   listener.stop();
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const double cpu = process_cpu_seconds() - cpu0;
-  const auto [busy1, total1] = machine_jiffies();
   double sims_cpu = 0, sim_max = 0;
   for (std::size_t i = 0; i < pids.size(); ++i) {
     const double c = cpu_seconds_of(pids[i]) - sim_cpu0[i];
@@ -280,13 +264,16 @@ void fleet(const std::string& sim, int vehicles, int domain, double seconds) {
     seen = listener.seqs.size();
   }
   char label[64], extra[400];
-  const double machine = total1 > total0 ? (busy1 - busy0) / (total1 - total0) : 0;
+  // The share of the whole machine that these processes took (the subscriber's and every sim's
+  // CPU over the wall time and the cores): near 1 the machine itself is the limit.
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  const double machine = (cpu + sims_cpu) / (wall * double(std::max(1L, cores)));
   std::snprintf(label, sizeof label, "fleet %d x 1 kHz", vehicles);
   std::snprintf(extra, sizeof extra,
                 "vehicles seen %zu/%d, sims failed %d, subscriber cpu %.1f%% of a core (%.1f us per sample), "
-                "sims %.1f%% together (max %.1f%%), machine %.0f%% busy of %ld cores%s",
+                "sims %.1f%% together (max %.1f%%): %.0f%% of the machine's %ld cores%s",
                 seen, vehicles, failed, 100 * cpu / wall, received ? 1e6 * cpu / double(received) : 0.0,
-                100 * sims_cpu / wall, 100 * sim_max / wall, 100 * machine, sysconf(_SC_NPROCESSORS_ONLN),
+                100 * sims_cpu / wall, 100 * sim_max / wall, 100 * machine, cores,
                 machine > 0.9 ? " -- the machine is the limit" : "");
   print_row(label, stats_of(listener.latency_us), listener.gaps(), extra);
 }
@@ -322,7 +309,13 @@ void late_joiner(const std::string& sim, int vehicles, int domain, int rounds, b
       if (!have_first) {
         if (client.first()) {
           first_ms.push_back(ms_since_t0());
-          // What sightline-echo prints first: the newest of what has arrived (history: the oldest).
+          // What sightline-echo prints first: history, the oldest; live, the newest of the first
+          // burst (it takes samples while they come less than 300 us apart, as the echo does).
+          for (std::uint64_t n = client.received(), i = 0; !history && i < 64; ++i) {
+            std::this_thread::sleep_for(std::chrono::microseconds(300));
+            if (client.received() == n) break;
+            n = client.received();
+          }
           const std::optional<Sample> s = history ? client.first() : client.latest();
           age_ms.push_back(double(realtime_ns() - s->stamp_ns) / 1e6);
           have_first = true;
@@ -453,11 +446,11 @@ int main(int argc, char** argv) {
     if (wants("latency")) {
       latency("step -> sub, SHM", "sightline_participant", domain, seconds);
       latency("step -> sub, UDPv4", "sightline_participant_udp", domain + 1, seconds);
-      latency("SHM, publisher no spin", "sightline_participant", domain, seconds, false);
+      latency("SHM, publisher spins", "sightline_participant", domain, seconds, true);
     }
     if (std::find(what.begin(), what.end(), "shm") != what.end()) {
       latency("step -> sub, SHM", "sightline_participant", domain, seconds);
-      latency("SHM, publisher no spin", "sightline_participant", domain, seconds, false);
+      latency("SHM, publisher spins", "sightline_participant", domain, seconds, true);
     }
     if (wants("ddsperf")) ddsperf(domain + 2, seconds);
     if (wants("fleet")) fleet(sim, vehicles, domain + 3, seconds);

@@ -63,9 +63,8 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
 
   void connect() {
     part_ = std::make_unique<Participant>(opts_, "client");
-    const auto reader_mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
     connect_state_readers();
-    ack_reader_ = part_->reader(part_->ack_topic, "sightline_ack_reader", &ack_listener_, reader_mask);
+    ack_reader_ = part_->reader(part_->ack_topic, "sightline_ack_reader", &ack_listener_, kStateReaderMask);
     command_writer_ = part_->writer(part_->command_topic, "sightline_command_writer", this,
                                     fdds::StatusMask::publication_matched());
   }
@@ -77,22 +76,24 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   // Following one vehicle: a reader in its partition (only its sim's samples and history reach
   // us), plus a live fleet reader if asked for. Following all: the fleet reader feeds the ring.
   void connect_state_readers() {
-    const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
-    if (!opts_.vehicle_id.empty()) {
-      fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-      qos.partition().push_back(vehicle_partition(opts_.vehicle_id).c_str());
-      follow_subscriber_ = part_->participant->create_subscriber(qos);
-      if (!follow_subscriber_) throw std::runtime_error("DDS: cannot create the follow subscriber");
-      fdds::DataReaderQos rq;
-      if (follow_subscriber_->get_datareader_qos_from_profile(state_profile(), rq) != ReturnCode_t::RETCODE_OK)
-        throw std::runtime_error(std::string("DDS: no data_reader profile '") + state_profile() + "'");
-      follow_reader_ = follow_subscriber_->create_datareader(part_->state_topic, rq, &follow_listener_, mask);
-      if (!follow_reader_) throw std::runtime_error("DDS: cannot create a reader on sightline/state");
-    }
+    if (!opts_.vehicle_id.empty()) connect_follow_reader(opts_.vehicle_id);
     if (opts_.vehicle_id.empty() || opts_.watch_fleet)
       fleet_reader_ = part_->reader(part_->state_topic,
                                     opts_.vehicle_id.empty() ? state_profile() : "sightline_state_reader",
-                                    &fleet_listener_, mask);
+                                    &fleet_listener_, kStateReaderMask);
+  }
+
+  // A subscriber in `id`'s partition and the follow reader in it (owner's thread).
+  void connect_follow_reader(const std::string& id) {
+    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    qos.partition().push_back(vehicle_partition(id).c_str());
+    follow_subscriber_ = part_->participant->create_subscriber(qos);
+    fdds::DataReaderQos rq;
+    if (!follow_subscriber_ ||
+        follow_subscriber_->get_datareader_qos_from_profile(state_profile(), rq) != ReturnCode_t::RETCODE_OK ||
+        !(follow_reader_ = follow_subscriber_->create_datareader(part_->state_topic, rq, &follow_listener_,
+                                                                 kStateReaderMask)))
+      throw std::runtime_error("DDS: cannot create the sightline/state reader for vehicle '" + id + "'");
   }
 
   // Owner's thread; no listener of the follow reader runs after this returns.
@@ -244,6 +245,8 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
       if (it != fleet_.end()) latest_ = it->latest;
       received_.store(0, std::memory_order_release);
     }
+    if (part_ && id.empty() && !fleet_reader_)  // following everyone: the fleet reader feeds the ring
+      fleet_reader_ = part_->reader(part_->state_topic, state_profile(), &fleet_listener_, kStateReaderMask);
     if (part_ && !id.empty()) {
       if (fleet_reader_ && !opts_.watch_fleet) {  // it fed the ring while following everyone
         abandon_.store(true, std::memory_order_release);
@@ -252,15 +255,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
         fleet_reader_ = nullptr;
         fleet_writers_ = 0;
       }
-      const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
-      fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-      qos.partition().push_back(vehicle_partition(id).c_str());
-      follow_subscriber_ = part_->participant->create_subscriber(qos);
-      fdds::DataReaderQos rq;
-      if (!follow_subscriber_ ||
-          follow_subscriber_->get_datareader_qos_from_profile(state_profile(), rq) != ReturnCode_t::RETCODE_OK ||
-          !(follow_reader_ = follow_subscriber_->create_datareader(part_->state_topic, rq, &follow_listener_, mask)))
-        throw std::runtime_error("DDS: cannot create the reader for vehicle '" + id + "'");
+      connect_follow_reader(id);
     }
     connected_at_ = std::chrono::steady_clock::now();
   }
@@ -449,6 +444,9 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     return state_cv_.wait_for(lock, timeout, [&] { return latest_.has_value(); });
   }
 
+  // Data and matches: what every reader's listener here takes.
+  static inline const fdds::StatusMask kStateReaderMask =
+      fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
   static constexpr std::size_t kMaxAcks = 1024;
   static constexpr std::size_t kMaxAnswered = 1024;
   static constexpr std::chrono::milliseconds kResend{250};

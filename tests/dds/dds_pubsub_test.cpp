@@ -2,12 +2,17 @@
 // stream from a real-time Runner with zero loss and contiguous sequence numbers.
 #include <gtest/gtest.h>
 
+#include <time.h>
+
 #include <cmath>
+#include <memory>
 #include <thread>
 #include <vector>
 
 #include "core/runner.hpp"
+#include "core/scenario.hpp"
 #include "dds/convert.hpp"
+#include "dds/participant.hpp"
 #include "dds/remote_vehicle.hpp"
 #include "dds/sim_bridge.hpp"
 #include "dds_test_util.hpp"
@@ -284,6 +289,94 @@ TEST(DdsPubSub, BatchModeDeliversEverySampleToASlowReliableReader) {
   EXPECT_EQ(c.lost, 0u);
   ASSERT_EQ(got.size(), 15001u);
   for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i].seq, i) << "gap or reorder";
+}
+
+// --- joining a running sim -------------------------------------------------------------------
+
+std::int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return std::int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// A real-time sim that has flown for 1.2 s: its writer holds a full second of history.
+struct FlyingSim {
+  explicit FlyingSim(const DdsOptions& o, bool paused = false) {
+    RunnerOptions ro;
+    ro.realtime = true;
+    ro.start_paused = paused;
+    runner = std::make_unique<Runner>(load_scenario("orbit"), ro);
+    bridge = std::make_unique<SimBridge>(*runner, o);
+    runner->start();
+  }
+  ~FlyingSim() {
+    runner->stop();
+    bridge->finish();
+  }
+  std::unique_ptr<Runner> runner;
+  std::unique_ptr<SimBridge> bridge;
+};
+
+TEST(DdsLateJoiner, ALiveClientStartsWithTheCurrentStateAHistoryClientWithTheLastSecond) {
+  DdsOptions o;
+  o.domain = test::unique_domain(8);
+  o.vehicle_id = test::unique_vehicle("late");
+  FlyingSim sim(o);
+  ASSERT_TRUE(test::wait_until([&] { return sim.runner->steps() >= 1200; }, milliseconds(30000)));
+  for (const bool history : {false, true}) {
+    DdsOptions c = o;
+    c.state_history = history;
+    const std::int64_t joined_ns = realtime_ns();
+    const std::uint64_t joined_seq = sim.runner->steps();
+    RemoteVehicle client(c);
+    ASSERT_TRUE(test::wait_until([&] { return client.first().has_value(); }, milliseconds(20000)));
+    const Sample first = *client.first();
+    if (history) {
+      // The oldest of the writer's 1000 when the reader matched (the window moves on while it
+      // matches): well over half a second before the client joined.
+      EXPECT_LT(first.seq + 500, joined_seq) << "history starts with the last second";
+      EXPECT_LT(first.stamp_ns, joined_ns - 500'000'000);
+      ASSERT_TRUE(test::wait_until([&] { return client.received() >= 1000; }, milliseconds(20000)));
+    } else {
+      // A sample of the live stream: produced after the client was created.
+      EXPECT_GE(first.seq, joined_seq) << "a live client got history";
+      EXPECT_GE(first.stamp_ns, joined_ns);
+    }
+  }
+}
+
+TEST(DdsLateJoiner, APausedSimSendsItsStateToAReaderThatJoins) {
+  DdsOptions o;
+  o.domain = test::unique_domain(9);
+  o.vehicle_id = test::unique_vehicle("paused");
+  FlyingSim sim(o, /*paused=*/true);
+  std::this_thread::sleep_for(milliseconds(300));  // (nothing to wait for: a paused sim publishes nothing new)
+  RemoteVehicle client(o);  // live: no history
+  ASSERT_TRUE(client.wait_for_state(milliseconds(20000))) << "a paused sim's state never reached a live reader";
+  const Sample s = *client.latest();
+  EXPECT_TRUE(s.paused);
+  EXPECT_EQ(s.kind, SampleKind::Update) << "sent again, as the same state as the sample before";
+  EXPECT_EQ(s.seq, 0u);
+}
+
+TEST(DdsLateJoiner, AFollowerHearsOnlyItsVehicleAWatcherHearsTheFleet) {
+  DdsOptions a, b;
+  a.domain = b.domain = test::unique_domain(11);
+  a.vehicle_id = test::unique_vehicle("part-a");
+  b.vehicle_id = test::unique_vehicle("part-b*");  // a partition name is a pattern: '*' must be literal
+  DdsOptions near_a = a;
+  near_a.vehicle_id = test::unique_vehicle("part-ab");  // would match "part-a*" were '*' a wildcard
+  FlyingSim sa(a), sb(b), sab(near_a);
+  DdsOptions watch = b;
+  watch.watch_fleet = true;
+  RemoteVehicle follower(b), watcher(watch);
+  ASSERT_TRUE(test::wait_until([&] { return follower.received() > 200 && watcher.fleet().size() == 3; },
+                               milliseconds(20000)))
+      << "follower " << follower.received() << ", watcher hears " << watcher.fleet().size();
+  const std::vector<FleetMember> heard = follower.fleet();
+  ASSERT_EQ(heard.size(), 1u) << "a follower of one vehicle was sent another's samples";
+  EXPECT_EQ(heard[0].vehicle_id, b.vehicle_id);
+  EXPECT_EQ(vehicle_partition("a*b c"), "sightline.vehicle.a%2Ab%20c");
 }
 
 }  // namespace

@@ -309,21 +309,13 @@ TEST(GuiFrame, PlotsContainTheirCurves) {
   EXPECT_FALSE(rep.banner);
 }
 
-// Bug: the min/max decimation emitted coincident points and ImGui's thick polyline drew each
-// (nearly) zero-length segment as a spike, so a constant signal showed vertical ticks. A signal
-// that is constant but for its last bits (tau2 at 13 N m, as in a live run) must draw a flat line.
-TEST(PlotWidget, AConstantSignalDrawsAFlatLine) {
-  UiContext ui(nullptr, 13.0f);
+namespace {
+
+// Draws one plot of `h` (10 s window, 300 px high) into a frame of its own, as the app does
+// (three frames: ImGui lays out late); returns the picture and what the widget reported.
+std::pair<Image, PlotResult> render_plot(UiContext& ui, const History& h, std::span<const PlotSeries> series,
+                                         double min_span = 0) {
   Framebuffer fb(kW, kH);
-  History h(60000);
-  Sample s;
-  for (int i = 0; i <= 10000; ++i) {  // 10 s at 1 kHz into a ~500-pixel plot: decimated
-    s.t = 0.001 * i;
-    s.u.tau.y() = i % 3 == 0 ? 13.0 : std::nextafter(13.0f, 14.0f);
-    h.push(s);
-  }
-  const ImU32 color = IM_COL32(80, 220, 120, 255);
-  const PlotSeries series[] = {{"tau2", kTau2, color}};
   PlotResult r;
   for (int frame = 0; frame < 3; ++frame) {
     ui.new_frame(kW, kH, 1.0 / 60, true);
@@ -334,8 +326,8 @@ TEST(PlotWidget, AConstantSignalDrawsAFlatLine) {
     o.t_end = 10.0;
     o.window = 10.0;
     o.height = 300;
-    o.min_span = 20;  // a y range set by a livelier curve: the last-bit steps are far below a pixel
-    r = plot_widget("flat", h, series, {}, o);
+    if (min_span > 0) o.min_span = min_span;
+    r = plot_widget("plot", h, series, {}, o);
     ImGui::End();
     fb.bind();
     glClearColor(0, 0, 0, 1);
@@ -343,7 +335,27 @@ TEST(PlotWidget, AConstantSignalDrawsAFlatLine) {
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
-  const Image img = fb.read();
+  return {fb.read(), r};
+}
+
+}  // namespace
+
+// Bug: the min/max decimation emitted coincident points and ImGui's thick polyline drew each
+// (nearly) zero-length segment as a spike, so a constant signal showed vertical ticks. A signal
+// that is constant but for its last bits (tau2 at 13 N m, as in a live run) must draw a flat line.
+TEST(PlotWidget, AConstantSignalDrawsAFlatLine) {
+  UiContext ui(nullptr, 13.0f);
+  History h(60000);
+  Sample s;
+  for (int i = 0; i <= 10000; ++i) {  // 10 s at 1 kHz into a ~500-pixel plot: decimated
+    s.t = 0.001 * i;
+    s.u.tau.y() = i % 3 == 0 ? 13.0 : std::nextafter(13.0f, 14.0f);
+    h.push(s);
+  }
+  const ImU32 color = IM_COL32(80, 220, 120, 255);
+  const PlotSeries series[] = {{"tau2", kTau2, color}};
+  // min_span: a y range set by a livelier curve, so the last-bit steps are far below a pixel.
+  const auto [img, r] = render_plot(ui, h, series, 20);
   // A flat line looks the same in every pixel column: the same rows, the same shades. Spikes
   // and the jagged pattern they make change the profile from column to column.
   std::map<std::vector<int>, int> profiles;
@@ -366,7 +378,6 @@ TEST(PlotWidget, AConstantSignalDrawsAFlatLine) {
 TEST(PlotWidget, MissingSamplesAreAHoleNotALine) {
   UiContext ui(nullptr, 13.0f);
   const auto draw = [&](bool mark_gap) {
-    Framebuffer fb(kW, kH);
     History h(60000);
     Sample s;
     for (int i = 0; i <= 10000; ++i) {
@@ -376,25 +387,7 @@ TEST(PlotWidget, MissingSamplesAreAHoleNotALine) {
       h.push(s, mark_gap && i == 6000);
     }
     const PlotSeries series[] = {{"tau2", kTau2, IM_COL32(80, 220, 120, 255)}};
-    PlotResult r;
-    for (int frame = 0; frame < 3; ++frame) {
-      ui.new_frame(kW, kH, 1.0 / 60, true);
-      ImGui::SetNextWindowPos(ImVec2(0, 0));
-      ImGui::SetNextWindowSize(ImVec2(float(kW), float(kH)));
-      ImGui::Begin("plot", nullptr, ImGuiWindowFlags_NoDecoration);
-      PlotOptions o;
-      o.t_end = 10.0;
-      o.window = 10.0;
-      o.height = 300;
-      r = plot_widget("hole", h, series, {}, o);
-      ImGui::End();
-      fb.bind();
-      glClearColor(0, 0, 0, 1);
-      glClear(GL_COLOR_BUFFER_BIT);
-      ImGui::Render();
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    }
-    const Image img = fb.read();
+    const auto [img, r] = render_plot(ui, h, series);
     // Columns with curve pixels, inside the hole (4.2 .. 5.8 s) and outside it.
     int inside = 0, outside = 0, outside_columns = 0;
     const float x0 = r.frame_min.x, w = r.frame_max.x - r.frame_min.x;
