@@ -37,8 +37,9 @@ namespace sightline::net {
 struct SimBridge::Impl : fdds::DataReaderListener {
   static constexpr int kOrigin = 1;  // our submissions (Session::submit's origin)
 
-  // A state reader that matches is sent our current state at once (as an Update: the same
-  // state as the sample before it), so a client without history sees a paused sim too.
+  // A state reader that matches is sent our current state again (as an Update: the same state
+  // as the sample before it) if no new sample follows within kResendAfterQuiet, so a client
+  // without history sees a paused sim too.
   struct StateWriterListener : fdds::DataWriterListener {
     Impl* impl;
     explicit StateWriterListener(Impl* i) : impl(i) {}
