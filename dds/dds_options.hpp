@@ -38,7 +38,7 @@ struct DdsOptions {
   // Sim side, real time: sleep only until just before the next step is due and busy-wait
   // across it (dds/arrival_predictor.hpp), at most 1/10 of the step period; off (the default):
   // always sleep until woken. The spin took 12-32 us off the SHM median but cost each sim a
-  // third of its CPU, which ten sims on two cores cannot pay (docs/dds.md, Benchmarks).
+  // third more CPU: a quarter of a core across ten sims on two cores (docs/dds.md, Benchmarks).
   bool spin_for_push = false;
 };
 
