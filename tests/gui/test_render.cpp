@@ -79,6 +79,24 @@ SceneShot render_scene(const Sample& s, double arc_radius, OrbitCamera cam) {
   return {fb.read(), r.view_projection(), vp};
 }
 
+// The orbit scene of `sim` with other vehicles around it (--connect with a fleet).
+SceneShot render_with_others(const Simulation& sim, const Scenario& s, std::span<const OtherVehicle> others,
+                             OrbitCamera cam) {
+  Framebuffer fb(kW, kH);
+  SceneRenderer r;
+  SceneInput in;
+  in.vehicle = sim.state();
+  in.target = s.task.target;
+  in.altitude = s.task.altitude;
+  in.arc_radius = 0.9;
+  in.others = others;
+  const Viewport vp{0, 0, kW, kH};
+  cam.frame(s.task.target, s.task.altitude, 0.9, vp.aspect());
+  fb.bind();
+  r.draw(in, cam, vp, kH);
+  return SceneShot{fb.read(), r.view_projection(), vp};
+}
+
 }  // namespace
 
 TEST(SceneRender, B1IsRedFromTheVehicleTowardTheTarget) {
@@ -125,20 +143,8 @@ TEST(SceneRender, OtherVehiclesAreDrawnWithTheirTrails) {
   }
   const OtherVehicle others[] = {{other, trail, {}}};
   const auto shoot = [&](bool with_others) {
-    Framebuffer fb(kW, kH);
-    SceneRenderer r;
-    SceneInput in;
-    in.vehicle = sim.state();
-    in.target = s.task.target;
-    in.altitude = s.task.altitude;
-    in.arc_radius = 0.9;
-    if (with_others) in.others = others;
-    OrbitCamera cam;
-    const Viewport vp{0, 0, kW, kH};
-    cam.frame(s.task.target, s.task.altitude, 0.9, vp.aspect());
-    fb.bind();
-    r.draw(in, cam, vp, kH);
-    return SceneShot{fb.read(), r.view_projection(), vp};
+    return render_with_others(sim, s, with_others ? std::span<const OtherVehicle>(others) : std::span<const OtherVehicle>(),
+                              OrbitCamera{});
   };
   const SceneShot with = shoot(true), without = shoot(false);
   const auto greenish = [](const std::uint8_t* p) { return p[1] > p[0] + 15 && p[1] > p[2] + 5 && p[1] > 60; };
@@ -187,21 +193,9 @@ TEST(SceneRender, AHoleInATrailIsNotDrawnAsAChord) {
     const std::span<const Vec3f> points = variant == 0 ? std::span<const Vec3f>() : std::span<const Vec3f>(trail);
     const OtherVehicle others[] = {
         {other, points, variant == 2 ? std::span<const std::uint8_t>(breaks) : std::span<const std::uint8_t>()}};
-    Framebuffer fb(kW, kH);
-    SceneRenderer r;
-    SceneInput in;
-    in.vehicle = sim.state();
-    in.target = s.task.target;
-    in.altitude = s.task.altitude;
-    in.arc_radius = 0.9;
-    in.others = others;
     OrbitCamera cam;
     cam.pitch_deg = 80;  // from above: the chord lies inside the circle, apart from the arcs
-    const Viewport vp{0, 0, kW, kH};
-    cam.frame(s.task.target, s.task.altitude, 0.9, vp.aspect());
-    fb.bind();
-    r.draw(in, cam, vp, kH);
-    return SceneShot{fb.read(), r.view_projection(), vp};
+    return render_with_others(sim, s, others, cam);
   };
   const SceneShot bare = shoot(0);
   // Points along the middle of the chord from point 50 to 51 where the picture differs from
