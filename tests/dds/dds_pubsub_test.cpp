@@ -332,10 +332,11 @@ TEST(DdsLateJoiner, ALiveClientStartsWithTheCurrentStateAHistoryClientWithTheLas
     ASSERT_TRUE(test::wait_until([&] { return client.first().has_value(); }, milliseconds(20000)));
     const Sample first = *client.first();
     if (history) {
-      // The oldest of the writer's 1000 when the reader matched (the window moves on while it
-      // matches): well over half a second before the client joined.
-      EXPECT_LT(first.seq + 500, joined_seq) << "history starts with the last second";
-      EXPECT_LT(first.stamp_ns, joined_ns - 500'000'000);
+      // The oldest of the writer's 1000 when the reader matched: from before the client joined
+      // (the window moves on while it matches, half a second and more under ThreadSanitizer),
+      // where a live client's first sample is from after it.
+      EXPECT_LT(first.seq + 100, joined_seq) << "history starts with the last second";
+      EXPECT_LT(first.stamp_ns, joined_ns - 100'000'000);
       ASSERT_TRUE(test::wait_until([&] { return client.received() >= 1000; }, milliseconds(20000)));
     } else {
       // A sample of the live stream: produced after the client was created.
