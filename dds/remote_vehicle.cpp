@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
@@ -64,7 +65,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   void connect() {
     part_ = std::make_unique<Participant>(opts_, "client");
     connect_state_readers();
-    ack_reader_ = part_->reader(part_->ack_topic, "sightline_ack_reader", &ack_listener_, kStateReaderMask);
+    ack_reader_ = part_->reader(part_->ack_topic, "sightline_ack_reader", &ack_listener_, kReaderMask);
     command_writer_ = part_->writer(part_->command_topic, "sightline_command_writer", this,
                                     fdds::StatusMask::publication_matched());
   }
@@ -80,7 +81,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     if (opts_.vehicle_id.empty() || opts_.watch_fleet)
       fleet_reader_ = part_->reader(part_->state_topic,
                                     opts_.vehicle_id.empty() ? state_profile() : "sightline_state_reader",
-                                    &fleet_listener_, kStateReaderMask);
+                                    &fleet_listener_, kReaderMask);
   }
 
   // A subscriber in `id`'s partition and the follow reader in it (owner's thread).
@@ -92,7 +93,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     if (!follow_subscriber_ ||
         follow_subscriber_->get_datareader_qos_from_profile(state_profile(), rq) != ReturnCode_t::RETCODE_OK ||
         !(follow_reader_ = follow_subscriber_->create_datareader(part_->state_topic, rq, &follow_listener_,
-                                                                 kStateReaderMask)))
+                                                                 kReaderMask)))
       throw std::runtime_error("DDS: cannot create the sightline/state reader for vehicle '" + id + "'");
   }
 
@@ -224,9 +225,10 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   }
 
   std::vector<FleetMember> take_fleet() {
-    std::lock_guard lock(state_mutex_);
-    std::vector<FleetMember> out = fleet_;
-    for (FleetMember& m : fleet_) m.recent.clear();
+    std::lock_guard lock(state_mutex_);  // (the listener waits meanwhile: move the points, never copy them)
+    std::vector<FleetMember> out;
+    out.reserve(fleet_.size());
+    for (FleetMember& m : fleet_) out.push_back(FleetMember{m.vehicle_id, m.latest, m.received, std::exchange(m.recent, {})});
     return out;
   }
 
@@ -246,7 +248,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
       received_.store(0, std::memory_order_release);
     }
     if (part_ && id.empty() && !fleet_reader_)  // following everyone: the fleet reader feeds the ring
-      fleet_reader_ = part_->reader(part_->state_topic, state_profile(), &fleet_listener_, kStateReaderMask);
+      fleet_reader_ = part_->reader(part_->state_topic, state_profile(), &fleet_listener_, kReaderMask);
     if (part_ && !id.empty()) {
       if (fleet_reader_ && !opts_.watch_fleet) {  // it fed the ring while following everyone
         abandon_.store(true, std::memory_order_release);
@@ -445,7 +447,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   }
 
   // Data and matches: what every reader's listener here takes.
-  static inline const fdds::StatusMask kStateReaderMask =
+  static inline const fdds::StatusMask kReaderMask =
       fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
   static constexpr std::size_t kMaxAcks = 1024;
   static constexpr std::size_t kMaxAnswered = 1024;
