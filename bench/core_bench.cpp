@@ -50,6 +50,33 @@ BENCHMARK(BM_Rk4Step_LevelGeneric);
 BENCHMARK(BM_Rk4Step_Attract);
 BENCHMARK(BM_Rk4Step_LeeSe3);
 
+// One Simulation::step in the README's wind (scenarios/wind.yaml): RK4 with the law, and a
+// stateful law's own state, at every stage, plus the sample the step publishes. Budget (issue
+// 16): vnhc-station <= 5 us, its roll command's two derivatives through AutoDiff.
+void simulation_step_with(benchmark::State& st, LawKind law) {
+  Scenario s = builtin_scenario("orbit");
+  choose_law(s, law);
+  s.disturbance.wind = Vec3(0.3, 0, 0);
+  s.disturbance.gust_amplitude = Vec3(0, 0.2, 0);
+  s.disturbance.gust_period = 4.0;
+  s.sim.duration = 1e6;
+  Simulation sim(s);
+  std::int64_t n = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(sim.step());
+    if (++n == 20000) {  // 20 s: a law that drifts in wind stays inside the regular set
+      st.PauseTiming();
+      sim.reset(s);
+      n = 0;
+      st.ResumeTiming();
+    }
+  }
+}
+void BM_SimulationStep_Attract(benchmark::State& st) { simulation_step_with(st, LawKind::VnhcAttract); }
+void BM_SimulationStep_Station(benchmark::State& st) { simulation_step_with(st, LawKind::VnhcStation); }
+BENCHMARK(BM_SimulationStep_Attract);
+BENCHMARK(BM_SimulationStep_Station);
+
 void BM_GenericSolve(benchmark::State& st) {
   const Scenario s = builtin_scenario("vertical-kick");
   const KinematicState<double> x = to_kinematic(initial_state(s));

@@ -4,6 +4,7 @@ add_library(sightline_core STATIC
   csv.cpp
   laws.cpp
   lee_se3.cpp
+  vnhc_station.cpp
   gains.cpp
   comparison.cpp
   metrics.cpp

@@ -1,5 +1,6 @@
 #include "core/gains.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -28,26 +29,17 @@ std::string describe_gains(LawKind law, const Gains& g) {
   return out;
 }
 
-Gains default_gains(LawKind law) {
-  Gains g;  // the paper's k = 0 and the defaults of the other laws' gains
-  switch (law) {
-    case LawKind::Vnhc:
-    case LawKind::VnhcGeneric:
-    case LawKind::LeeSe3: break;
-    case LawKind::VnhcLevel:
-    case LawKind::VnhcLevelGeneric:
-      // The roll output critically damped at 5 rad/s; the paper's residuals at 5 1/s.
-      g.k_z = g.k_yaw = g.k_pitch = 5.0;
-      g.k_roll = g.lambda_roll = 5.0;
-      break;
-    case LawKind::VnhcAttract:
-      // Every output obeys y'' + 8 y' + 16 y = 0: a double pole at -4.
-      g.k_z = g.k_yaw = g.k_pitch = g.k_roll = 4.0;
-      g.lambda_z = g.lambda_yaw = g.lambda_pitch = g.lambda_roll = 4.0;
-      break;
+bool law_uses(LawKind law, const GainSpec& g) {
+  const std::string_view keys = law_spec(law).gains;
+  for (std::size_t at = 0; at < keys.size();) {
+    const std::size_t end = std::min(keys.find(' ', at), keys.size());
+    if (keys.substr(at, end - at) == g.key) return true;
+    at = end + 1;
   }
-  return g;
+  return false;
 }
+
+Gains default_gains(LawKind law) { return law_spec(law).defaults(); }
 
 Gains gains_for_law(LawKind law, const Gains& g, GainMask given) {
   Gains out = default_gains(law);

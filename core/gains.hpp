@@ -5,7 +5,6 @@
 
 #include <cstdint>
 #include <optional>
-#include <span>
 #include <string>
 #include <string_view>
 
@@ -22,38 +21,31 @@ struct GainSpec {
   double Gains::*field;
   std::string_view meaning;
   GainUnit unit;
-  std::uint32_t laws;  // bit (1 << LawKind) for each law that uses it
 };
 
-constexpr std::uint32_t law_bit(LawKind k) { return 1u << static_cast<unsigned>(k); }
-
-namespace detail {
-constexpr std::uint32_t kVnhcAll = law_bit(LawKind::Vnhc) | law_bit(LawKind::VnhcGeneric) |
-                                   law_bit(LawKind::VnhcLevel) | law_bit(LawKind::VnhcLevelGeneric) |
-                                   law_bit(LawKind::VnhcAttract);
-constexpr std::uint32_t kRollLaws =
-    law_bit(LawKind::VnhcLevel) | law_bit(LawKind::VnhcLevelGeneric) | law_bit(LawKind::VnhcAttract);
-constexpr std::uint32_t kAttract = law_bit(LawKind::VnhcAttract);
-constexpr std::uint32_t kLee = law_bit(LawKind::LeeSe3);
-}  // namespace detail
-
+// Which laws use a gain is said once, in each law's row (LawSpec::gains, core/laws.cpp).
 inline constexpr GainSpec kGainSpecs[] = {
-    {"k_z", &Gains::k_z, "altitude residual damping", GainUnit::PerSecond, detail::kVnhcAll},
-    {"k_yaw", &Gains::k_yaw, "yaw residual damping", GainUnit::PerSecond, detail::kVnhcAll},
-    {"k_pitch", &Gains::k_pitch, "pitch residual damping", GainUnit::PerSecond, detail::kVnhcAll},
-    {"k_roll", &Gains::k_roll, "level-horizon residual damping", GainUnit::PerSecond, detail::kRollLaws},
-    {"lambda_z", &Gains::lambda_z, "altitude error rate in mu = y' + lambda y", GainUnit::PerSecond, detail::kAttract},
-    {"lambda_yaw", &Gains::lambda_yaw, "yaw line-of-sight error rate", GainUnit::PerSecond, detail::kAttract},
-    {"lambda_pitch", &Gains::lambda_pitch, "pitch line-of-sight error rate", GainUnit::PerSecond, detail::kAttract},
-    {"lambda_roll", &Gains::lambda_roll, "horizon tilt rate in mu_roll = s2' + lambda s2", GainUnit::PerSecond, detail::kRollLaws},
-    {"k_position", &Gains::k_position, "position stiffness, per unit mass", GainUnit::PerSecondSquared, detail::kLee},
-    {"k_velocity", &Gains::k_velocity, "velocity damping, per unit mass", GainUnit::PerSecond, detail::kLee},
-    {"k_attitude", &Gains::k_attitude, "attitude stiffness, per unit inertia", GainUnit::PerSecondSquared, detail::kLee},
-    {"k_rate", &Gains::k_rate, "body-rate damping, per unit inertia", GainUnit::PerSecond, detail::kLee},
+    {"k_z", &Gains::k_z, "altitude residual damping", GainUnit::PerSecond},
+    {"k_yaw", &Gains::k_yaw, "yaw residual damping", GainUnit::PerSecond},
+    {"k_pitch", &Gains::k_pitch, "pitch residual damping", GainUnit::PerSecond},
+    {"k_roll", &Gains::k_roll, "level-horizon residual damping", GainUnit::PerSecond},
+    {"lambda_z", &Gains::lambda_z, "altitude error rate in mu = y' + lambda y", GainUnit::PerSecond},
+    {"lambda_yaw", &Gains::lambda_yaw, "yaw line-of-sight error rate", GainUnit::PerSecond},
+    {"lambda_pitch", &Gains::lambda_pitch, "pitch line-of-sight error rate", GainUnit::PerSecond},
+    {"lambda_roll", &Gains::lambda_roll, "horizon tilt rate in mu_roll = s2' + lambda s2", GainUnit::PerSecond},
+    {"k_position", &Gains::k_position, "position stiffness, per unit mass", GainUnit::PerSecondSquared},
+    {"k_velocity", &Gains::k_velocity, "velocity damping, per unit mass", GainUnit::PerSecond},
+    {"k_attitude", &Gains::k_attitude, "attitude stiffness, per unit inertia", GainUnit::PerSecondSquared},
+    {"k_rate", &Gains::k_rate, "body-rate damping, per unit inertia", GainUnit::PerSecond},
+    {"observer_bandwidth", &Gains::observer_bandwidth, "force observer error poles at (s + this)^5",
+     GainUnit::PerSecond},
+    {"radius_bandwidth", &Gains::radius_bandwidth, "orbit-radius loop poles at (s + this)^3", GainUnit::PerSecond},
+    {"momentum_rate", &Gains::momentum_rate, "angular momentum r^2 theta' follows its command at this rate",
+     GainUnit::PerSecond},
 };
 inline constexpr int kGainCount = int(std::size(kGainSpecs));
 
-constexpr bool law_uses(LawKind law, const GainSpec& g) { return (g.laws & law_bit(law)) != 0; }
+bool law_uses(LawKind law, const GainSpec& g);  // g.key is in the law's row
 std::string_view unit_text(GainUnit u);  // "1/s", "1/s^2"
 std::string cli_flag(const GainSpec& g);  // "--k-roll"
 const GainSpec* find_gain(std::string_view key);

@@ -1,6 +1,7 @@
 // RK4 for the closed loop. The law is called at every stage, so RK4 integrates the
 // closed-loop vector field; a sampled-data (zero-order hold) model is obtained by passing a
-// law that returns a held value. The attitude is integrated as a quaternion and
+// law that returns a held value. A law with a state of its own (an observer, an integrator)
+// has it integrated in the same stages. The attitude is integrated as a quaternion and
 // re-normalised after every step, which keeps R on SO(3) to round-off.
 #pragma once
 
@@ -18,12 +19,10 @@ struct Derivative {
   Vec3 omega;
 };
 
-template <class Law, class Force>
-Derivative derivative(const State& x, double t, const VehicleParams& vp, Law& law, Force& force) {
-  const KinematicState<double> k{x.p, x.v, x.q.normalized().toRotationMatrix(), x.omega};
-  const Inputs u = law(k, t);
+inline Derivative plant_derivative(const State& x, const KinematicState<double>& k, const Inputs& u,
+                                   const Vec3& force, const VehicleParams& vp) {
   const Quat qd = x.q * Quat(0.0, x.omega.x(), x.omega.y(), x.omega.z());  // q' = q (x) (0, Omega) / 2
-  return {x.v, linear_acceleration<double>(k.R.col(2), u.f, vp) + force(t) / vp.mass,
+  return {x.v, linear_acceleration<double>(k.R.col(2), u.f, vp) + force / vp.mass,
           0.5 * Eigen::Vector4d(qd.w(), qd.x(), qd.y(), qd.z()),
           angular_acceleration<double>(x.omega, u.tau, vp)};
 }
@@ -43,26 +42,45 @@ inline bool finite(const State& x) {
 
 }  // namespace detail
 
-// One RK4 step of length dt from time t, with inputs law(KinematicState, t) -> Inputs at every
-// stage and an external world-frame force force(t) -> Vec3 that the law does not see.
-// Returns false (and leaves x untouched) if any value became non-finite, so a singular law
-// never writes NaN into the state.
-template <class Law, class Force>
-bool rk4_step(State& x, double t, double dt, const VehicleParams& vp, Law&& law, Force&& force) {
+// One RK4 step of length dt from time t for a law with a state z of its own:
+// law(KinematicState, z, t, z_dot) -> Inputs at every stage, which also sets z_dot, the
+// derivative of the law's state there; an external world-frame force force(t) -> Vec3 that the
+// law does not see. Returns false (and leaves x and z untouched) if any value became
+// non-finite, so a singular law never writes NaN into the state.
+template <int N, class Law, class Force>
+bool rk4_step(State& x, Eigen::Matrix<double, N, 1>& z, double t, double dt, const VehicleParams& vp,
+              Law&& law, Force&& force) {
   using detail::advance;
+  using Z = Eigen::Matrix<double, N, 1>;
+  const auto stage = [&](const State& xs, const Z& zs, double ts, Z& z_dot) {
+    const KinematicState<double> k{xs.p, xs.v, xs.q.normalized().toRotationMatrix(), xs.omega};
+    return detail::plant_derivative(xs, k, law(k, zs, ts, z_dot), force(ts), vp);
+  };
   const double h = 0.5 * dt;
-  const detail::Derivative k1 = detail::derivative(x, t, vp, law, force);
-  const detail::Derivative k2 = detail::derivative(advance(x, k1, h), t + h, vp, law, force);
-  const detail::Derivative k3 = detail::derivative(advance(x, k2, h), t + h, vp, law, force);
-  const detail::Derivative k4 = detail::derivative(advance(x, k3, dt), t + dt, vp, law, force);
+  Z z1, z2, z3, z4;
+  const detail::Derivative k1 = stage(x, z, t, z1);
+  const detail::Derivative k2 = stage(advance(x, k1, h), z + h * z1, t + h, z2);
+  const detail::Derivative k3 = stage(advance(x, k2, h), z + h * z2, t + h, z3);
+  const detail::Derivative k4 = stage(advance(x, k3, dt), z + dt * z3, t + dt, z4);
   detail::Derivative sum{k1.p + 2 * k2.p + 2 * k3.p + k4.p, k1.v + 2 * k2.v + 2 * k3.v + k4.v,
                          k1.q + 2 * k2.q + 2 * k3.q + k4.q,
                          k1.omega + 2 * k2.omega + 2 * k3.omega + k4.omega};
   State y = advance(x, sum, dt / 6.0);
-  if (!detail::finite(y) || y.q.squaredNorm() == 0.0) return false;
+  const Z zy = z + (dt / 6.0) * (z1 + 2 * z2 + 2 * z3 + z4);
+  if (!detail::finite(y) || y.q.squaredNorm() == 0.0 || !zy.allFinite()) return false;
   y.q.normalize();  // projection back onto the unit sphere, i.e. R back onto SO(3)
   x = y;
+  z = zy;
   return true;
+}
+
+// The same for a law of (KinematicState, t) alone: law(k, t) -> Inputs.
+template <class Law, class Force>
+bool rk4_step(State& x, double t, double dt, const VehicleParams& vp, Law&& law, Force&& force) {
+  Eigen::Matrix<double, 0, 1> no_state;
+  return rk4_step(
+      x, no_state, t, dt, vp,
+      [&](const KinematicState<double>& k, const auto&, double ts, auto&) { return law(k, ts); }, force);
 }
 
 // The autonomous case: a law of the state alone and no external force.

@@ -3,53 +3,12 @@
 #include "core/lee_se3.hpp"
 #include "core/pointing_task.hpp"
 #include "core/vc_solver.hpp"
+#include "core/vnhc_station.hpp"
+
+#include <algorithm>
+#include <stdexcept>
 
 namespace sightline {
-
-std::optional<LawKind> parse_law(std::string_view name) {
-  for (LawKind k : kAllLaws)
-    if (law_name(k) == name) return k;
-  return std::nullopt;
-}
-
-std::string law_list() {
-  std::string out;
-  for (LawKind k : kAllLaws) out += (out.empty() ? "" : ", ") + std::string(law_name(k));
-  return out;
-}
-
-std::string_view law_name(LawKind law) {
-  switch (law) {
-    case LawKind::Vnhc: return "vnhc";
-    case LawKind::VnhcGeneric: return "vnhc-generic";
-    case LawKind::VnhcLevel: return "vnhc-level";
-    case LawKind::VnhcLevelGeneric: return "vnhc-level-generic";
-    case LawKind::VnhcAttract: return "vnhc-attract";
-    case LawKind::LeeSe3: return "lee-se3";
-  }
-  return "?";
-}
-
-bool stabilizes_zero_dynamics(LawKind law) { return law != LawKind::Vnhc && law != LawKind::VnhcGeneric; }
-
-std::string_view law_summary(LawKind law) {
-  switch (law) {
-    case LawKind::Vnhc:
-    case LawKind::VnhcGeneric:
-      return "the paper's law: tau1 = 0 leaves the roll about b1 free (unstable zero dynamics); "
-             "rates damped, errors stay, horizontal motion free";
-    case LawKind::VnhcLevel:
-    case LawKind::VnhcLevelGeneric:
-      return "roll held level through tau1 (the unstable zero dynamics stabilized); rates damped, errors "
-             "stay, horizontal motion free";
-    case LawKind::VnhcAttract:
-      return "errors converge (configuration level), roll held level through tau1; horizontal motion free";
-    case LawKind::LeeSe3:
-      return "tracks the orbit as a position reference (position regulated); b1 on the line of sight "
-             "only on the orbit";
-  }
-  return "";
-}
 
 // Derivation (v_i = b_i'v, s_i = e3'b_i, rho = |p - p*|, rho' = p_hat'v, b_i' = (R Omega) x b_i):
 //   v2' = Omega1 v3 - Omega3 v1 - g s2
@@ -134,16 +93,130 @@ Inputs vnhc_attract(const KinematicState<double>& x, const LawContext& c, double
   return s.u;
 }
 
-Inputs compute_inputs(LawKind law, const KinematicState<double>& x, const LawContext& c, double t) {
-  switch (law) {
-    case LawKind::Vnhc: return vnhc_closed_form(x, c);
-    case LawKind::VnhcGeneric: return vnhc_generic(x, c);
-    case LawKind::VnhcLevel: return vnhc_level_closed_form(x, c);
-    case LawKind::VnhcLevelGeneric: return vnhc_level_generic(x, c);
-    case LawKind::VnhcAttract: return vnhc_attract(x, c);
-    case LawKind::LeeSe3: return lee_se3(x, c.vehicle, c.task, c.gains, c.reference, t);
-  }
-  return vnhc_closed_form(x, c);
+namespace {
+
+// The stateless laws in the table's form.
+template <Inputs (*F)(const KinematicState<double>&, const LawContext&, double*)>
+Inputs solver_row(const KinematicState<double>& x, const LawState&, const LawContext& c, double,
+                  LawReport* report) {
+  return F(x, c, report ? &report->cond : nullptr);
+}
+template <Inputs (*F)(const KinematicState<double>&, const LawContext&)>
+Inputs closed_form_row(const KinematicState<double>& x, const LawState&, const LawContext& c, double,
+                       LawReport*) {
+  return F(x, c);
+}
+Inputs lee_se3_row(const KinematicState<double>& x, const LawState&, const LawContext& c, double t,
+                   LawReport*) {
+  return lee_se3(x, c.vehicle, c.task, c.gains, c.reference, t);
+}
+
+Gains paper_gains() { return Gains{}; }  // k = 0 on the paper's residuals
+Gains level_gains() {
+  // The roll output critically damped at 5 rad/s; the paper's residuals at 5 1/s.
+  Gains g;
+  g.k_z = g.k_yaw = g.k_pitch = 5.0;
+  g.k_roll = g.lambda_roll = 5.0;
+  return g;
+}
+Gains attract_gains() {
+  // Every output obeys y'' + 8 y' + 16 y = 0: a double pole at -4.
+  Gains g;
+  g.k_z = g.k_yaw = g.k_pitch = g.k_roll = 4.0;
+  g.lambda_z = g.lambda_yaw = g.lambda_pitch = g.lambda_roll = 4.0;
+  return g;
+}
+
+constexpr std::string_view kPaperGains = "k_z k_yaw k_pitch";
+constexpr std::string_view kLevelGains = "k_z k_yaw k_pitch k_roll lambda_roll";
+constexpr std::string_view kAttractGains =
+    "k_z k_yaw k_pitch k_roll lambda_z lambda_yaw lambda_pitch lambda_roll";
+
+constexpr LawSpec kLawSpecs[] = {
+    {LawKind::Vnhc, "vnhc",
+     "the paper's law: tau1 = 0 leaves the roll about b1 free (unstable zero dynamics); rates damped, "
+     "errors stay, horizontal motion free",
+     false, kPaperGains, paper_gains, 0, closed_form_row<vnhc_closed_form>, nullptr, nullptr},
+    {LawKind::VnhcGeneric, "vnhc-generic",
+     "the paper's law: tau1 = 0 leaves the roll about b1 free (unstable zero dynamics); rates damped, "
+     "errors stay, horizontal motion free",
+     false, kPaperGains, paper_gains, 0, solver_row<vnhc_generic>, nullptr, nullptr},
+    {LawKind::VnhcLevel, "vnhc-level",
+     "roll held level through tau1 (the unstable zero dynamics stabilized); rates damped, errors stay, "
+     "horizontal motion free",
+     true, kLevelGains, level_gains, 0, closed_form_row<vnhc_level_closed_form>, nullptr, nullptr},
+    {LawKind::VnhcLevelGeneric, "vnhc-level-generic",
+     "roll held level through tau1 (the unstable zero dynamics stabilized); rates damped, errors stay, "
+     "horizontal motion free",
+     true, kLevelGains, level_gains, 0, solver_row<vnhc_level_generic>, nullptr, nullptr},
+    {LawKind::VnhcAttract, "vnhc-attract",
+     "errors converge (configuration level), roll held level through tau1; horizontal motion free",
+     true, kAttractGains, attract_gains, 0, solver_row<vnhc_attract>, nullptr, nullptr},
+    {LawKind::LeeSe3, "lee-se3",
+     "tracks the orbit as a position reference (position regulated); b1 on the line of sight only on "
+     "the orbit",
+     true, "k_position k_velocity k_attitude k_rate", paper_gains, 0, lee_se3_row, nullptr, nullptr},
+    {LawKind::VnhcStation, "vnhc-station",
+     "estimates the unseen force; errors converge with it cancelled; the orbit radius held through the "
+     "roll about b1",
+     true, kStationGains, station_gains, kStationStateSize, vnhc_station, station_initial_state,
+     station_state_rate},
+};
+static_assert(std::size(kLawSpecs) == std::size(kAllLaws));
+
+constexpr bool table_in_enum_order() {
+  for (std::size_t i = 0; i < std::size(kLawSpecs); ++i)
+    if (kLawSpecs[i].kind != kAllLaws[i] || static_cast<std::size_t>(kAllLaws[i]) != i) return false;
+  return true;
+}
+static_assert(table_in_enum_order(), "kLawSpecs and kAllLaws list the laws in LawKind order");
+static_assert(std::ranges::all_of(kLawSpecs, [](const LawSpec& s) {
+  return s.state_size >= 0 && s.state_size <= kMaxLawState &&
+         (s.state_size == 0) == (s.initial_state == nullptr && s.state_rate == nullptr);
+}));
+
+}  // namespace
+
+std::span<const LawSpec> law_specs() { return kLawSpecs; }
+const LawSpec& law_spec(LawKind law) { return kLawSpecs[static_cast<std::size_t>(law)]; }
+
+std::optional<LawKind> parse_law(std::string_view name) {
+  for (const LawSpec& s : kLawSpecs)
+    if (s.name == name) return s.kind;
+  return std::nullopt;
+}
+
+std::string law_list() {
+  std::string out;
+  for (const LawSpec& s : kLawSpecs) out += (out.empty() ? "" : ", ") + std::string(s.name);
+  return out;
+}
+
+std::string_view law_name(LawKind law) { return law_spec(law).name; }
+bool stabilizes_zero_dynamics(LawKind law) { return law_spec(law).stabilizes_zero_dynamics; }
+std::string_view law_summary(LawKind law) { return law_spec(law).summary; }
+bool law_has_state(LawKind law) { return law_spec(law).state_size > 0; }
+
+LawState initial_law_state(LawKind law, const KinematicState<double>& x, const LawContext& c) {
+  LawState z = LawState::Zero();
+  if (const auto init = law_spec(law).initial_state) init(x, c, z);
+  return z;
+}
+
+std::string describe_law_limits(std::uint32_t flags) {
+  std::string out;
+  const auto add = [&](std::string_view s) { out += (out.empty() ? "" : "; ") + std::string(s); };
+  if (flags & kRollSaturated) add("roll command at its limit (crosswind too strong to hold the orbit)");
+  if (flags & kMomentumFloor) add("radius loop at its floor (outward wind too strong to hold the orbit)");
+  if (flags & kEstimateClipped) add("force estimate clipped (observer peaking, or a wind beyond its bound)");
+  return out;
+}
+
+Inputs compute_inputs(LawKind law, const KinematicState<double>& x, const LawContext& c, double t,
+                      const LawState* z, LawReport* report) {
+  const LawSpec& s = law_spec(law);
+  if (z) return s.compute(x, *z, c, t, report);
+  return s.compute(x, initial_law_state(law, x, c), c, t, report);
 }
 
 }  // namespace sightline

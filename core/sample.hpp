@@ -26,6 +26,11 @@ struct Sample {
   Inputs u;  // what the law commands at x (the held input in sampled-data mode)
   Metrics m;
   std::uint32_t regularity = kRegular;  // RegularityFlag bits
+  // The law's own state (LawSpec::state_size entries; zero for a law without one), the force it
+  // believes acts on the vehicle [N] (0 without an observer) and where it is at a limit.
+  LawState law_state = LawState::Zero();
+  Vec3 wind_estimate = Vec3::Zero();
+  std::uint32_t law_limits = kLawWithinLimits;  // LawLimitFlag bits
 
   // The settings in force.
   LawKind law = LawKind::Vnhc;

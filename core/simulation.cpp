@@ -13,6 +13,7 @@ void Simulation::reset(Scenario s) {
   scenario_ = std::move(s);
   x_ = initial_state(scenario_);
   reference_ = orbit_reference_through(x_, scenario_.task);
+  z_ = initial_law_state(scenario_.sim.law, to_kinematic(x_), context());
   steps_ = 0;
   next_control_step_ = 0;
   refresh_sample();
@@ -31,12 +32,23 @@ void Simulation::refresh_sample() {
   s.x = x_;
   s.m = evaluate_metrics(k, c.vehicle, c.task);
   const bool sampled = scenario_.sim.control_period > 0;
+  const LawSpec& law = law_spec(scenario_.sim.law);
+  LawReport report;
   if (sampled && steps_ >= next_control_step_) {
-    held_ = compute_inputs(scenario_.sim.law, k, c, s.t);
+    held_ = law.compute(k, z_, c, s.t, &report);
+    held_report_ = report;
     next_control_step_ = steps_ + std::uint64_t(std::max<long long>(
                                       1, std::llround(scenario_.sim.control_period / scenario_.sim.dt)));
   }
-  s.u = sampled ? held_ : compute_inputs(scenario_.sim.law, k, c, s.t);
+  if (sampled) {
+    s.u = held_;
+    report = held_report_;
+  } else {
+    s.u = law.compute(k, z_, c, s.t, &report);
+  }
+  s.law_state = z_;
+  s.wind_estimate = report.wind_estimate;
+  s.law_limits = report.limits;
   s.gains = c.gains;
   s.task = c.task;
   s.law = scenario_.sim.law;
@@ -49,21 +61,34 @@ void Simulation::refresh_sample() {
 bool Simulation::step() {
   if (!sample_.regular()) return false;
   const LawContext c = context();
-  const LawKind law = scenario_.sim.law;
+  const LawSpec& law = law_spec(scenario_.sim.law);
   const Disturbance& wind = scenario_.disturbance;
   const auto force = [&](double t) { return wind.at(t); };
   const double t0 = time(), dt = scenario_.sim.dt;
-  const bool ok =
-      scenario_.sim.control_period > 0
-          ? rk4_step(x_, t0, dt, c.vehicle, [&](const KinematicState<double>&, double) { return held_; }, force)
-          : rk4_step(x_, t0, dt, c.vehicle, [&, first = true](const KinematicState<double>& k, double t) mutable {
-              // Stage 1 is the current state, whose input the sample already holds.
-              if (first) {
-                first = false;
-                return sample_.u;
-              }
-              return compute_inputs(law, k, c, t);
-            }, force);
+  const bool sampled = scenario_.sim.control_period > 0;
+  // The input at a stage: the held one, or the law's. Stage 1 is the current state, whose
+  // input the sample already holds.
+  auto input = [&, first = true](const KinematicState<double>& k, const LawState& z, double t) mutable {
+    if (sampled) return held_;
+    if (first) {
+      first = false;
+      return sample_.u;
+    }
+    return law.compute(k, z, c, t, nullptr);
+  };
+  bool ok;
+  if (law.state_size == 0) {
+    ok = rk4_step(x_, t0, dt, c.vehicle, [&](const KinematicState<double>& k, double t) { return input(k, z_, t); },
+                  force);
+  } else {
+    ok = rk4_step(x_, z_, t0, dt, c.vehicle,
+                  [&](const KinematicState<double>& k, const LawState& z, double t, LawState& z_dot) {
+                    const Inputs u = input(k, z, t);
+                    law.state_rate(k, z, u, c, z_dot);
+                    return u;
+                  },
+                  force);
+  }
   if (!ok) {
     sample_.regularity |= kNonFinite;
     return false;
@@ -86,6 +111,7 @@ void Simulation::set_task(const Task& t) {
 }
 
 void Simulation::set_law(LawKind law) {
+  if (law != scenario_.sim.law) z_ = initial_law_state(law, to_kinematic(x_), context());
   scenario_.sim.law = law;
   next_control_step_ = steps_;
   refresh_sample();

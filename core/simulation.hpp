@@ -17,6 +17,7 @@ class Simulation {
 
   const Scenario& scenario() const { return scenario_; }
   const State& state() const { return x_; }
+  const LawState& law_state() const { return z_; }  // the law's own state (zero if it has none)
   double time() const { return double(steps_) * scenario_.sim.dt; }
   std::uint64_t steps() const { return steps_; }
   std::uint64_t total_steps() const;  // duration / dt, rounded
@@ -31,7 +32,7 @@ class Simulation {
 
   void set_gains(const Gains& g);  // caller validated (gains_problem)
   void set_task(const Task& t);    // caller validated (task_problem)
-  void set_law(LawKind law);
+  void set_law(LawKind law);  // a law with a state starts it afresh at the current state
   void apply_kick(const Kick& k);
   void set_disturbance(const Disturbance& d);  // caller validated (disturbance_problem)
   void reset(Scenario s);          // validates; throws ConfigError
@@ -42,10 +43,12 @@ class Simulation {
 
   Scenario scenario_;
   State x_;
+  LawState z_ = LawState::Zero();
   OrbitReference reference_;          // lee-se3's orbit, through the initial state
   std::uint64_t steps_ = 0;
   Sample sample_;
   Inputs held_;                       // sampled-data mode: the input being held
+  LawReport held_report_;             // and what the law said with it
   std::uint64_t next_control_step_ = 0;
 };
 

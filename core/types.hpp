@@ -47,6 +47,13 @@ struct Gains {
   double k_velocity = 4.0;
   double k_attitude = 64.0;
   double k_rate = 16.0;
+  // vnhc-station (its inner loop uses the k_* and lambda_* above as vnhc-attract does).
+  // The force observer's error poles sit at (s + observer_bandwidth)^5 [1/s].
+  double observer_bandwidth = 40.0;
+  // The orbit-radius loop with integral action: poles at (s + radius_bandwidth)^3 [1/s].
+  double radius_bandwidth = 1.5;
+  // The angular momentum L = r^2 theta' follows its command: (L - L_d)' = -momentum_rate (L - L_d) [1/s].
+  double momentum_rate = 3.0;
   friend bool operator==(const Gains&, const Gains&) = default;
 };
 

@@ -77,11 +77,12 @@ inline void assign_input(Inputs& u, InputChannel c, double value) {
 
 }  // namespace detail
 
-// Solves A u = -G - diag(k) mu for the task's selected inputs at state x.
+// mu, G and A of the task at state x (the inputs not yet solved for). `drift_acceleration`, if
+// given, is added to v' along the drift: a force the law accounts for (vnhc-station's estimate).
 template <class TaskT>
-VcSolution<TaskT::kResiduals> solve_virtual_constraint(
-    const TaskT& task, const KinematicState<double>& x, const VehicleParams& vp,
-    const Eigen::Matrix<double, TaskT::kResiduals, 1>& k) {
+VcSolution<TaskT::kResiduals> linearize_virtual_constraint(const TaskT& task, const KinematicState<double>& x,
+                                                           const VehicleParams& vp,
+                                                           const Vec3* drift_acceleration = nullptr) {
   constexpr int M = TaskT::kResiduals;
   static_assert(M >= 1 && M <= 4 && int(TaskT::kInputs.size()) == M,
                 "a task selects as many inputs as it has residuals (at most 4)");
@@ -91,6 +92,7 @@ VcSolution<TaskT::kResiduals> solve_virtual_constraint(
   // Tangent 0: the drift (unselected inputs are zero); tangents 1..M: input directions.
   Eigen::Matrix<double, detail::kFlat, M + 1> dirs;
   dirs.col(0) = detail::flatten(vector_field<double>(x, vp, 0.0, Vec3::Zero()));
+  if (drift_acceleration) dirs.col(0).template segment<3>(3) += *drift_acceleration;
   for (int j = 0; j < M; ++j) dirs.col(j + 1) = detail::input_direction(TaskT::kInputs[j], x, vp);
 
   const detail::Flat flat = detail::flatten(x);
@@ -107,7 +109,12 @@ VcSolution<TaskT::kResiduals> solve_virtual_constraint(
     s.G(a) = mu(a).derivatives()(0);
     s.A.row(a) = mu(a).derivatives().template tail<M>().transpose();
   }
+  return s;
+}
 
+// Solves A u = -G - diag(k) mu for the task's selected inputs, with mu, G and A of s.
+template <class TaskT, int M = TaskT::kResiduals>
+void solve_linearized(VcSolution<M>& s, const VehicleParams& vp, const Eigen::Matrix<double, M, 1>& k) {
   // Solvability from the condition number, not the determinant (which scales with 1/(m J2 J3)
   // and under- or overflows on units alone). The condition number is taken with A's columns in
   // the inputs' natural units (f/m, tau_i/J_i), so it does not depend on the vehicle's units
@@ -117,7 +124,6 @@ VcSolution<TaskT::kResiduals> solve_virtual_constraint(
   const auto unsolvable = [&] {
     s.cond = std::numeric_limits<double>::infinity();
     for (int j = 0; j < M; ++j) detail::assign_input(s.u, TaskT::kInputs[j], nan);
-    return s;
   };
   Eigen::Matrix<double, M, 1> unit;
   for (int j = 0; j < M; ++j) unit(j) = detail::natural_unit(TaskT::kInputs[j], vp);
@@ -132,6 +138,15 @@ VcSolution<TaskT::kResiduals> solve_virtual_constraint(
   // A = scaled diag(1/unit), so A u = r is solved as u = unit .* (scaled^-1 r).
   const Eigen::Matrix<double, M, 1> u = unit.cwiseProduct(inv * (-s.G - k.cwiseProduct(s.mu)));
   for (int j = 0; j < M; ++j) detail::assign_input(s.u, TaskT::kInputs[j], u(j));
+}
+
+// Solves A u = -G - diag(k) mu for the task's selected inputs at state x.
+template <class TaskT>
+VcSolution<TaskT::kResiduals> solve_virtual_constraint(
+    const TaskT& task, const KinematicState<double>& x, const VehicleParams& vp,
+    const Eigen::Matrix<double, TaskT::kResiduals, 1>& k) {
+  VcSolution<TaskT::kResiduals> s = linearize_virtual_constraint(task, x, vp);
+  solve_linearized<TaskT>(s, vp, k);
   return s;
 }
 

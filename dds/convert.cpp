@@ -1,5 +1,6 @@
 #include "dds/convert.hpp"
 
+#include <algorithm>
 #include <exception>
 
 #include <fmt/format.h>
@@ -30,12 +31,16 @@ wire::Gains gains(const Gains& g) {
   w.k_velocity(g.k_velocity);
   w.k_attitude(g.k_attitude);
   w.k_rate(g.k_rate);
+  w.observer_bandwidth(g.observer_bandwidth);
+  w.radius_bandwidth(g.radius_bandwidth);
+  w.momentum_rate(g.momentum_rate);
   return w;
 }
 Gains gains(const wire::Gains& w) {
   return {w.k_z(),          w.k_yaw(),       w.k_pitch(),    w.k_roll(),
           w.lambda_z(),     w.lambda_yaw(),  w.lambda_pitch(), w.lambda_roll(),
-          w.k_position(),   w.k_velocity(),  w.k_attitude(), w.k_rate()};
+          w.k_position(),   w.k_velocity(),  w.k_attitude(), w.k_rate(),
+          w.observer_bandwidth(), w.radius_bandwidth(), w.momentum_rate()};
 }
 
 wire::Disturbance disturbance(const Disturbance& d) {
@@ -65,6 +70,7 @@ constexpr std::pair<LawKind, wire::ControlLaw> kLaws[] = {
     {LawKind::VnhcLevelGeneric, wire::LAW_VNHC_LEVEL_GENERIC},
     {LawKind::VnhcAttract, wire::LAW_VNHC_ATTRACT},
     {LawKind::LeeSe3, wire::LAW_LEE_SE3},
+    {LawKind::VnhcStation, wire::LAW_VNHC_STATION},
 };
 static_assert(std::size(kLaws) == std::size(kAllLaws));
 wire::ControlLaw law(LawKind k) {
@@ -148,6 +154,10 @@ void to_wire(const Sample& s, wire::VehicleState& w) {
   w.real_time_factor(s.real_time_factor);
   w.lateness_p99(s.lateness_p99);
   w.disturbance(disturbance(s.disturbance));
+  w.wind_estimate(vec(s.wind_estimate));
+  w.law_limits(s.law_limits);
+  const int n = law_spec(s.law).state_size;
+  w.law_state().assign(s.law_state.data(), s.law_state.data() + n);  // capacity kept: no allocation
 }
 
 std::optional<Sample> from_wire(const wire::VehicleState& w, std::string* problem) {
@@ -189,6 +199,10 @@ std::optional<Sample> from_wire(const wire::VehicleState& w, std::string* proble
   s.real_time_factor = w.real_time_factor();
   s.lateness_p99 = w.lateness_p99();
   s.disturbance = disturbance(w.disturbance());
+  s.wind_estimate = vec(w.wind_estimate());
+  s.law_limits = w.law_limits();
+  const std::size_t n = std::min<std::size_t>(w.law_state().size(), kMaxLawState);
+  for (std::size_t i = 0; i < n; ++i) s.law_state(Eigen::Index(i)) = w.law_state()[i];
   return s;
 }
 

@@ -12,9 +12,11 @@ add_executable(core_math_tests
   core/orbit_test.cpp
   core/scenario_test.cpp
   core/seq_gaps_test.cpp
+  core/station_test.cpp
 )
 target_link_libraries(core_math_tests PRIVATE sightline_core GTest::gtest_main sightline_warnings)
 target_include_directories(core_math_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(core_math_tests PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(core_math_tests PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
 
 add_executable(core_thread_tests

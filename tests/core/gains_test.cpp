@@ -26,7 +26,8 @@ TEST(GainTable, KeysFieldsAndFlagsAreDistinct) {
   for (int i = 0; i < kGainCount; ++i) EXPECT_EQ(g.*kGainSpecs[i].field, 100.0 + i) << kGainSpecs[i].key;
   // ... and the rows cover every field of the struct, in its order.
   const double fields[] = {g.k_z, g.k_yaw, g.k_pitch, g.k_roll, g.lambda_z, g.lambda_yaw,
-                           g.lambda_pitch, g.lambda_roll, g.k_position, g.k_velocity, g.k_attitude, g.k_rate};
+                           g.lambda_pitch, g.lambda_roll, g.k_position, g.k_velocity, g.k_attitude, g.k_rate,
+                           g.observer_bandwidth, g.radius_bandwidth, g.momentum_rate};
   static_assert(sizeof(Gains) == sizeof(fields));
   for (int i = 0; i < kGainCount; ++i) EXPECT_EQ(fields[i], 100.0 + i) << i;
   EXPECT_EQ(cli_flag(*find_gain("lambda_pitch")), "--lambda-pitch");
@@ -37,8 +38,40 @@ TEST(GainTable, KeysFieldsAndFlagsAreDistinct) {
     EXPECT_EQ(used, law == LawKind::Vnhc || law == LawKind::VnhcGeneric ? 3
                     : law == LawKind::VnhcAttract                     ? 8
                     : law == LawKind::LeeSe3                          ? 4
+                    : law == LawKind::VnhcStation                     ? 11
                                                                       : 5)
         << law_name(law);
+  }
+}
+
+TEST(LawTable, EachRowNamesKnownGainsInTableOrderAndItsOwnKind) {
+  for (const LawSpec& row : law_specs()) {
+    EXPECT_EQ(&law_spec(row.kind), &row);
+    EXPECT_EQ(parse_law(row.name), row.kind) << row.name;
+    // Every key of the row is a gain, and the row lists them in kGainSpecs' order.
+    std::string listed, used;
+    for (std::size_t at = 0; at < row.gains.size();) {
+      const std::size_t end = std::min(row.gains.find(' ', at), row.gains.size());
+      const std::string key(row.gains.substr(at, end - at));
+      EXPECT_NE(find_gain(key), nullptr) << row.name << ": " << key;
+      if (!listed.empty()) listed += ' ';
+      listed += key;
+      at = end + 1;
+    }
+    for (const GainSpec& g : kGainSpecs)
+      if (law_uses(row.kind, g)) {
+        if (!used.empty()) used += ' ';
+        used += g.key;
+      }
+    EXPECT_EQ(listed, used) << row.name;
+    EXPECT_FALSE(row.summary.empty());
+    EXPECT_EQ(row.state_size > 0, law_has_state(row.kind));
+  }
+  EXPECT_EQ(law_spec(LawKind::VnhcStation).state_size, 16);
+  for (LawKind law : kAllLaws) {
+    if (law != LawKind::VnhcStation) {
+      EXPECT_EQ(law_spec(law).state_size, 0) << law_name(law);
+    }
   }
 }
 
@@ -52,6 +85,14 @@ TEST(GainTable, EachLawHasItsDefaults) {
   const Gains attract = default_gains(LawKind::VnhcAttract);
   EXPECT_EQ(attract.lambda_yaw, 4.0);
   EXPECT_EQ(attract.k_roll, 4.0);
+  const Gains station = default_gains(LawKind::VnhcStation);  // DESIGN.md Sec. 2b
+  EXPECT_EQ(station.k_z * station.lambda_z, 16.0);
+  EXPECT_EQ(station.k_z + station.lambda_z, 8.0);
+  EXPECT_EQ(station.k_pitch * station.lambda_pitch, 100.0);
+  EXPECT_EQ(station.k_roll + station.lambda_roll, 20.0);
+  EXPECT_EQ(station.observer_bandwidth, 40.0);
+  EXPECT_EQ(station.radius_bandwidth, 1.5);
+  EXPECT_EQ(station.momentum_rate, 3.0);
   for (LawKind law : kAllLaws) EXPECT_FALSE(gains_problem(default_gains(law), 1e-3, law)) << law_name(law);
 }
 

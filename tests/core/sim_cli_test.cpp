@@ -81,7 +81,7 @@ TEST(SimCli, OrbitCsvFollowsTheContract) {
   std::string header;
   const auto rows = read_csv(csv, &header);
   // DESIGN.md's literal, not the code's constant.
-  EXPECT_EQ(header, "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3");
+  EXPECT_EQ(header, "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,wind_est_x,wind_est_y,wind_est_z");
   ASSERT_EQ(rows.size(), 1001u);
   for (const auto& row : rows) {
     ASSERT_EQ(row.size(), 25u);
