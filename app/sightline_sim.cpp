@@ -50,7 +50,11 @@ struct Options {
 struct Summary {
   std::uint64_t steps = 0, rows = 0;
   double max_e_pt = 0, max_e_z = 0, max_mu = 0, min_rho = 1e300, min_s3 = 1e300;
+  std::uint32_t law_limits = 0;  // every LawLimitFlag seen
+  double first_limit_t = -1;
   void add(const Sample& s) {
+    if (s.law_limits != 0 && law_limits == 0) first_limit_t = s.t;
+    law_limits |= s.law_limits;
     max_e_pt = std::max(max_e_pt, s.m.e_pt);
     max_e_z = std::max(max_e_z, s.m.e_z);
     max_mu = std::max({max_mu, std::abs(s.m.mu_z), std::abs(s.m.mu_yaw), std::abs(s.m.mu_pitch)});
@@ -212,8 +216,8 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{
       "sightline-sim: simulate a quadrotor that locks its body axis b1 on the line of sight to a\n"
-      "target at a held altitude, under one of six control laws (--law: the paper's virtual-\n"
-      "constraint law and five others), and write its CSV. Exit status: after the flags.",
+      "target at a held altitude, under one of seven control laws (--law: the paper's virtual-\n"
+      "constraint law and six others), and write its CSV. Exit status: after the flags.",
       "sightline-sim"};
   app.get_formatter()->column_width(34);
   app.footer(app::exit_status_help(app::kSimExitCodes));
@@ -283,6 +287,9 @@ int main(int argc, char** argv) {
                t, sum.steps, wall, wall > 0 ? t / wall : 0.0,
                csv ? fmt::format(", {} rows -> {}", csv->rows(), o.csv) : std::string(),
                sum.max_e_pt, sum.max_e_z, sum.max_mu, sum.min_rho, sum.min_s3);
+    if (sum.law_limits != 0)
+      fmt::print(out, "{} reached its limits (from t = {:.3f} s): {}\n", law_name(sc.sim.law), sum.first_limit_t,
+                 describe_law_limits(sum.law_limits));
   }
   if (code == app::kExitIrregular)
     std::cerr << fmt::format("sightline-sim: left the regular set at t = {:.4f} s: {}\n",

@@ -46,10 +46,11 @@ struct PanelState {
 // What the last frame showed, for tests and benchmarks.
 struct FrameReport {
   Viewport viewport;
-  std::array<PlotResult, 5> plots{};
+  std::array<PlotResult, 6> plots{};  // the last one only while there is a wind or an estimate
   bool banner = false;
   std::optional<Sample> latest;
   std::uint64_t missed = 0, others_missed = 0;  // samples never received (status line), followed / others
+  std::uint32_t law_limits = 0;                 // LawLimitFlag bits the status line showed
 };
 
 class GuiApp {

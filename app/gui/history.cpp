@@ -25,10 +25,13 @@ void History::push(const Sample& s, bool gap) {
   t_[k] = s.t;
   gap_[k] = size_ > 1 && pending_gap_;  // (the oldest point has nothing before it to join)
   pending_gap_ = false;
+  const Vec3 wind = s.disturbance.at(s.t);
   const float v[kChannelCount] = {float(s.m.e_pt),   float(s.m.e_z),       float(s.m.mu_z),
                                   float(s.m.mu_yaw), float(s.m.mu_pitch),  float(s.u.f),
                                   float(s.u.tau.x()), float(s.u.tau.y()), float(s.u.tau.z()), float(std::abs(s.m.s3)),
-                                  float(s.m.rho)};
+                                  float(s.m.rho),    float(wind.x()),      float(wind.y()),
+                                  float(wind.z()),   float(s.wind_estimate.x()), float(s.wind_estimate.y()),
+                                  float(s.wind_estimate.z())};
   for (int c = 0; c < kChannelCount; ++c) ch_[std::size_t(c)][k] = v[c];
 }
 

@@ -25,6 +25,12 @@ enum Channel : int {
   kTau3,
   kS3,       // |e3'b3|
   kRho,      // rho
+  kWindX,    // the true wind at the sample's time (the law does not see it)
+  kWindY,
+  kWindZ,
+  kWindEstX, // the force the law believes acts (vnhc-station's estimate; 0 for the others)
+  kWindEstY,
+  kWindEstZ,
   kChannelCount
 };
 

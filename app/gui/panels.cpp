@@ -218,7 +218,12 @@ void GuiApp::plots_panel(float x, float y, float w, float h) {
   const double t_end = panel_.plots_frozen ? panel_.plots_frozen_t : history_.last_time();
   const float avail = ImGui::GetContentRegionAvail().y;
   const float spacing = ImGui::GetStyle().ItemSpacing.y;
-  const float ph = std::floor(std::max(50.0f, (avail - 4 * spacing) / 5.0f));
+  // The wind plot joins the others while there is something to show: a wind, or a law that
+  // estimates one.
+  const bool windy = latest_ && (!latest_->disturbance.none() || law_has_state(latest_->law) ||
+                                 !latest_->wind_estimate.isZero(0));
+  const int n_plots = windy ? 6 : 5;
+  const float ph = std::floor(std::max(50.0f, (avail - float(n_plots - 1) * spacing) / float(n_plots)));
   PlotOptions o;
   o.t_end = t_end;
   o.window = panel_.window_s;
@@ -258,6 +263,22 @@ void GuiApp::plots_panel(float x, float y, float w, float h) {
   o.unit = "";
   o.min_span = 0.5;
   report_.plots[4] = plot_widget("regularity", history_, regularity, limits, o);
+  report_.plots[5] = PlotResult{};
+  if (windy) {
+    // True wind (light) beside the estimate (full colour), per axis; z only when it has a value.
+    const PlotSeries wind[] = {{"wind x", kWindX, IM_COL32(255, 150, 150, 150)},
+                               {"est x", kWindEstX, IM_COL32(255, 70, 70, 255)},
+                               {"wind y", kWindY, IM_COL32(150, 255, 150, 150)},
+                               {"est y", kWindEstY, IM_COL32(60, 220, 60, 255)},
+                               {"wind z", kWindZ, IM_COL32(150, 170, 255, 150)},
+                               {"est z", kWindEstZ, IM_COL32(80, 120, 255, 255)}};
+    const bool with_z = latest_->disturbance.at(latest_->t).z() != 0 || latest_->disturbance.wind.z() != 0 ||
+                        latest_->disturbance.gust_amplitude.z() != 0 || latest_->wind_estimate.z() != 0;
+    o.title = "Wind: true and estimated";
+    o.unit = "N";
+    o.min_span = 0.1;
+    report_.plots[5] = plot_widget("wind", history_, std::span(wind, with_z ? 6 : 4), {}, o);
+  }
   ImGui::End();
 }
 
@@ -289,6 +310,18 @@ void GuiApp::status_bar(float x, float y, float w, float h) {
     if (!s.disturbance.none()) {
       ImGui::SameLine(0, 18);
       ImGui::Text("wind %.2f N", s.disturbance.at(s.t).norm());
+    }
+    if (law_has_state(s.law)) {
+      ImGui::SameLine(0, 18);
+      ImGui::Text("estimate %.2f N", s.wind_estimate.norm());
+    }
+    report_.law_limits = s.law_limits;
+    if (s.law_limits != kLawWithinLimits) {
+      // Short here, the whole reason on hover: the run goes on, but the law cannot do all it is asked.
+      ImGui::SameLine(0, 18);
+      ImGui::TextColored(ImVec4(1, 0.45f, 0.35f, 1), "%s",
+                         s.law_limits & (kRollSaturated | kMomentumFloor) ? "WIND TOO STRONG TO HOLD" : "ESTIMATE CLIPPED");
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", describe_law_limits(s.law_limits).c_str());
     }
     if (status_.undecodable > 0) {
       ImGui::SameLine(0, 18);

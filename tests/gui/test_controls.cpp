@@ -70,7 +70,7 @@ TEST(SliderRanges, EndsAreTheLimitsValidationAccepts) {
         EXPECT_TRUE(command_problem(with(-1e-12), sim)) << spec.key << " " << step;
         ++checked;
       }
-  EXPECT_EQ(checked, 4 * 28);  // 4 steps x 28 (gain, law) pairs in use
+  EXPECT_EQ(checked, 4 * 39);  // 4 steps x 39 (gain, law) pairs in use
   const SliderRange sp = speed_slider_range();
   const SimSettings sim;
   EXPECT_FALSE(command_problem(SetSpeed{sp.min}, sim));

@@ -288,11 +288,13 @@ TEST(GuiFrame, PlotsContainTheirCurves) {
   g.frames(60);
   const Image img = g.fb.read();
   const FrameReport& rep = g.app->report();
-  for (const PlotResult& p : rep.plots) {
+  for (std::size_t i = 0; i < 5; ++i) {
+    const PlotResult& p = rep.plots[i];
     EXPECT_GT(p.frame_max.x - p.frame_min.x, 50.0f);
     EXPECT_GT(p.frame_max.y - p.frame_min.y, 20.0f);
     EXPECT_GT(p.points_drawn, 20);
   }
+  EXPECT_EQ(rep.plots[5].points_drawn, 0) << "calm air and no estimate: no wind plot";
   // Thrust (orange), mu_z (light blue) and |e3'b3| (violet) are drawn inside their frames.
   EXPECT_GT(count_in(img, rep.plots[2], IM_COL32(255, 170, 80, 255), 40), 20);
   EXPECT_GT(count_in(img, rep.plots[1], IM_COL32(90, 200, 255, 255), 40), 20);
@@ -301,6 +303,37 @@ TEST(GuiFrame, PlotsContainTheirCurves) {
   const History& h = g.app->history();
   EXPECT_GT(std::abs(h.value(kMuZ, 0)), 10 * std::abs(h.value(kMuZ, h.size() - 1)));
   EXPECT_FALSE(rep.banner);
+}
+
+// The done-when of the vnhc-station issue, in the GUI's own frames: in the README's steady wind
+// the wind plot shows the estimate (full red) on the true wind, the status line quiet; in a wind
+// too strong to hold the status line says so.
+TEST(GuiFrame, TheWindPlotShowsTheEstimateMeetingTheTrueWind) {
+  Scenario s = load_scenario("orbit");
+  choose_law(s, LawKind::VnhcStation);
+  s.disturbance.wind = Vec3(0.3, 0, 0);
+  {
+    Gui g(s);
+    g.frames(90);  // 1.5 s of sim time
+    const Image img = g.fb.read();
+    const FrameReport& rep = g.app->report();
+    const PlotResult& wind = rep.plots[5];
+    EXPECT_GT(wind.frame_max.y - wind.frame_min.y, 12.0f);  // six plots share 360 px here
+    EXPECT_GT(wind.points_drawn, 20);
+    EXPECT_GT(count_in(img, wind, IM_COL32(255, 70, 70, 255), 40), 20);  // the x estimate's curve
+    const History& h = g.app->history();
+    EXPECT_NEAR(h.value(kWindX, h.size() - 1), 0.3f, 1e-6f);
+    EXPECT_NEAR(h.value(kWindEstX, h.size() - 1), 0.3f, 1e-4f) << "the estimate meets the true wind";
+    EXPECT_NEAR(h.value(kWindEstX, 0), 0.0f, 1e-6f) << "and starts at zero";
+    EXPECT_LT(h.value(kEpt, h.size() - 1), 1e-7f);
+    EXPECT_EQ(rep.law_limits, kLawWithinLimits);
+  }  // one GUI (one ImGui backend) at a time
+
+  Scenario storm = s;
+  storm.disturbance.wind = Vec3(7.0, 0, 0);  // past m g z0/r0 and the estimate's bound
+  Gui g2(storm);
+  g2.frames(60);
+  EXPECT_NE(g2.app->report().law_limits, kLawWithinLimits);
 }
 
 namespace {
