@@ -42,6 +42,7 @@ Z0, R_ARC, TH0, TH1 = 0.58, 0.9, 20.0, 150.0
 
 C_K0, C_K5 = "tab:blue", "tab:orange"
 C_LEVEL, C_ATTRACT, C_REF = "tab:green", "tab:purple", "0.55"
+C_LEE, C_STATION = "tab:brown", "tab:red"
 
 REQUIRED = ["t", "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "f", "tau1", "tau2",
             "tau3", "e_pt", "e_z", "mu_z", "rho", "s3"]
@@ -65,7 +66,7 @@ class Run:
             self.err = fh.read().strip()
         with open(base + ".log") as fh:
             first = fh.readline()
-        m = re.match(r"scenario (\S+)\s+law (\S+)\s+dt (\S+) s\s+gains (.*)$", first.strip())
+        m = re.match(r"scenario (\S+)\s+law (\S+)\s+dt (\S+) s\s+gains (.*?)(?:\s+wind .*)?$", first.strip())
         if not m:
             sys.exit(f"figures.py: cannot parse the summary line of {base}.log: {first!r}")
         self.scenario, self.law, self.dt = m.group(1), m.group(2), float(m.group(3))
@@ -580,15 +581,104 @@ def fig8(runs, out, cnt, nums):
         vnhc_T=V.t_end, vnhc_rc=V.rc, vnhc_err=V.err)
 
 
+def readme_wind(t, scale=1.0):
+    """The force of scenarios/wind.yaml (times scale) at times t: (x, y, z) rows."""
+    return np.stack([np.full_like(t, 0.3 * scale), 0.2 * scale * np.sin(2 * np.pi * t / 4.0),
+                     np.zeros_like(t)], axis=1)
+
+
+def radius(r):
+    return np.hypot(r["x"], r["y"])
+
+
+def fig9(runs, out, cnt, nums):
+    rs = [(runs["wind_level"], C_LEVEL, None), (runs["wind_attract"], C_ATTRACT, None),
+          (runs["wind_lee"], C_LEE, None), (runs["wind_station"], C_STATION, None)]
+    fig = plt.figure(figsize=(9, 7.2))
+    a1 = fig.add_subplot(3, 1, 1)
+    a2 = fig.add_subplot(3, 1, 2, sharex=a1)
+    a3 = fig.add_subplot(3, 1, 3)
+    for r, c, lab in rs:
+        m = r.t <= 120
+        y = floor_log(r["e_pt"][m], 1e-18)
+        a1.semilogy(r.t[m], y, color=c, lw=1.1, label=r.label(r.law))
+        mark_end(a1, r, y, c)
+        a2.semilogy(r.t[m], radius(r)[m], color=c, lw=1.1)
+    a1.axhline(1e-6, color="k", ls="--", lw=0.8)
+    a1.set_ylim(1e-12, 1)
+    a1.set_ylabel(r"$e_{pt}$ [-]  (log)")
+    a1.set_title("Fig. 9  the README's wind (0.3 N along x + 0.2 N gust along y, 4 s): no law sees it; "
+                 "vnhc-station estimates it")
+    a1.legend(loc="lower left", fontsize=7.5, ncol=2)
+    a2.axhspan(0.85, 0.95, color=C_STATION, alpha=0.12, lw=0)
+    a2.set_ylabel("horizontal radius [m]  (log)")
+    a2.set_xlabel("t [s]")
+    a2.set_xlim(0, 120)
+    S = runs["wind_station"]
+    m = S.t <= 12
+    w = readme_wind(S.t[m])
+    for i, (ax_name, col) in enumerate((("x", "tab:red"), ("y", "tab:green"))):
+        a3.plot(S.t[m], w[:, i], color=col, lw=3.0, alpha=0.3, label=f"true wind {ax_name}")
+        a3.plot(S.t[m], S[f"wind_est_{ax_name}"][m], color=col, lw=1.0, label=f"vnhc-station estimate {ax_name}")
+    a3.set_xlim(0, 12)
+    a3.set_xlabel("t [s]")
+    a3.set_ylabel("force [N]")
+    a3.legend(loc="lower right", fontsize=7.5, ncol=2)
+    fig.tight_layout()
+    save(fig, out, "fig9_wind_laws.png", cnt)
+    nums["wind"] = {r.law: dict(e_pt_max_after_5s=r["e_pt"][r.t > 5].max(), radius=(radius(r).min(), radius(r).max()),
+                               t_end=r.t_end, rc=r.rc) for r, _, _ in rs}
+
+
+def fig10(runs, out, cnt, nums):
+    cases = [(runs["wind_station"], "tab:red", "README wind", 1.0),
+             (runs["wind2_station"], "tab:orange", "twice that wind", 2.0),
+             (runs["kick_station"], "tab:blue", "vertical kick, no wind", 0.0),
+             (runs["orbit_station"], "0.3", "orbit, no wind", 0.0)]
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(9, 7.2), sharex=True)
+    for r, c, lab, scale in cases:
+        a1.semilogy(r.t, floor_log(r["e_pt"], 1e-18), color=c, lw=1.0, label=lab)
+        a2.plot(r.t, radius(r), color=c, lw=1.0, label=lab)
+        est = np.stack([r["wind_est_x"], r["wind_est_y"], r["wind_est_z"]], axis=1)
+        err = np.linalg.norm(est - readme_wind(r.t, scale), axis=1)
+        if scale > 0:
+            a3.semilogy(r.t, floor_log(err, 1e-18), color=c, lw=1.0, label=lab)
+    a1.axhline(1e-6, color="k", ls="--", lw=0.8)
+    a1.text(59.5, 1.5e-6, "goal after 5 s: 1e-6", ha="right", fontsize=8)
+    a1.set_ylim(1e-16, 1)
+    a1.set_ylabel(r"$e_{pt}$ [-]  (log)")
+    a1.set_title("Fig. 10  vnhc-station with its defaults, dt = 1 ms: pointing, orbit radius and the force "
+                 "estimate's error\n(the first 60 s of 600 s runs; the rest repeats, see the numbers in laws.md)")
+    a1.legend(loc="upper right", fontsize=7.5, ncol=2)
+    a2.axhspan(0.85, 0.95, color="tab:red", alpha=0.08, lw=0)
+    a2.axhline(0.9, color="k", lw=0.6)
+    a2.set_ylim(0.85, 0.95)
+    a2.set_ylabel("horizontal radius [m]")
+    a3.set_ylabel(r"$|\hat w - w|$ [N]  (log)")
+    a3.set_ylim(1e-12, 10)
+    a3.legend(loc="upper right", fontsize=7.5)
+    a3.set_xlabel("t [s]")
+    a3.set_xlim(0, 60)
+    fig.tight_layout()
+    save(fig, out, "fig10_station_cases.png", cnt)
+    nums["vnhc-station"] = {lab: dict(e_pt_after_5s=r["e_pt"][r.t > 5].max(), e_z_after_5s=r["e_z"][r.t > 5].max(),
+                                      radius=(radius(r).min(), radius(r).max()),
+                                      radius_after_30s=(radius(r)[r.t > 30].min(), radius(r)[r.t > 30].max()),
+                                      peak_tau=np.sqrt(r["tau1"]**2 + r["tau2"]**2 + r["tau3"]**2).max())
+                            for r, _, lab, _ in cases}
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     csv_dir, out = sys.argv[1], sys.argv[2]
     names = ["orbit", "kick_k0", "kick_k5", "kick_level", "kick_attract", "orbit20_vnhc",
-             "orbit20_level", "orbit20_attract", "yaw_vnhc", "yaw_level", "yaw_attract"]
+             "orbit20_level", "orbit20_attract", "yaw_vnhc", "yaw_level", "yaw_attract",
+             "wind_level", "wind_attract", "wind_lee", "wind_station", "wind2_station", "kick_station",
+             "orbit_station"]
     runs = {n: Run(csv_dir, n) for n in names}
     figs = [fig1, fig2, fig3, fig4, fig5, fig6, fig7,
-            fig2_laws, fig3_laws, fig4_laws, fig5_laws, fig6_laws, fig7_laws, fig8]
+            fig2_laws, fig3_laws, fig4_laws, fig5_laws, fig6_laws, fig7_laws, fig8, fig9, fig10]
     cnt = [0, len(figs)]
     nums = {}
     os.makedirs(out, exist_ok=True)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the paper's Figures 1-7 (and the same experiments under vnhc-level and
-# vnhc-attract) from sightline-sim CSVs into docs/figures/. See docs/figures.md.
+# vnhc-attract), the yaw-offset recovery and the wind cases with vnhc-station from sightline-sim
+# CSVs into docs/figures/. See docs/figures.md.
 #
 #   scripts/figures.sh [BUILD_DIR [OUT_DIR]]   # defaults: build (the repo's build/), docs/figures
 # (tests/docs/figures_test.cmake writes into OUT_DIR and compares with the committed figures)
@@ -51,6 +52,13 @@ runs=(
   "yaw_vnhc       --scenario yaw-offset --duration 20"
   "yaw_level      --scenario yaw-offset --law vnhc-level --duration 20"
   "yaw_attract    --scenario yaw-offset --law vnhc-attract --duration 20"
+  "wind_level     --scenario $root/scenarios/wind.yaml --law vnhc-level --duration 120"
+  "wind_attract   --scenario $root/scenarios/wind.yaml --law vnhc-attract --duration 120"
+  "wind_lee       --scenario $root/scenarios/wind.yaml --law lee-se3 --duration 120"
+  "wind_station   --scenario $root/scenarios/wind.yaml --law vnhc-station --duration 600"
+  "wind2_station  --scenario $root/scenarios/strong-wind.yaml --law vnhc-station --duration 600"
+  "kick_station   --scenario vertical-kick --law vnhc-station --duration 600"
+  "orbit_station  --scenario orbit --law vnhc-station --duration 600"
 )
 
 echo "sightline-sim: $sim"

@@ -74,7 +74,7 @@ TEST(VnhcStation, HoldsPointingAltitudeAndRadiusInTheReadmesWind) {
   EXPECT_LE(f.r_max, 0.95);
   EXPECT_LE(f.r_dev_late, 0.01);
   EXPECT_LE(f.peak_torque, 1.5 * orbit_torque());
-  EXPECT_LE(f.estimate_error, 1e-3) << "the estimate meets the true wind";
+  EXPECT_LE(f.estimate_error, 1e-5) << "the estimate meets the true wind";
   EXPECT_EQ(f.limits_late, kLawWithinLimits);
 }
 
@@ -86,7 +86,7 @@ TEST(VnhcStation, HoldsThemInTwiceThatWind) {
   EXPECT_GE(f.r_min, 0.8);
   EXPECT_LE(f.r_max, 1.0);
   EXPECT_LE(f.peak_torque, 1.5 * orbit_torque());
-  EXPECT_LE(f.estimate_error, 2e-3);
+  EXPECT_LE(f.estimate_error, 2e-5);
 }
 
 TEST(VnhcStation, RecoversFromTheVerticalKick) {

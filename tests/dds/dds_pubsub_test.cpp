@@ -22,9 +22,9 @@ namespace {
 
 using std::chrono::milliseconds;
 
-// Twelve gains, no two equal (a swap in the conversion would show).
+// Fifteen gains, no two equal (a swap in the conversion would show).
 Gains distinctive_gains() {
-  return {1.25, 2.5, 3.75, 4.125, 5.0625, 6.5, 7.75, 8.875, 9.25, 10.5, 11.75, 12.125};
+  return {1.25, 2.5, 3.75, 4.125, 5.0625, 6.5, 7.75, 8.875, 9.25, 10.5, 11.75, 12.125, 13.375, 14.5, 15.625};
 }
 
 // A sample whose every field holds a distinct, non-round value.
@@ -52,6 +52,13 @@ Sample distinctive_sample(std::uint64_t seq) {
   s.stamp_ns = 1765700000123456789LL;
   s.real_time_factor = 1.0 / 7.0;
   s.lateness_p99 = 3.0e-5;
+  // A law with a state of its own (every entry distinct), its estimate and its limits.
+  if (seq % 3 != 2) {
+    s.law = LawKind::VnhcStation;
+    for (int i = 0; i < kMaxLawState; ++i) s.law_state(i) = 0.5 + i / 7.0 + double(seq);
+    s.wind_estimate = Vec3(0.31, -0.07, 1e-9);
+    s.law_limits = kRollSaturated | kEstimateClipped;
+  }
   return s;
 }
 
@@ -88,6 +95,9 @@ void expect_same(const Sample& a, const Sample& b) {
   EXPECT_EQ(a.stamp_ns, b.stamp_ns);
   EXPECT_EQ(a.real_time_factor, b.real_time_factor);
   EXPECT_EQ(a.lateness_p99, b.lateness_p99);
+  EXPECT_EQ(a.law_state, b.law_state);
+  EXPECT_EQ(a.wind_estimate, b.wind_estimate);
+  EXPECT_EQ(a.law_limits, b.law_limits);
 }
 
 TEST(DdsConvert, StateRoundTripKeepsEveryField) {
@@ -98,6 +108,12 @@ TEST(DdsConvert, StateRoundTripKeepsEveryField) {
   const std::optional<Sample> back = from_wire(w, &problem);
   ASSERT_TRUE(back) << problem;
   expect_same(s, *back);
+  EXPECT_EQ(w.law_state().size(), 16u);
+  // A stateless law sends no law state.
+  const Sample calm = distinctive_sample(2);
+  to_wire(calm, w);
+  EXPECT_EQ(w.law_state().size(), 0u);
+  expect_same(calm, *from_wire(w, &problem));
 }
 
 // No silent fallback: a law this build does not know is not shown as vnhc.
