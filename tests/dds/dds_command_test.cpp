@@ -132,6 +132,31 @@ TEST_F(DdsCommands, InvalidCommandsAreRefusedWithAReason) {
   expect_still_flying_with(initial_);
 }
 
+// vnhc-station over the wire: the switch, its gains validated like the others, and its state and
+// estimate in every published sample.
+TEST_F(DdsCommands, TheStationLawItsGainsAndItsStateTravel) {
+  start(true, true, 19);
+  const CommandAck law = send(SetLaw{LawKind::VnhcStation});
+  ASSERT_TRUE(law.accepted) << law.reason;
+  Gains g = initial_;
+  g.observer_bandwidth = 1e4;  // 1e4 * dt = 10 > 0.5
+  const CommandAck stiff = send(SetGains{g});
+  EXPECT_FALSE(stiff.accepted);
+  EXPECT_TRUE(contains(stiff.reason, "observer_bandwidth")) << stiff.reason;
+  EXPECT_TRUE(contains(stiff.reason, "vnhc-station")) << stiff.reason;
+  g.observer_bandwidth = 30;
+  g.radius_bandwidth = 1.0;
+  const CommandAck ok = send(SetGains{g});
+  ASSERT_TRUE(ok.accepted) << ok.reason;
+  const auto s = wait_state([&](const Sample& x) {
+    return x.law == LawKind::VnhcStation && x.gains == g && x.seq > 200;
+  });
+  ASSERT_TRUE(s) << "vnhc-station with the new gains never showed up in sightline/state";
+  EXPECT_TRUE(s->regular());
+  EXPECT_LT((s->law_state.head<3>() - s->x.v).norm(), 1e-6) << "v_hat tracks v: the observer runs";
+  EXPECT_EQ(s->wind_estimate, s->law_state.segment<3>(3)) << "no wind: the estimate is its state";
+}
+
 TEST_F(DdsCommands, UnknownVehicleIsRefused) {
   start(true, true, 13);
   DdsOptions other = opts_;
