@@ -6,7 +6,6 @@
 #include "core/vnhc_station.hpp"
 
 #include <algorithm>
-#include <stdexcept>
 
 namespace sightline {
 
@@ -127,27 +126,26 @@ Gains attract_gains() {
   return g;
 }
 
+// A closed form and the generic solver on the same task share a summary and gains.
+constexpr std::string_view kPaperSummary =
+    "the paper's law: tau1 = 0 leaves the roll about b1 free (unstable zero dynamics); rates damped, "
+    "errors stay, horizontal motion free";
+constexpr std::string_view kLevelSummary =
+    "roll held level through tau1 (the unstable zero dynamics stabilized); rates damped, errors stay, "
+    "horizontal motion free";
 constexpr std::string_view kPaperGains = "k_z k_yaw k_pitch";
 constexpr std::string_view kLevelGains = "k_z k_yaw k_pitch k_roll lambda_roll";
 constexpr std::string_view kAttractGains =
     "k_z k_yaw k_pitch k_roll lambda_z lambda_yaw lambda_pitch lambda_roll";
 
 constexpr LawSpec kLawSpecs[] = {
-    {LawKind::Vnhc, "vnhc",
-     "the paper's law: tau1 = 0 leaves the roll about b1 free (unstable zero dynamics); rates damped, "
-     "errors stay, horizontal motion free",
+    {LawKind::Vnhc, "vnhc", kPaperSummary,
      false, kPaperGains, paper_gains, 0, closed_form_row<vnhc_closed_form>, nullptr, nullptr},
-    {LawKind::VnhcGeneric, "vnhc-generic",
-     "the paper's law: tau1 = 0 leaves the roll about b1 free (unstable zero dynamics); rates damped, "
-     "errors stay, horizontal motion free",
+    {LawKind::VnhcGeneric, "vnhc-generic", kPaperSummary,
      false, kPaperGains, paper_gains, 0, solver_row<vnhc_generic>, nullptr, nullptr},
-    {LawKind::VnhcLevel, "vnhc-level",
-     "roll held level through tau1 (the unstable zero dynamics stabilized); rates damped, errors stay, "
-     "horizontal motion free",
+    {LawKind::VnhcLevel, "vnhc-level", kLevelSummary,
      true, kLevelGains, level_gains, 0, closed_form_row<vnhc_level_closed_form>, nullptr, nullptr},
-    {LawKind::VnhcLevelGeneric, "vnhc-level-generic",
-     "roll held level through tau1 (the unstable zero dynamics stabilized); rates damped, errors stay, "
-     "horizontal motion free",
+    {LawKind::VnhcLevelGeneric, "vnhc-level-generic", kLevelSummary,
      true, kLevelGains, level_gains, 0, solver_row<vnhc_level_generic>, nullptr, nullptr},
     {LawKind::VnhcAttract, "vnhc-attract",
      "errors converge (configuration level), roll held level through tau1; horizontal motion free",
@@ -208,7 +206,7 @@ std::string describe_law_limits(std::uint32_t flags) {
   const auto add = [&](std::string_view s) { out += (out.empty() ? "" : "; ") + std::string(s); };
   if (flags & kRollSaturated) add("roll command at its limit (crosswind too strong to hold the orbit)");
   if (flags & kMomentumFloor) add("radius loop at its floor (outward wind too strong to hold the orbit)");
-  if (flags & kEstimateClipped) add("force estimate clipped (observer peaking, or a wind beyond its bound)");
+  if (flags & kEstimateClipped) add("force estimate clipped at its bound (a wind too strong to estimate)");
   return out;
 }
 

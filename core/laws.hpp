@@ -48,7 +48,7 @@ enum LawLimitFlag : std::uint32_t {
   kLawWithinLimits = 0,
   kRollSaturated = 1u << 0,    // the roll command is at its bound: a crosswind too strong to hold
   kMomentumFloor = 1u << 1,    // the radius loop asks for L_d^2 <= 0: an outward wind too strong
-  kEstimateClipped = 1u << 2,  // the force estimate or a derivative the law reads is at its bound
+  kEstimateClipped = 1u << 2,  // the force estimate the law reads is at its bound (a wind beyond it)
 };
 std::string describe_law_limits(std::uint32_t flags);  // "" for kLawWithinLimits
 

@@ -119,7 +119,8 @@ RollCommand<S> roll_command(const RadiusLoop& c, const Eigen::Matrix<S, 3, 1>& p
 // (with the plant taken to move as estimated, so (v - v_hat)' = -l0 (v - v_hat)), clipped.
 struct ForceJet {
   Vec3 w[4];
-  bool clipped = false;
+  bool clipped = false;      // the force estimate itself at its bound
+  bool any_clipped = false;  // it or a derivative
 };
 
 ForceJet force_jet(const KinematicState<double>& x, const LawState& z, const LawContext& c) {
@@ -132,9 +133,12 @@ ForceJet force_jet(const KinematicState<double>& x, const LawState& z, const Law
   j.w[1] = w(1) + l[1] * e;
   j.w[2] = w(2) + (l[2] - l[1] * l[0]) * e;
   j.w[3] = w(3) + (l[3] - l[2] * l[0] + l[1] * l[0] * l[0]) * e;
+  // Clipping a derivative is what cuts the start-up peaking, by design; clipping the force
+  // itself means a wind beyond the bound, and is reported.
   for (int k = 0; k < 4; ++k) {
     const Vec3 clipped = j.w[k].cwiseMax(-kForceBound[k]).cwiseMin(kForceBound[k]);
-    j.clipped = j.clipped || clipped != j.w[k];
+    if (k == 0) j.clipped = clipped != j.w[k];
+    j.any_clipped = j.any_clipped || clipped != j.w[k];
     j.w[k] = clipped;
   }
   return j;
@@ -172,6 +176,7 @@ RollCommandJet roll_command_jet(const KinematicState<double>& x, const LawState&
   out.sigma_ddot = cmd.sigma.derivatives()(0).derivatives()(0);
   out.limits = cmd.limits | (fj.clipped ? kEstimateClipped : kLawWithinLimits);
   out.force = fj.w[0];
+  out.jet_clipped = fj.any_clipped;
   return out;
 }
 

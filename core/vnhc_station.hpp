@@ -44,6 +44,7 @@ struct RollCommandJet {
   double sigma = 0, sigma_dot = 0, sigma_ddot = 0;
   std::uint32_t limits = kLawWithinLimits;
   Vec3 force = Vec3::Zero();  // the force estimate the law reads (clipped)
+  bool jet_clipped = false;   // the estimate or one of its derivatives was clipped (start-up peaking)
 };
 RollCommandJet station_roll_command(const KinematicState<double>& x, const LawState& z, const LawContext& c);
 

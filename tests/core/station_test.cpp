@@ -199,7 +199,7 @@ TEST(VnhcStation, TheRollCommandsDerivativesAreExactAlongTheEstimatedFlow) {
     for (int k = 0; k < 250; ++k) ASSERT_TRUE(sim.step());
     const KinematicState<double> x = to_kinematic(sim.state());
     const RollCommandJet jet = station_roll_command(x, sim.law_state(), c);
-    if (jet.limits != kLawWithinLimits) continue;  // a clipped value has no derivative to check
+    if (jet.limits != kLawWithinLimits || jet.jet_clipped) continue;  // a clipped value has no derivative to check
     for (auto [h, worst] : {std::pair{1e-3, &coarse}, std::pair{3e-4, &fine}}) {
       const double minus = sigma_along_flow(x, sim.law_state(), c, -h), plus = sigma_along_flow(x, sim.law_state(), c, h);
       worst->rate = std::max(worst->rate, std::abs((plus - minus) / (2 * h) - jet.sigma_dot));
