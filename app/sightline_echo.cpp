@@ -28,12 +28,17 @@ namespace {
 void print_human(const sightline::Sample& s, const std::string& vehicle) {
   fmt::print(
       "{}{}t={:.3f} seq={} p=({:.4f},{:.4f},{:.4f}) v=({:.4f},{:.4f},{:.4f}) rho={:.4f} s3={:.4f} e_pt={:.3e} "
-      "e_z={:.3e} mu=({:.3e},{:.3e},{:.3e}) f={:.4f} gains=({}) {} law={} z0={} speed={}{}{}\n",
+      "e_z={:.3e} mu=({:.3e},{:.3e},{:.3e}) f={:.4f} gains=({}) {} law={} z0={} speed={}{}{}{}{}\n",
       vehicle.empty() ? std::string() : "vehicle=" + vehicle + " ", s.kind == sightline::SampleKind::Update ? "update " : "", s.t, s.seq, s.x.p.x(), s.x.p.y(), s.x.p.z(), s.x.v.x(), s.x.v.y(), s.x.v.z(), s.m.rho, s.m.s3, s.m.e_pt,
       s.m.e_z, s.m.mu_z, s.m.mu_yaw, s.m.mu_pitch, s.u.f, sightline::describe_gains(s.law, s.gains),
       s.regular() ? "regular" : "IRREGULAR", sightline::law_name(s.law), s.task.altitude, s.speed,
       s.paused ? " paused" : "",
-      s.disturbance.none() ? std::string() : " wind=" + sightline::describe_disturbance(s.disturbance));
+      s.disturbance.none() ? std::string() : " wind=" + sightline::describe_disturbance(s.disturbance),
+      sightline::law_has_state(s.law)
+          ? fmt::format(" wind_est=({:.4f},{:.4f},{:.4f})", s.wind_estimate.x(), s.wind_estimate.y(), s.wind_estimate.z())
+          : std::string(),
+      s.law_limits == sightline::kLawWithinLimits ? std::string()
+                                                   : " LAW LIMIT: " + sightline::describe_law_limits(s.law_limits));
 }
 
 // Keeps, in order, only the newest sample of each vehicle (Sample::source).
