@@ -140,25 +140,25 @@ constexpr std::string_view kAttractGains =
 
 constexpr LawSpec kLawSpecs[] = {
     {LawKind::Vnhc, "vnhc", kPaperSummary,
-     false, kPaperGains, paper_gains, 0, closed_form_row<vnhc_closed_form>, nullptr, nullptr},
+     false, kPaperGains, paper_gains, 0, closed_form_row<vnhc_closed_form>, nullptr, nullptr, nullptr},
     {LawKind::VnhcGeneric, "vnhc-generic", kPaperSummary,
-     false, kPaperGains, paper_gains, 0, solver_row<vnhc_generic>, nullptr, nullptr},
+     false, kPaperGains, paper_gains, 0, solver_row<vnhc_generic>, nullptr, nullptr, nullptr},
     {LawKind::VnhcLevel, "vnhc-level", kLevelSummary,
-     true, kLevelGains, level_gains, 0, closed_form_row<vnhc_level_closed_form>, nullptr, nullptr},
+     true, kLevelGains, level_gains, 0, closed_form_row<vnhc_level_closed_form>, nullptr, nullptr, nullptr},
     {LawKind::VnhcLevelGeneric, "vnhc-level-generic", kLevelSummary,
-     true, kLevelGains, level_gains, 0, solver_row<vnhc_level_generic>, nullptr, nullptr},
+     true, kLevelGains, level_gains, 0, solver_row<vnhc_level_generic>, nullptr, nullptr, nullptr},
     {LawKind::VnhcAttract, "vnhc-attract",
      "errors converge (configuration level), roll held level through tau1; horizontal motion free",
-     true, kAttractGains, attract_gains, 0, solver_row<vnhc_attract>, nullptr, nullptr},
+     true, kAttractGains, attract_gains, 0, solver_row<vnhc_attract>, nullptr, nullptr, nullptr},
     {LawKind::LeeSe3, "lee-se3",
      "tracks the orbit as a position reference (position regulated); b1 on the line of sight only on "
      "the orbit",
-     true, "k_position k_velocity k_attitude k_rate", paper_gains, 0, lee_se3_row, nullptr, nullptr},
+     true, "k_position k_velocity k_attitude k_rate", paper_gains, 0, lee_se3_row, nullptr, nullptr, nullptr},
     {LawKind::VnhcStation, "vnhc-station",
      "estimates the unseen force; errors converge with it cancelled; the orbit radius held through the "
      "roll about b1",
      true, kStationGains, station_gains, kStationStateSize, vnhc_station, station_initial_state,
-     station_state_rate},
+     station_state_rate, describe_station_state},
 };
 static_assert(std::size(kLawSpecs) == std::size(kAllLaws));
 
@@ -170,7 +170,8 @@ constexpr bool table_in_enum_order() {
 static_assert(table_in_enum_order(), "kLawSpecs and kAllLaws list the laws in LawKind order");
 static_assert(std::ranges::all_of(kLawSpecs, [](const LawSpec& s) {
   return s.state_size >= 0 && s.state_size <= kMaxLawState &&
-         (s.state_size == 0) == (s.initial_state == nullptr && s.state_rate == nullptr);
+         (s.state_size == 0) ==
+             (s.initial_state == nullptr && s.state_rate == nullptr && s.describe_state == nullptr);
 }));
 
 }  // namespace
@@ -194,6 +195,10 @@ std::string_view law_name(LawKind law) { return law_spec(law).name; }
 bool stabilizes_zero_dynamics(LawKind law) { return law_spec(law).stabilizes_zero_dynamics; }
 std::string_view law_summary(LawKind law) { return law_spec(law).summary; }
 bool law_has_state(LawKind law) { return law_spec(law).state_size > 0; }
+std::string describe_law_state(LawKind law, const LawState& z) {
+  const auto describe = law_spec(law).describe_state;
+  return describe ? describe(z) : std::string();
+}
 
 LawState initial_law_state(LawKind law, const KinematicState<double>& x, const LawContext& c) {
   LawState z = LawState::Zero();

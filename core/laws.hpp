@@ -76,6 +76,7 @@ struct LawSpec {
   void (*initial_state)(const KinematicState<double>& x, const LawContext& c, LawState& z);
   void (*state_rate)(const KinematicState<double>& x, const LawState& z, const Inputs& u,
                      const LawContext& c, LawState& z_dot);
+  std::string (*describe_state)(const LawState& z);  // one line for a panel (stateful laws only)
 };
 
 std::span<const LawSpec> law_specs();
@@ -87,6 +88,7 @@ std::string law_list();  // "vnhc, vnhc-generic, ...": the one list messages and
 bool stabilizes_zero_dynamics(LawKind law);
 std::string_view law_summary(LawKind law);
 bool law_has_state(LawKind law);
+std::string describe_law_state(LawKind law, const LawState& z);  // "" for a stateless law
 // z for `law` at state x (zero for a stateless law).
 LawState initial_law_state(LawKind law, const KinematicState<double>& x, const LawContext& c);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
 #include <unsupported/Eigen/AutoDiff>
 
 #include "core/pointing_task.hpp"
@@ -222,6 +223,12 @@ Inputs vnhc_station(const KinematicState<double>& x, const LawState& z, const La
 void station_initial_state(const KinematicState<double>& x, const LawContext&, LawState& z) {
   z.setZero();
   z.segment<3>(StationState::kVelocity) = x.v;  // v_hat = v, w = 0, xi = 0
+}
+
+std::string describe_station_state(const LawState& z) {
+  const auto w = [&](int k) { return z.segment<3>(StationState::kForce + 3 * k); };
+  return fmt::format("w_hat ({:.3f}, {:.3f}, {:.3f}) N, w_hat' ({:.3f}, {:.3f}, {:.3f}) N/s, radius integral {:.4f} m s",
+                     w(0).x(), w(0).y(), w(0).z(), w(1).x(), w(1).y(), w(1).z(), z(StationState::kRadiusIntegral));
 }
 
 void station_state_rate(const KinematicState<double>& x, const LawState& z, const Inputs& u,

@@ -10,6 +10,8 @@
 // sigma_c' and sigma_c'' are exact, by second-order forward AutoDiff along the estimated flow.
 #pragma once
 
+#include <string>
+
 #include "core/laws.hpp"
 
 namespace sightline {
@@ -38,6 +40,8 @@ Inputs vnhc_station(const KinematicState<double>& x, const LawState& z, const La
 void station_initial_state(const KinematicState<double>& x, const LawContext& c, LawState& z);
 void station_state_rate(const KinematicState<double>& x, const LawState& z, const Inputs& u,
                         const LawContext& c, LawState& z_dot);
+// "w_hat (0.300, 0.000, 0.000) N, w_hat' (...) N/s, radius integral 0.0012 m s"
+std::string describe_station_state(const LawState& z);
 
 // The roll command and its first two time derivatives along the estimated flow, for tests.
 struct RollCommandJet {

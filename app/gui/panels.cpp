@@ -73,6 +73,10 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
   }
   ImGui::PushTextWrapPos(0);
   ImGui::TextDisabled("%s", std::string(law_summary(e.law)).c_str());
+  // A law with a state of its own shows it, as the newest sample carries it.
+  if (latest_ && law_has_state(latest_->law))
+    ImGui::TextColored(ImVec4(0.85f, 0.75f, 0.55f, 1), "state: %s",
+                       describe_law_state(latest_->law, latest_->law_state).c_str());
   ImGui::PopTextWrapPos();
 
   // Only the gains the law in the combo uses; each slider ends where validation does.

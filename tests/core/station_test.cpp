@@ -244,6 +244,9 @@ TEST(LawState, StartsAtTheVehicleResetsWithTheScenarioAndRestartsOnASwitch) {
   EXPECT_NEAR(sim.law_state()(StationState::kForce), 0.3, 1e-6);  // the estimate, carried in the state
   EXPECT_EQ(sim.sample().law_state, sim.law_state());
   EXPECT_EQ(sim.sample().wind_estimate, sim.law_state().segment<3>(StationState::kForce));
+  EXPECT_NE(describe_law_state(LawKind::VnhcStation, sim.law_state()).find("w_hat (0.300, "), std::string::npos)
+      << describe_law_state(LawKind::VnhcStation, sim.law_state());
+  EXPECT_EQ(describe_law_state(LawKind::VnhcAttract, sim.law_state()), "");
   const LawState before = sim.law_state();
   Gains g = sim.scenario().gains;
   g.radius_bandwidth = 1.0;
