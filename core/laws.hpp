@@ -47,7 +47,7 @@ using LawState = Eigen::Matrix<double, kMaxLawState, 1>;
 enum LawLimitFlag : std::uint32_t {
   kLawWithinLimits = 0,
   kRollSaturated = 1u << 0,    // the roll command is at its bound: a crosswind too strong to hold
-  kMomentumFloor = 1u << 1,    // the radius loop asks for L_d^2 <= 0: an outward wind too strong
+  kMomentumFloor = 1u << 1,    // the radius loop's L_d^2 at its floor: an outward wind too strong
   kEstimateClipped = 1u << 2,  // the force estimate the law reads is at its bound (a wind beyond it)
 };
 std::string describe_law_limits(std::uint32_t flags);  // "" for kLawWithinLimits

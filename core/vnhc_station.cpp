@@ -227,7 +227,7 @@ void station_initial_state(const KinematicState<double>& x, const LawContext&, L
 
 std::string describe_station_state(const LawState& z) {
   const auto w = [&](int k) { return z.segment<3>(StationState::kForce + 3 * k); };
-  return fmt::format("w_hat ({:.3f}, {:.3f}, {:.3f}) N, w_hat' ({:.3f}, {:.3f}, {:.3f}) N/s, radius integral {:.4f} m s",
+  return fmt::format("w_hat ({:.3f}, {:.3f}, {:.3f}) N, w1 ({:.3f}, {:.3f}, {:.3f}) N/s, radius integral {:.4f} m s",
                      w(0).x(), w(0).y(), w(0).z(), w(1).x(), w(1).y(), w(1).z(), z(StationState::kRadiusIntegral));
 }
 

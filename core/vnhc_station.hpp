@@ -19,7 +19,8 @@ namespace sightline {
 // Layout of the law's state.
 struct StationState {
   static constexpr int kVelocity = 0;  // v_hat [m/s]
-  static constexpr int kForce = 3;     // w0, w1, w2, w3: the force and its derivatives [N, N/s, ...]
+  static constexpr int kForce = 3;     // w0..w3: the force and the chain states that converge to its
+                                       // first three derivatives [N, N/s, N/s^2, N/s^3]
   static constexpr int kRadiusIntegral = 15;  // xi, xi' = r - r0 [m s]
 };
 inline constexpr int kStationStateSize = 16;
@@ -40,7 +41,8 @@ Inputs vnhc_station(const KinematicState<double>& x, const LawState& z, const La
 void station_initial_state(const KinematicState<double>& x, const LawContext& c, LawState& z);
 void station_state_rate(const KinematicState<double>& x, const LawState& z, const Inputs& u,
                         const LawContext& c, LawState& z_dot);
-// "w_hat (0.300, 0.000, 0.000) N, w_hat' (...) N/s, radius integral 0.0012 m s"
+// "w_hat (0.300, 0.000, 0.000) N, w1 (...) N/s, radius integral 0.0012 m s" (w1: the chain state
+// that converges to the force's rate)
 std::string describe_station_state(const LawState& z);
 
 // The roll command and its first two time derivatives along the estimated flow, for tests.

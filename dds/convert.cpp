@@ -156,6 +156,7 @@ void to_wire(const Sample& s, wire::VehicleState& w) {
   w.disturbance(disturbance(s.disturbance));
   w.wind_estimate(vec(s.wind_estimate));
   w.law_limits(s.law_limits);
+  static_assert(kMaxLawState == 16, "idl/sightline.idl bounds VehicleState.law_state to 16 values");
   const int n = law_spec(s.law).state_size;
   w.law_state().assign(s.law_state.data(), s.law_state.data() + n);  // capacity kept: no allocation
 }

@@ -36,6 +36,7 @@ struct Flight {
   double r_dev_late = 0;           // max |r - r0| after 30 s
   double peak_torque = 0;          // max |tau|
   double estimate_error = 0;       // max |w_hat - w(t)| after 5 s
+  double max_estimate = 0;         // max |w_hat|, whole run
   std::uint32_t limits_late = 0;   // law limits hit after 5 s
 };
 
@@ -48,6 +49,7 @@ Flight fly(const Scenario& sc) {
     f.r_min = std::min(f.r_min, r);
     f.r_max = std::max(f.r_max, r);
     f.peak_torque = std::max(f.peak_torque, s.u.tau.norm());
+    f.max_estimate = std::max(f.max_estimate, s.wind_estimate.norm());
     if (s.t > 5) {
       f.e_pt = std::max(f.e_pt, s.m.e_pt);
       f.e_z = std::max(f.e_z, s.m.e_z);
@@ -87,6 +89,7 @@ TEST(VnhcStation, HoldsThemInTwiceThatWind) {
   EXPECT_LE(f.r_max, 1.0);
   EXPECT_LE(f.peak_torque, 1.5 * orbit_torque());
   EXPECT_LE(f.estimate_error, 2e-5);
+  EXPECT_LE(f.r_dev_late, 0.01);
 }
 
 TEST(VnhcStation, RecoversFromTheVerticalKick) {
@@ -96,7 +99,7 @@ TEST(VnhcStation, RecoversFromTheVerticalKick) {
   EXPECT_LE(f.e_z, 1e-6);
   EXPECT_GE(f.r_min, 0.85);
   EXPECT_LE(f.r_max, 0.95);
-  EXPECT_EQ(f.estimate_error, 0.0) << "no wind, no estimate: the kick is in the initial state";
+  EXPECT_LE(f.max_estimate, 1e-12) << "no wind, no estimate: the kick is in the initial state";
 }
 
 TEST(VnhcStation, KeepsTheCalmOrbitToRoundOff) {
@@ -128,8 +131,7 @@ TEST(VnhcStation, WithoutItsObserverTheWindReachesThePointingError) {
   sc.sim.duration = 20;
   const Flight f = fly(sc);
   EXPECT_GT(f.e_pt, 1e-4);
-  EXPECT_EQ(f.estimate_error, (sc.disturbance.wind + sc.disturbance.gust_amplitude).norm() > 0
-                                  ? f.estimate_error : 0.0);  // the estimate stays 0
+  EXPECT_EQ(f.max_estimate, 0.0) << "the estimate stays 0";
   EXPECT_GE(f.estimate_error, 0.3);
 }
 
@@ -230,6 +232,33 @@ TEST(VnhcStation, AWindTooStrongToHoldIsSaid) {
   EXPECT_EQ(describe_law_limits(kLawWithinLimits), "");
 }
 
+// A kick in flight is, to the observer, a force impulse: the estimate answers and settles, the
+// pointing returns to its level in wind, and the orbit holds.
+TEST(VnhcStation, AKickInFlightIsAbsorbed) {
+  Scenario sc = station_in(wind_yaml());
+  sc.sim.duration = 30;
+  Simulation sim(sc);
+  while (sim.time() < 10.0) ASSERT_TRUE(sim.step());
+  const LawState before = sim.law_state();
+  sim.apply_kick(Kick{Vec3(0, 0, 0.2), Vec3::Zero()});
+  EXPECT_EQ(sim.law_state(), before) << "a kick keeps the law's state";
+  double e_pt_late = 0, r_min = 1e9, r_max = 0, estimate_error_late = 0;
+  while (sim.steps() < sim.total_steps()) {
+    ASSERT_TRUE(sim.step()) << "t = " << sim.time();
+    const Sample& s = sim.sample();
+    r_min = std::min(r_min, horizontal_radius(s));
+    r_max = std::max(r_max, horizontal_radius(s));
+    if (s.t > 15) {
+      e_pt_late = std::max(e_pt_late, s.m.e_pt);
+      estimate_error_late = std::max(estimate_error_late, (s.wind_estimate - s.disturbance.at(s.t)).norm());
+    }
+  }
+  EXPECT_LE(e_pt_late, 1e-6);
+  EXPECT_LE(estimate_error_late, 1e-5);
+  EXPECT_GE(r_min, 0.8);
+  EXPECT_LE(r_max, 1.0);
+}
+
 TEST(LawState, StartsAtTheVehicleResetsWithTheScenarioAndRestartsOnASwitch) {
   Scenario sc = station_in(wind_yaml());
   Simulation sim(sc);
@@ -252,6 +281,8 @@ TEST(LawState, StartsAtTheVehicleResetsWithTheScenarioAndRestartsOnASwitch) {
   g.radius_bandwidth = 1.0;
   sim.set_gains(g);
   EXPECT_EQ(sim.law_state(), before) << "a gain edit keeps the estimate";
+  sim.set_law(LawKind::VnhcStation);
+  EXPECT_EQ(sim.law_state(), before) << "the same law again keeps its state";
   sim.set_law(LawKind::VnhcAttract);
   EXPECT_EQ(sim.law_state(), LawState::Zero()) << "a stateless law has none";
   EXPECT_EQ(sim.sample().wind_estimate, Vec3::Zero());
@@ -280,6 +311,7 @@ TEST(LawState, StatelessLawsFlyBitIdenticalToTheDirectLoop) {
       ASSERT_TRUE(sim.step());
     }
     EXPECT_EQ(sim.state().p, x.p) << law_name(law);
+    EXPECT_EQ(sim.state().v, x.v) << law_name(law);
     EXPECT_EQ(sim.state().q.coeffs(), x.q.coeffs()) << law_name(law);
     EXPECT_EQ(sim.state().omega, x.omega) << law_name(law);
     EXPECT_EQ(sim.sample().wind_estimate, Vec3::Zero());

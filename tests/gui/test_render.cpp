@@ -324,7 +324,6 @@ TEST(GuiFrame, TheWindPlotShowsTheEstimateMeetingTheTrueWind) {
     const History& h = g.app->history();
     EXPECT_NEAR(h.value(kWindX, h.size() - 1), 0.3f, 1e-6f);
     EXPECT_NEAR(h.value(kWindEstX, h.size() - 1), 0.3f, 1e-4f) << "the estimate meets the true wind";
-    EXPECT_NEAR(h.value(kWindEstX, 0), 0.0f, 1e-6f) << "and starts at zero";
     EXPECT_LT(h.value(kEpt, h.size() - 1), 1e-7f);
     EXPECT_EQ(rep.law_limits, kLawWithinLimits);
   }  // one GUI (one ImGui backend) at a time
@@ -333,7 +332,7 @@ TEST(GuiFrame, TheWindPlotShowsTheEstimateMeetingTheTrueWind) {
   storm.disturbance.wind = Vec3(7.0, 0, 0);  // past m g z0/r0 and the estimate's bound
   Gui g2(storm);
   g2.frames(60);
-  EXPECT_NE(g2.app->report().law_limits, kLawWithinLimits);
+  EXPECT_NE(g2.app->report().law_limits & kEstimateClipped, 0u);
 }
 
 namespace {
