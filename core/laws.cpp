@@ -168,11 +168,9 @@ constexpr bool table_in_enum_order() {
   return true;
 }
 static_assert(table_in_enum_order(), "kLawSpecs and kAllLaws list the laws in LawKind order");
-static_assert(std::ranges::all_of(kLawSpecs, [](const LawSpec& s) {
-  return s.state_size >= 0 && s.state_size <= kMaxLawState &&
-         (s.state_size == 0) ==
-             (s.initial_state == nullptr && s.state_rate == nullptr && s.describe_state == nullptr);
-}));
+// (Which rows have state functions is checked in LawTable.*: comparing function pointers is not a
+// constant expression under the sanitizers.)
+static_assert(std::ranges::all_of(kLawSpecs, [](const LawSpec& s) { return s.state_size >= 0 && s.state_size <= kMaxLawState; }));
 
 }  // namespace
 

@@ -66,6 +66,11 @@ TEST(LawTable, EachRowNamesKnownGainsInTableOrderAndItsOwnKind) {
     EXPECT_EQ(listed, used) << row.name;
     EXPECT_FALSE(row.summary.empty());
     EXPECT_EQ(row.state_size > 0, law_has_state(row.kind));
+    // A law with a state has all its state functions; a stateless law none.
+    const bool stateful = row.state_size > 0;
+    EXPECT_EQ(row.initial_state != nullptr, stateful) << row.name;
+    EXPECT_EQ(row.state_rate != nullptr, stateful) << row.name;
+    EXPECT_EQ(row.describe_state != nullptr, stateful) << row.name;
   }
   EXPECT_EQ(law_spec(LawKind::VnhcStation).state_size, 16);
   for (LawKind law : kAllLaws) {
