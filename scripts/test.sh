@@ -33,7 +33,11 @@ logs="$root/build-asan/sanitizer-logs"; rm -rf "$logs"; mkdir -p "$logs"
 # Fast DDS's writer destructor trips new-delete-type-mismatch (DESIGN.md, sanitizer facts).
 export ASAN_OPTIONS="new_delete_type_mismatch=0:detect_leaks=1:abort_on_error=1:log_path=$logs/asan"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$logs/ubsan"
-(cd "$root/build-asan" && ctest -j "$jobs" --timeout 600)
+# Every test but five long flights whose value is their numbers, not memory safety: vnhc-station's
+# four 600 s goal flights and the figures (which fly the same 600 s cases) take 5-20 minutes each
+# under ASan + UBSan (about 115x Release). The same code runs here in the shorter station tests.
+(cd "$root/build-asan" && ctest -j "$jobs" --timeout 600 \
+   -E '^(VnhcStation\.(HoldsPointingAltitudeAndRadiusInTheReadmesWind|HoldsThemInTwiceThatWind|RecoversFromTheVerticalKick|KeepsTheCalmOrbitToRoundOff)|docs\.figures_up_to_date)$')
 if compgen -G "$logs/*" >/dev/null; then echo "sanitizer reports:"; cat "$logs"/*; exit 1; fi
 unset ASAN_OPTIONS UBSAN_OPTIONS
 
