@@ -387,9 +387,17 @@ TEST(DdsLateJoiner, AFollowerHearsOnlyItsVehicleAWatcherHearsTheFleet) {
   DdsOptions watch = b;
   watch.watch_fleet = true;
   RemoteVehicle follower(b), watcher(watch);
-  ASSERT_TRUE(test::wait_until([&] { return follower.received() > 200 && watcher.fleet().size() == 3; },
-                               milliseconds(20000)))
-      << "follower " << follower.received() << ", watcher hears " << watcher.fleet().size();
+  // Another test process may share the domain (unique_domain is a hash of the pid): the watcher
+  // must hear our three vehicles, and may hear others.
+  const auto ours_heard = [&] {
+    int n = 0;
+    for (const FleetMember& m : watcher.fleet())
+      n += m.vehicle_id == a.vehicle_id || m.vehicle_id == b.vehicle_id || m.vehicle_id == near_a.vehicle_id;
+    return n;
+  };
+  ASSERT_TRUE(test::wait_until([&] { return follower.received() > 200 && ours_heard() == 3; }, milliseconds(20000)))
+      << "follower " << follower.received() << ", watcher hears " << ours_heard() << " of ours, "
+      << watcher.fleet().size() << " in all";
   const std::vector<FleetMember> heard = follower.fleet();
   ASSERT_EQ(heard.size(), 1u) << "a follower of one vehicle was sent another's samples";
   EXPECT_EQ(heard[0].vehicle_id, b.vehicle_id);
