@@ -97,8 +97,8 @@ namespace {
 // The stateless laws in the table's form.
 template <Inputs (*F)(const KinematicState<double>&, const LawContext&, double*)>
 Inputs solver_row(const KinematicState<double>& x, const LawState&, const LawContext& c, double,
-                  LawReport* report) {
-  return F(x, c, report ? &report->cond : nullptr);
+                  LawReport*) {
+  return F(x, c, nullptr);
 }
 template <Inputs (*F)(const KinematicState<double>&, const LawContext&)>
 Inputs closed_form_row(const KinematicState<double>& x, const LawState&, const LawContext& c, double,

@@ -56,7 +56,6 @@ std::string describe_law_limits(std::uint32_t flags);  // "" for kLawWithinLimit
 struct LawReport {
   Vec3 wind_estimate = Vec3::Zero();  // the force the law believes acts on it [N] (0: no observer)
   std::uint32_t limits = kLawWithinLimits;
-  double cond = 0;  // cond(A) of the solver it used, natural units (0: a closed form)
 };
 
 struct LawSpec {

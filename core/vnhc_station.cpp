@@ -215,7 +215,6 @@ Inputs vnhc_station(const KinematicState<double>& x, const LawState& z, const La
   if (report) {
     report->wind_estimate = roll.force;
     report->limits = roll.limits;
-    report->cond = s.cond;
   }
   return s.u;
 }
