@@ -379,6 +379,10 @@ TEST(DdsLateJoiner, APausedSimSendsItsStateToAReaderThatJoins) {
 TEST(DdsLateJoiner, AFollowerHearsOnlyItsVehicleAWatcherHearsTheFleet) {
   DdsOptions a, b;
   a.domain = b.domain = test::unique_domain(11);
+  // Routing is under test, not throughput: at 1000 samples/s from each of three sims the
+  // watcher's receive thread fell behind under ThreadSanitizer, and one sim's endpoint
+  // announcement waited behind the data for over 20 s (CI, stop 22). 100/s each.
+  a.publish_every = b.publish_every = 10;
   a.vehicle_id = test::unique_vehicle("part-a");
   b.vehicle_id = test::unique_vehicle("part-b*");  // a partition name is a pattern: '*' must be literal
   DdsOptions near_a = a;
@@ -395,9 +399,14 @@ TEST(DdsLateJoiner, AFollowerHearsOnlyItsVehicleAWatcherHearsTheFleet) {
       n += m.vehicle_id == a.vehicle_id || m.vehicle_id == b.vehicle_id || m.vehicle_id == near_a.vehicle_id;
     return n;
   };
-  ASSERT_TRUE(test::wait_until([&] { return follower.received() > 200 && ours_heard() == 3; }, milliseconds(20000)))
+  const auto heard_ids = [&] {
+    std::string ids;
+    for (const FleetMember& m : watcher.fleet()) ids += " " + m.vehicle_id;
+    return ids;
+  };
+  ASSERT_TRUE(test::wait_until([&] { return follower.received() > 20 && ours_heard() == 3; }, milliseconds(30000)))
       << "follower " << follower.received() << ", watcher hears " << ours_heard() << " of ours, "
-      << watcher.fleet().size() << " in all";
+      << watcher.fleet().size() << " in all:" << heard_ids();
   const std::vector<FleetMember> heard = follower.fleet();
   ASSERT_EQ(heard.size(), 1u) << "a follower of one vehicle was sent another's samples";
   EXPECT_EQ(heard[0].vehicle_id, b.vehicle_id);
