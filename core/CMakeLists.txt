@@ -1,7 +1,9 @@
 # Pure math and simulation: Eigen, yaml-cpp (scenario files) and fmt (messages) only.
 add_library(sightline_core STATIC
+  actuators.cpp
   command.cpp
   csv.cpp
+  estimate.cpp
   laws.cpp
   lee_se3.cpp
   vnhc_station.cpp

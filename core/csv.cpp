@@ -17,7 +17,9 @@ void for_each_value(const Sample& s, F&& f) {
                       x.v.z(),   x.q.w(),    x.q.x(),     x.q.y(),     x.q.z(),      x.omega.x(),
                       x.omega.y(), x.omega.z(), s.u.f,     s.u.tau.x(), s.u.tau.y(), s.u.tau.z(),
                       s.m.e_pt,  s.m.e_z,    s.m.mu_z,    s.m.mu_yaw,  s.m.mu_pitch, s.m.rho,
-                      s.m.s3,    s.wind_estimate.x(), s.wind_estimate.y(), s.wind_estimate.z()};
+                      s.m.s3,    s.wind_estimate.x(), s.wind_estimate.y(), s.wind_estimate.z(),
+                      s.rotor_thrust(0), s.rotor_thrust(1), s.rotor_thrust(2), s.rotor_thrust(3),
+                      s.saturated ? 1.0 : 0.0};
   for (double d : v) f(d);
 }
 

@@ -12,7 +12,7 @@ namespace sightline {
 
 inline constexpr std::string_view kCsvHeader =
     "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,"
-    "wind_est_x,wind_est_y,wind_est_z";
+    "wind_est_x,wind_est_y,wind_est_z,rotor1,rotor2,rotor3,rotor4,saturated";
 
 // True when every value a row would hold is finite (rows with NaN/Inf are never written).
 bool row_is_finite(const Sample& s);

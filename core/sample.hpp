@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "core/actuators.hpp"
+#include "core/estimate.hpp"
 #include "core/laws.hpp"
 #include "core/metrics.hpp"
 
@@ -31,6 +33,12 @@ struct Sample {
   LawState law_state = LawState::Zero();
   Vec3 wind_estimate = Vec3::Zero();
   std::uint32_t law_limits = kLawWithinLimits;  // LawLimitFlag bits
+  // The rotors: each one's delivered thrust [N] (with ideal actuators, the exact allocation of
+  // u, which may be negative) and whether the command was beyond them.
+  Vec4 rotor_thrust = Vec4::Zero();
+  bool saturated = false;
+  // The state the law computed u from (the truth unless `estimate` adds noise or a delay).
+  State seen;
 
   // The settings in force.
   LawKind law = LawKind::Vnhc;
@@ -38,6 +46,11 @@ struct Sample {
   Task task;
   RegularityLimits limits;
   Disturbance disturbance;  // the wind in force (the law does not see it)
+  VehicleParams vehicle;  // the truth
+  Actuators actuators;
+  EstimateModel estimate;
+  double law_mass = 0;              // what the law believes [kg] (law_model, else the vehicle's)
+  Vec3 law_inertia = Vec3::Zero();  // [kg m^2]
 
   // The session.
   SampleKind kind = SampleKind::Start;

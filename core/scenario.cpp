@@ -258,16 +258,66 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   Scenario s;
   s.name = std::filesystem::path(source_name).stem().string();
   if (root.IsNull()) return s;
-  r.only_keys(root, "", {"vehicle", "task", "initial", "gains", "sim", "regularity", "disturbance"});
+  r.only_keys(root, "", {"vehicle", "actuators", "estimate", "law_model", "task", "initial", "gains", "sim",
+                         "regularity", "disturbance"});
 
   if (const YAML::Node n = root["vehicle"]) {
-    r.only_keys(n, "vehicle", {"mass", "gravity", "inertia"});
+    r.only_keys(n, "vehicle", {"preset", "mass", "gravity", "inertia"});
+    if (const YAML::Node p = n["preset"]) {  // first: the keys beside it override the preset's values
+      if (!p.IsScalar() || !apply_vehicle_preset(s, p.Scalar()))
+        r.fail("vehicle.preset", fmt::format("unknown preset '{}' ({})", p.IsScalar() ? p.Scalar() : "?",
+                                             vehicle_preset_list()));
+    }
     r.read(n, "vehicle", "mass", s.vehicle.mass);
     r.read(n, "vehicle", "gravity", s.vehicle.gravity);
     r.read(n, "vehicle", "inertia", s.vehicle.inertia);
     positive(r, "vehicle.mass", s.vehicle.mass);
     positive(r, "vehicle.gravity", s.vehicle.gravity);
     for (int i = 0; i < 3; ++i) positive(r, fmt::format("vehicle.inertia[{}]", i), s.vehicle.inertia(i));
+  }
+  if (const YAML::Node n = root["actuators"]) {
+    r.only_keys(n, "actuators", {"model", "layout", "arm", "k_thrust", "k_drag", "speed_min", "speed_max",
+                                 "time_constant"});
+    Actuators& a = s.actuators;
+    if (const YAML::Node m = n["model"]) {
+      const auto model = m.IsScalar() ? parse_actuator_model(m.Scalar()) : std::nullopt;
+      if (!model) r.fail("actuators.model", fmt::format("unknown model '{}' (ideal, rotors)", m.IsScalar() ? m.Scalar() : "?"));
+      a.model = *model;
+    }
+    if (const YAML::Node l = n["layout"]) {
+      const auto layout = l.IsScalar() ? parse_layout(l.Scalar()) : std::nullopt;
+      if (!layout) r.fail("actuators.layout", fmt::format("unknown layout '{}' (x, plus)", l.IsScalar() ? l.Scalar() : "?"));
+      a.layout = *layout;
+    }
+    r.read(n, "actuators", "arm", a.arm);
+    r.read(n, "actuators", "k_thrust", a.k_thrust);
+    r.read(n, "actuators", "k_drag", a.k_drag);
+    r.read(n, "actuators", "speed_min", a.speed_min);
+    r.read(n, "actuators", "speed_max", a.speed_max);
+    r.read(n, "actuators", "time_constant", a.time_constant);
+  }
+  if (const YAML::Node n = root["estimate"]) {
+    r.only_keys(n, "estimate", {"seed", "position_noise", "velocity_noise", "attitude_noise", "rate_noise",
+                                "gyro_bias", "delay"});
+    EstimateModel& e = s.estimate;
+    if (const YAML::Node sd = n["seed"]) {
+      try {
+        e.seed = sd.as<std::uint64_t>();
+      } catch (const YAML::Exception&) {
+        r.fail("estimate.seed", fmt::format("expected a whole number in [0, 2^64), got '{}'", sd.IsScalar() ? sd.Scalar() : "?"));
+      }
+    }
+    r.read(n, "estimate", "position_noise", e.position_noise);
+    r.read(n, "estimate", "velocity_noise", e.velocity_noise);
+    r.read(n, "estimate", "attitude_noise", e.attitude_noise);
+    r.read(n, "estimate", "rate_noise", e.rate_noise);
+    r.read(n, "estimate", "gyro_bias", e.gyro_bias);
+    r.read(n, "estimate", "delay", e.delay);
+  }
+  if (const YAML::Node n = root["law_model"]) {
+    r.only_keys(n, "law_model", {"mass", "inertia"});
+    r.read(n, "law_model", "mass", s.law_model.mass);
+    r.read(n, "law_model", "inertia", s.law_model.inertia);
   }
   if (const YAML::Node n = root["task"]) {
     r.only_keys(n, "task", {"target", "altitude"});
@@ -395,6 +445,51 @@ std::string describe_disturbance(const Disturbance& d) {
   return out;
 }
 
+std::string vehicle_preset_list() {
+  std::string out;
+  for (std::string_view p : kVehiclePresets) out += (out.empty() ? "" : ", ") + std::string(p);
+  return out;
+}
+
+bool apply_vehicle_preset(Scenario& s, std::string_view preset) {
+  if (preset == "paper") {
+    s.vehicle = VehicleParams{};
+    s.actuators = Actuators{};
+  } else if (preset == "crazyflie") {
+    // Crazyflie 2.0 (RotorPy's crazyflie_params.py and the flightsim it grew from, after
+    // Foerster 2015). The motor time constant is RotorPy's since 2026-03 (commit 2499cab, "more
+    // realistic tau_m"), from Eschmann et al. 2024, arXiv:2404.07837.
+    s.vehicle.mass = 0.03;
+    s.vehicle.inertia = Vec3(1.43e-5, 1.43e-5, 2.89e-5);
+    s.actuators = Actuators{.model = ActuatorModel::Rotors, .layout = RotorLayout::X, .arm = 0.046,
+                            .k_thrust = 2.3e-8, .k_drag = 7.8e-11, .speed_min = 0.0, .speed_max = 2500.0,
+                            .time_constant = 0.072};
+  } else {
+    return false;
+  }
+  s.vehicle_preset = std::string(preset);
+  return true;
+}
+
+VehicleParams law_vehicle(const VehicleParams& truth, const LawModel& m) {
+  VehicleParams v = truth;
+  if (m.mass != 0.0) v.mass = m.mass;
+  if (!m.inertia.isZero(0)) v.inertia = m.inertia;
+  return v;
+}
+
+std::optional<std::string> law_model_problem(const LawModel& m) {
+  if (!std::isfinite(m.mass) || m.mass < 0 || (m.mass != 0 && (m.mass < kMinVehicleValue || m.mass > kMaxVehicleValue)))
+    return fmt::format("law_model.mass: must be a mass in [{}, {}] kg (or 0: the vehicle's), got {}",
+                       kMinVehicleValue, kMaxVehicleValue, m.mass);
+  if (!m.inertia.isZero(0))
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(m.inertia(i)) || m.inertia(i) < kMinVehicleValue || m.inertia(i) > kMaxVehicleValue)
+        return fmt::format("law_model.inertia[{}]: must be in [{}, {}] kg m^2 (or all three 0: the vehicle's), got {}",
+                           i, kMinVehicleValue, kMaxVehicleValue, m.inertia(i));
+  return std::nullopt;
+}
+
 void choose_law(Scenario& s, LawKind law) {
   s.sim.law = law;
   s.gains = gains_for_law(law, s.gains, s.gains_given);
@@ -437,6 +532,13 @@ void validate(const Scenario& s) {
   if (auto p = gains_problem(s.gains, control_step(s.sim), s.sim.law)) bad(*p);
   if (auto p = task_problem(s.task)) bad(*p);
   if (auto p = disturbance_problem(s.disturbance, s.sim.dt)) bad(*p);
+  if (auto p = actuators_problem(s.actuators, s.vehicle.mass * s.vehicle.gravity)) bad(*p);
+  if (s.actuators.model == ActuatorModel::Rotors && s.actuators.time_constant > 0 &&
+      s.actuators.time_constant < 2 * s.sim.dt)
+    bad(fmt::format("actuators.time_constant: {} s is too short for dt = {} s: RK4 needs it at least 2 dt "
+                    "(or 0: no lag)", s.actuators.time_constant, s.sim.dt));
+  if (auto p = estimate_problem(s.estimate, s.sim.dt)) bad(*p);
+  if (auto p = law_model_problem(s.law_model)) bad(*p);
   if (!(s.limits.min_abs_s3 >= 0 && s.limits.min_abs_s3 < 1)) bad(fmt::format("regularity.min_abs_s3: must be in [0, 1), got {}", s.limits.min_abs_s3));
   if (!(s.limits.min_rho >= 0) || !std::isfinite(s.limits.min_rho)) bad(fmt::format("regularity.min_rho: must be >= 0, got {}", s.limits.min_rho));
   if (!(s.limits.max_cond >= 1)) bad(fmt::format("regularity.max_cond: must be >= 1, got {}", s.limits.max_cond));
@@ -455,8 +557,8 @@ void validate(const Scenario& s) {
   if (const std::uint32_t flags = regularity_flags(m, s.limits))
     bad(fmt::format("{}: the initial state is outside the regular set: {}", what,
                     describe_regularity(flags, m, s.limits)));
-  const Inputs u =
-      compute_inputs(s.sim.law, k, {s.vehicle, s.task, s.gains, orbit_reference_through(x, s.task)});
+  const Inputs u = compute_inputs(s.sim.law, k, {law_vehicle(s.vehicle, s.law_model), s.task, s.gains,
+                                                  orbit_reference_through(x, s.task)});
   if (!(std::isfinite(u.f) && u.tau.allFinite()))
     bad(fmt::format("{}: the inputs of {} at the initial state are not finite (f = {}): the state is "
                     "singular for this law (lee-se3 right above the target, where the line of sight "

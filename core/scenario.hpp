@@ -9,6 +9,8 @@
 #include <string>
 #include <variant>
 
+#include "core/actuators.hpp"
+#include "core/estimate.hpp"
 #include "core/gains.hpp"
 #include "core/laws.hpp"
 #include "core/metrics.hpp"
@@ -40,9 +42,22 @@ struct SimSettings {
   double control_period = 0.0;  // > 0: sampled-data mode, input held for this long
 };
 
+// What the law believes of the vehicle where it differs from the truth (`vehicle`): 0 (or a
+// zero vector) is "the vehicle's own".
+struct LawModel {
+  double mass = 0.0;
+  Vec3 inertia = Vec3::Zero();
+  bool exact() const { return mass == 0.0 && inertia.isZero(0); }
+  bool operator==(const LawModel&) const = default;
+};
+
 struct Scenario {
   std::string name = "orbit";
+  std::string vehicle_preset = "paper";  // the last preset applied (kVehiclePresets)
   VehicleParams vehicle;
+  Actuators actuators;
+  EstimateModel estimate;
+  LawModel law_model;
   Task task;
   std::variant<OrbitPlacement, State> initial = OrbitPlacement{};
   Gains gains;
@@ -51,6 +66,16 @@ struct Scenario {
   RegularityLimits limits;
   Disturbance disturbance;
 };
+
+// Airframes: `paper` (1 kg, J = diag(2, 2, 6), ideal actuators: the paper's vehicle) and
+// `crazyflie` (the Crazyflie 2.0 identification of RotorPy's lineage, with its rotors).
+inline constexpr std::string_view kVehiclePresets[] = {"paper", "crazyflie"};
+std::string vehicle_preset_list();  // "paper, crazyflie"
+// Sets vehicle and actuators to the preset; false if the name is unknown.
+bool apply_vehicle_preset(Scenario& s, std::string_view preset);
+// The vehicle the law computes with: `vehicle` with law_model's mass and inertia where given.
+VehicleParams law_vehicle(const VehicleParams& truth, const LawModel& m);
+std::optional<std::string> law_model_problem(const LawModel& m);
 
 // Switches the scenario's law; gains not given explicitly take the new law's defaults.
 void choose_law(Scenario& s, LawKind law);

@@ -35,15 +35,33 @@ class Simulation {
   void set_law(LawKind law);  // a law with a state starts it afresh at the current state
   void apply_kick(const Kick& k);
   void set_disturbance(const Disturbance& d);  // caller validated (disturbance_problem)
+  // The rotors, what the law sees and what it believes; each validated against the scenario
+  // (throws ConfigError naming the key, and changes nothing).
+  void set_actuators(const Actuators& a);
+  void set_estimate(const EstimateModel& e);
+  void set_law_model(const LawModel& m);
+  void set_vehicle_preset(const std::string& preset);  // vehicle and actuators; restarts the run
   void reset(Scenario s);          // validates; throws ConfigError
 
  private:
   void refresh_sample();
-  LawContext context() const { return {scenario_.vehicle, scenario_.task, scenario_.gains, reference_}; }
+  void configure_plant();  // rotors_, delay line and rotor speeds from the scenario
+  template <class LawState_, class RotorState>
+  bool integrate(LawState_& z, RotorState& w);
+  // The state the law sees at `fraction` (0..1) of the step about to be taken from x (a stage's
+  // true state): the delayed truth there, with this step's measurement error.
+  State seen_state(const State& x, double fraction) const;
+  LawContext context() const {
+    return {law_vehicle(scenario_.vehicle, scenario_.law_model), scenario_.task, scenario_.gains, reference_};
+  }
 
   Scenario scenario_;
   State x_;
   LawState z_ = LawState::Zero();
+  RotorSet rotors_;
+  Vec4 rotor_speed_ = Vec4::Zero();   // rad/s, the motors' state when they lag
+  DelayLine delay_;
+  MeasurementError error_;            // this step's draw
   OrbitReference reference_;          // lee-se3's orbit, through the initial state
   std::uint64_t steps_ = 0;
   Sample sample_;

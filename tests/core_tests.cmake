@@ -12,6 +12,9 @@ add_executable(core_math_tests
   core/orbit_test.cpp
   core/scenario_test.cpp
   core/seq_gaps_test.cpp
+  core/estimate_test.cpp
+  core/real_vehicle_test.cpp
+  core/rotor_test.cpp
   core/station_test.cpp
 )
 target_link_libraries(core_math_tests PRIVATE sightline_core GTest::gtest_main sightline_warnings)

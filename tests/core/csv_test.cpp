@@ -18,7 +18,7 @@ namespace {
 // wind estimate's three columns came after it, at the end (issue "vnhc-station").
 constexpr const char* kContractHeader =
     "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,"
-    "wind_est_x,wind_est_y,wind_est_z";
+    "wind_est_x,wind_est_y,wind_est_z,rotor1,rotor2,rotor3,rotor4,saturated";
 
 std::vector<double> parse_row(const std::string& row) {
   std::vector<double> out;
@@ -31,27 +31,33 @@ std::vector<double> parse_row(const std::string& row) {
 TEST(Csv, HeaderIsTheContractsLiteral) { EXPECT_EQ(kCsvHeader, kContractHeader); }
 
 TEST(Csv, RowsParseBackBitIdenticalInContractOrder) {
-  // vnhc-station in wind, so that the wind estimate's columns hold values of their own.
+  // vnhc-station in wind on the Crazyflie, kicked hard: the wind estimate's columns and the
+  // rotors' hold values of their own, and a rotor saturates.
   Scenario sc = builtin_scenario("vertical-kick");
   choose_law(sc, LawKind::VnhcStation);
-  sc.disturbance.wind = Vec3(0.3, -0.1, 0.05);
+  ASSERT_TRUE(apply_vehicle_preset(sc, "crazyflie"));
+  sc.disturbance.wind = Vec3(0.003, -0.001, 0.0005);
   Simulation sim(sc);
   for (int i = 0; i < 137; ++i) ASSERT_TRUE(sim.step());
+  sim.apply_kick({Vec3(0, 0, -3.0), Vec3::Zero()});
   const Sample& s = sim.sample();
-  ASSERT_GT(s.wind_estimate.norm(), 0.1);
+  ASSERT_GT(s.wind_estimate.norm(), 1e-3);
+  ASSERT_TRUE(s.saturated);
+  ASSERT_GT(s.rotor_thrust.minCoeff(), 0.0);
   std::string line;
   append_csv_row(line, s);
   ASSERT_EQ(line.back(), '\n');
   line.pop_back();
   const std::vector<double> v = parse_row(line);
-  ASSERT_EQ(v.size(), 28u);
+  ASSERT_EQ(v.size(), 33u);
   const double expected[] = {s.t,         s.x.p.x(),   s.x.p.y(),     s.x.p.z(),     s.x.v.x(),
                              s.x.v.y(),   s.x.v.z(),   s.x.q.w(),     s.x.q.x(),     s.x.q.y(),
                              s.x.q.z(),   s.x.omega.x(), s.x.omega.y(), s.x.omega.z(), s.u.f,
                              s.u.tau.x(), s.u.tau.y(), s.u.tau.z(),   s.m.e_pt,      s.m.e_z,
                              s.m.mu_z,    s.m.mu_yaw,  s.m.mu_pitch,  s.m.rho,       s.m.s3,
-                             s.wind_estimate.x(), s.wind_estimate.y(), s.wind_estimate.z()};
-  for (int i = 0; i < 28; ++i) EXPECT_EQ(v[i], expected[i]) << "column " << i << " (%.17g round-trips exactly)";
+                             s.wind_estimate.x(), s.wind_estimate.y(), s.wind_estimate.z(),
+                             s.rotor_thrust(0), s.rotor_thrust(1), s.rotor_thrust(2), s.rotor_thrust(3), 1.0};
+  for (int i = 0; i < 33; ++i) EXPECT_EQ(v[i], expected[i]) << "column " << i << " (%.17g round-trips exactly)";
 }
 
 TEST(Csv, QuaternionIsScalarFirstAndInputsAreTheLawsAtTheRowsState) {

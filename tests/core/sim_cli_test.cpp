@@ -81,10 +81,10 @@ TEST(SimCli, OrbitCsvFollowsTheContract) {
   std::string header;
   const auto rows = read_csv(csv, &header);
   // DESIGN.md's literal, not the code's constant.
-  EXPECT_EQ(header, "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,wind_est_x,wind_est_y,wind_est_z");
+  EXPECT_EQ(header, "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,wind_est_x,wind_est_y,wind_est_z,rotor1,rotor2,rotor3,rotor4,saturated");
   ASSERT_EQ(rows.size(), 1001u);
   for (const auto& row : rows) {
-    ASSERT_EQ(row.size(), 28u);
+    ASSERT_EQ(row.size(), 33u);
     for (double v : row) ASSERT_TRUE(std::isfinite(v));
   }
   EXPECT_EQ(rows.front()[0], 0.0);
@@ -132,7 +132,7 @@ TEST(SimCli, LeavingTheRegularSetExits3WithACompleteCsv) {
   const auto rows = read_csv(csv);
   ASSERT_GT(rows.size(), 900u);
   for (const auto& row : rows) {
-    ASSERT_EQ(row.size(), 28u);
+    ASSERT_EQ(row.size(), 33u);
     for (double v : row) ASSERT_TRUE(std::isfinite(v));
   }
   // Rows are contiguous steps up to the violation, which is the last row.

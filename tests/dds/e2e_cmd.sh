@@ -76,7 +76,7 @@ expect 2 "give --wind"        -- "${D[@]}" disturbance
 expect 0 "accepted: speed"    -- "${D[@]}" speed 1
 # sightline-echo --csv - writes the CSV contract to stdout.
 header=$("$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 3 --timeout 20 --csv - | head -1)
-[ "$header" = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,wind_est_x,wind_est_y,wind_est_z" ] \
+[ "$header" = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,wind_est_x,wind_est_y,wind_est_z,rotor1,rotor2,rotor3,rotor4,saturated" ] \
   || fail "echo --csv - header: $header"
 expect 0 "accepted: step"     -- "${D[@]}" step 10
 expect 0 "accepted: resume"   -- "${D[@]}" resume
