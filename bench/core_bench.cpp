@@ -77,6 +77,36 @@ void BM_SimulationStep_Station(benchmark::State& st) { simulation_step_with(st, 
 BENCHMARK(BM_SimulationStep_Attract);
 BENCHMARK(BM_SimulationStep_Station);
 
+// One Simulation::step of each law on the Crazyflie: ideal actuators and the truth (real = 0),
+// against its lagging rotors and a noisy state (real = 1). Budget (issue 17): rotors plus noise
+// add <= 5 % to any law's step.
+void BM_RealVehicleStep(benchmark::State& st) {
+  const LawKind law = kAllLaws[st.range(0)];
+  Scenario s = builtin_scenario("orbit");
+  apply_vehicle_preset(s, "crazyflie");
+  choose_law(s, law);
+  s.gains.observer_bandwidth = 5;  // what vnhc-station needs under the 72 ms motor lag
+  if (st.range(1) == 0)
+    s.actuators.model = ActuatorModel::Ideal;
+  else
+    s.estimate = {.seed = 1, .position_noise = 1e-4, .velocity_noise = 1e-4, .attitude_noise = 1e-4,
+                  .rate_noise = 1e-4, .gyro_bias = Vec3(1e-4, 0, 0)};
+  s.sim.duration = 1e6;
+  Simulation sim(s);
+  std::int64_t n = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(sim.step());
+    if (++n == 2000) {  // 2 s: vnhc drifts off the orbit on this airframe; each run stays regular
+      st.PauseTiming();
+      sim.reset(s);
+      n = 0;
+      st.ResumeTiming();
+    }
+  }
+  st.SetLabel(std::string(law_name(law)) + (st.range(1) ? " rotors+noise" : " ideal"));
+}
+BENCHMARK(BM_RealVehicleStep)->ArgsProduct({benchmark::CreateDenseRange(0, 6, 1), {0, 1}})->ArgNames({"law", "real"});
+
 void BM_GenericSolve(benchmark::State& st) {
   const Scenario s = builtin_scenario("vertical-kick");
   const KinematicState<double> x = to_kinematic(initial_state(s));

@@ -1,7 +1,6 @@
 #include "core/estimate.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include <fmt/format.h>
 
@@ -29,23 +28,88 @@ std::optional<std::string> estimate_problem(const EstimateModel& e, double dt) {
 
 long delay_steps(const EstimateModel& e, double dt) { return long(std::llround(e.delay / dt)); }
 
-std::pair<double, double> gaussian_pair(std::uint64_t seed, std::uint64_t index) {
-  // Two uniforms on (0, 1] from consecutive counters of the seed's stream.
-  const std::uint64_t base = splitmix64(seed) + 2 * index;
-  const double u1 = double((splitmix64(base) >> 11) + 1) * 0x1p-53;
-  const double u2 = double(splitmix64(base + 1) >> 11) * 0x1p-53;
-  const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * std::numbers::pi * u2;
-  return {r * std::cos(a), r * std::sin(a)};
+namespace {
+
+// Marsaglia and Tsang's tables for 128 strips of equal area v under exp(-x^2 / 2), the base
+// strip reaching to r.
+struct ZigguratTables {
+  static constexpr double r = 3.442619855899, v = 9.91256303526217e-3;
+  std::uint32_t k[128];  // |hz| < k[i]: inside strip i's rectangle
+  double w[128], f[128];
+  ZigguratTables() {
+    const double m = 2147483648.0;  // 2^31
+    double d = r, t = d;
+    const double q = v / std::exp(-0.5 * d * d);
+    k[0] = std::uint32_t(d / q * m);
+    k[1] = 0;
+    w[0] = q / m;
+    w[127] = d / m;
+    f[0] = 1.0;
+    f[127] = std::exp(-0.5 * d * d);
+    for (int i = 126; i >= 1; --i) {
+      d = std::sqrt(-2.0 * std::log(v / d + std::exp(-0.5 * d * d)));
+      k[i + 1] = std::uint32_t(d / t * m);
+      t = d;
+      f[i] = std::exp(-0.5 * d * d);
+      w[i] = d / m;
+    }
+  }
+};
+const ZigguratTables kZiggurat;
+
+std::uint32_t magnitude(std::int32_t hz) { return std::uint32_t(hz < 0 ? -std::int64_t(hz) : std::int64_t(hz)); }
+
+}  // namespace
+
+double NormalStream::uniform() { return (double(bits() >> 11) + 0.5) * 0x1p-53; }
+
+double NormalStream::next() {
+  std::uint32_t u;
+  if (have_spare_) {
+    u = spare_;
+    have_spare_ = false;
+  } else {
+    const std::uint64_t b = bits();
+    u = std::uint32_t(b);
+    spare_ = std::uint32_t(b >> 32);
+    have_spare_ = true;
+  }
+  const auto hz = std::int32_t(u);
+  const unsigned strip = u & 127u;
+  if (magnitude(hz) < kZiggurat.k[strip]) return hz * kZiggurat.w[strip];
+  return tail_or_wedge(hz, strip);
+}
+
+double NormalStream::tail_or_wedge(std::int32_t hz, unsigned strip) {
+  const ZigguratTables& z = kZiggurat;
+  for (;;) {
+    const double x = hz * z.w[strip];
+    if (strip == 0) {  // the tail beyond r (Marsaglia 1964)
+      double tx, ty;
+      do {
+        tx = -std::log(uniform()) / ZigguratTables::r;
+        ty = -std::log(uniform());
+      } while (ty + ty < tx * tx);
+      return hz > 0 ? ZigguratTables::r + tx : -ZigguratTables::r - tx;
+    }
+    if (z.f[strip] + uniform() * (z.f[strip - 1] - z.f[strip]) < std::exp(-0.5 * x * x)) return x;
+    const auto u = std::uint32_t(bits());
+    hz = std::int32_t(u);
+    strip = u & 127u;
+    if (magnitude(hz) < z.k[strip]) return hz * z.w[strip];
+  }
+}
+
+NormalStream step_stream(std::uint64_t seed, std::uint64_t step, int quantity) {
+  return NormalStream(splitmix64(splitmix64(seed) + 4 * step + std::uint64_t(quantity)));
 }
 
 namespace {
 
-// Three normals of step `step`, group `g` (position, velocity, attitude, rate): two pairs of
-// the stream each, so one group's draw does not depend on which others are on.
-Vec3 normals(std::uint64_t seed, std::uint64_t step, int g) {
-  const auto [a, b] = gaussian_pair(seed, 8 * step + 2 * std::uint64_t(g));
-  const auto c = gaussian_pair(seed, 8 * step + 2 * std::uint64_t(g) + 1).first;
-  return {a, b, c};
+Vec3 normals(std::uint64_t seed, std::uint64_t step, int quantity) {
+  NormalStream n = step_stream(seed, step, quantity);
+  const double a = n.next(), b = n.next();
+  return {a, b, n.next()};
 }
 
 }  // namespace

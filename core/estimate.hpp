@@ -43,9 +43,29 @@ constexpr std::uint64_t splitmix64(std::uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
 }
-// Two independent standard normals (Box-Muller), a pure function of (seed, index): a step's
-// noise does not depend on what was drawn before, so reset, pause and replay repeat it.
-std::pair<double, double> gaussian_pair(std::uint64_t seed, std::uint64_t index);
+
+// Standard normals from a splitmix64 stream by Marsaglia and Tsang's ziggurat (J. Stat. Softw.
+// 5(8), 2000; 128 strips): a table look-up and a compare for 98.8 % of the draws, where
+// Box-Muller needs a log, a square root and a sine and cosine for every two (12 normals a step
+// must stay a few per cent of a law's step; docs/laws.md, "What the law sees").
+class NormalStream {
+ public:
+  explicit NormalStream(std::uint64_t key) : state_(key) {}
+  double next();
+  double uniform();  // (0, 1)
+
+ private:
+  std::uint64_t bits() { return splitmix64(state_++ * 0x9E3779B97F4A7C15ull); }
+  double tail_or_wedge(std::int32_t hz, unsigned strip);
+  std::uint64_t state_;
+  std::uint32_t spare_ = 0;
+  bool have_spare_ = false;
+};
+
+// The stream of one step's draws for one quantity (0 position, 1 velocity, 2 attitude, 3 rate):
+// a pure function of (seed, step, quantity), so reset, pause and replay repeat it and one
+// quantity's draw does not depend on which others are on.
+NormalStream step_stream(std::uint64_t seed, std::uint64_t step, int quantity);
 
 // One step's draw, bias included.
 struct MeasurementError {

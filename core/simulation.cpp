@@ -32,9 +32,17 @@ void Simulation::configure_plant() {
   refresh_sample();
 }
 
-State Simulation::seen_state(const State& x, double fraction) const {
-  if (!scenario_.estimate.active()) return x;
-  return apply_error(delay_.delay() > 0 ? delay_.at(fraction) : x, error_);
+void Simulation::draw_estimate() {
+  error_ = scenario_.estimate.noisy() ? draw_error(scenario_.estimate, steps_) : MeasurementError{};
+  error_R_ = error_.q.toRotationMatrix();
+  if (delay_.delay() > 0)
+    for (int i = 0; i < 3; ++i) delayed_[i] = to_kinematic(delay_.at(0.5 * i));
+}
+
+KinematicState<double> Simulation::seen_at(const KinematicState<double>& k, double fraction) const {
+  const KinematicState<double>& x = delay_.delay() > 0 ? delayed_[std::lround(2 * fraction)] : k;
+  if (!scenario_.estimate.noisy()) return x;
+  return {x.p + error_.p, x.v + error_.v, x.R * error_R_, x.omega + error_.omega};
 }
 
 std::uint64_t Simulation::total_steps() const {
@@ -42,15 +50,17 @@ std::uint64_t Simulation::total_steps() const {
 }
 
 void Simulation::refresh_sample() {
-  if (scenario_.estimate.noisy()) error_ = draw_error(scenario_.estimate, steps_);
+  const bool estimating = scenario_.estimate.active();
+  if (estimating) draw_estimate();
   const LawContext c = context();
   Sample& s = sample_;
   s.seq = steps_;
   s.t = time();
   s.x = x_;
-  s.seen = seen_state(x_, 0.0);
-  s.m = evaluate_metrics(to_kinematic(x_), scenario_.vehicle, c.task);
-  const KinematicState<double> k = to_kinematic(s.seen);
+  const KinematicState<double> truth = to_kinematic(x_);
+  s.m = evaluate_metrics(truth, scenario_.vehicle, c.task);
+  const KinematicState<double> k = estimating ? seen_at(truth, 0.0) : truth;
+  s.seen = estimating ? apply_error(delay_.delay() > 0 ? delay_.at(0.0) : x_, error_) : x_;
   const bool sampled = scenario_.sim.control_period > 0;
   const LawSpec& law = law_spec(scenario_.sim.law);
   LawReport report;
@@ -123,11 +133,7 @@ bool Simulation::integrate(LawState_& z, RotorState& w) {
   // command the sample already holds.
   auto command = [&, first = true](const KinematicState<double>& k, const auto& zs, double t,
                                    auto& z_dot) mutable {
-    KinematicState<double> seen = k;
-    if (estimating) {
-      const State xs{k.p, k.v, Quat(k.R), k.omega};  // (only when estimating: exact to round-off)
-      seen = to_kinematic(seen_state(xs, (t - t0) / dt));
-    }
+    const KinematicState<double> seen = estimating ? seen_at(k, (t - t0) / dt) : k;
     Inputs u;
     if (sampled) {
       u = held_;

@@ -48,9 +48,10 @@ class Simulation {
   void configure_plant();  // rotors_, delay line and rotor speeds from the scenario
   template <class LawState_, class RotorState>
   bool integrate(LawState_& z, RotorState& w);
-  // The state the law sees at `fraction` (0..1) of the step about to be taken from x (a stage's
-  // true state): the delayed truth there, with this step's measurement error.
-  State seen_state(const State& x, double fraction) const;
+  // What the law sees at a stage of the step about to be taken (k its true state, `fraction`
+  // 0, 1/2 or 1 of the step): the delayed truth there, with this step's measurement error.
+  KinematicState<double> seen_at(const KinematicState<double>& k, double fraction) const;
+  void draw_estimate();  // this step's error and delayed states
   LawContext context() const {
     return {law_vehicle(scenario_.vehicle, scenario_.law_model), scenario_.task, scenario_.gains, reference_};
   }
@@ -62,6 +63,8 @@ class Simulation {
   Vec4 rotor_speed_ = Vec4::Zero();   // rad/s, the motors' state when they lag
   DelayLine delay_;
   MeasurementError error_;            // this step's draw
+  Mat3 error_R_ = Mat3::Identity();   // its rotation
+  KinematicState<double> delayed_[3]; // the delayed truth at 0, 1/2 and 1 of this step
   OrbitReference reference_;          // lee-se3's orbit, through the initial state
   std::uint64_t steps_ = 0;
   Sample sample_;

@@ -18,27 +18,35 @@ TEST(Estimate, Splitmix64IsTheReferenceGenerator) {
   EXPECT_EQ(splitmix64(0x9E3779B97F4A7C15ull), 0x6E789E6AA1B965F4ull);
 }
 
-TEST(Estimate, GaussianPairsAreStandardNormalAndIndependent) {
-  const int n = 200000;
-  double sum = 0, sum2 = 0, cross = 0, tail = 0, lag = 0, prev = 0;
+TEST(Estimate, TheZigguratDrawsStandardNormalsIndependently) {
+  const int n = 400000;
+  NormalStream g(42);
+  double sum = 0, sum2 = 0, sum4 = 0, lag = 0, prev = 0;
+  int beyond_196 = 0, beyond_35 = 0;
   for (int i = 0; i < n; ++i) {
-    const auto [a, b] = gaussian_pair(42, std::uint64_t(i));
-    sum += a + b;
-    sum2 += a * a + b * b;
-    cross += a * b;
-    tail += (std::abs(a) > 1.959964) + (std::abs(b) > 1.959964);
-    lag += prev * a;
-    prev = b;
+    const double x = g.next();
+    sum += x;
+    sum2 += x * x;
+    sum4 += x * x * x * x;
+    lag += prev * x;
+    prev = x;
+    beyond_196 += std::abs(x) > 1.959964;
+    beyond_35 += std::abs(x) > 3.5;  // past the base strip's r = 3.44: the tail algorithm's
   }
-  const double m = 2.0 * n;
-  EXPECT_NEAR(sum / m, 0.0, 5 * std::sqrt(1.0 / m));
-  EXPECT_NEAR(sum2 / m, 1.0, 5 * std::sqrt(2.0 / m));
-  EXPECT_NEAR(cross / n, 0.0, 5 * std::sqrt(1.0 / n)) << "the two of a pair are uncorrelated";
-  EXPECT_NEAR(lag / n, 0.0, 5 * std::sqrt(1.0 / n)) << "consecutive pairs are uncorrelated";
-  EXPECT_NEAR(tail / m, 0.05, 5 * std::sqrt(0.05 * 0.95 / m)) << "5 % beyond 1.96 sigma";
-  // A pure function of (seed, index); another seed is another stream.
-  EXPECT_EQ(gaussian_pair(42, 7), gaussian_pair(42, 7));
-  EXPECT_NE(gaussian_pair(42, 7), gaussian_pair(43, 7));
+  EXPECT_NEAR(sum / n, 0.0, 5 * std::sqrt(1.0 / n));
+  EXPECT_NEAR(sum2 / n, 1.0, 5 * std::sqrt(2.0 / n));
+  EXPECT_NEAR(sum4 / n, 3.0, 5 * std::sqrt(96.0 / n)) << "the fourth moment of a normal";
+  EXPECT_NEAR(lag / n, 0.0, 5 * std::sqrt(1.0 / n)) << "consecutive draws are uncorrelated";
+  EXPECT_NEAR(beyond_196 / double(n), 0.05, 5 * std::sqrt(0.05 * 0.95 / n)) << "5 % beyond 1.96 sigma";
+  const double p35 = 4.6525e-4;  // 2 (1 - Phi(3.5))
+  EXPECT_NEAR(beyond_35, p35 * n, 5 * std::sqrt(p35 * n));
+  // A step's stream is a pure function of (seed, step, quantity).
+  NormalStream a = step_stream(7, 100, 2), b = step_stream(7, 100, 2), c = step_stream(7, 101, 2),
+               d = step_stream(8, 100, 2);
+  const double x = a.next();
+  EXPECT_EQ(x, b.next());
+  EXPECT_NE(x, c.next());
+  EXPECT_NE(x, d.next());
 }
 
 TEST(Estimate, SettingsAreCheckedByKeyAndValue) {
