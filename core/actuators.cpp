@@ -37,6 +37,7 @@ std::optional<std::string> actuators_problem(const Actuators& a, double hover_th
   if (a.model == ActuatorModel::Ideal) return std::nullopt;  // the limits bind only real rotors
   if (!(a.speed_min < a.speed_max))
     return fmt::format("actuators.speed_min: {} rad/s must be below speed_max = {} rad/s", a.speed_min, a.speed_max);
+  if (!(hover_thrust > 0)) return std::nullopt;  // no vehicle to lift yet (a command's first check)
   const double most = 4 * max_rotor_thrust(a), least = 4 * min_rotor_thrust(a);
   if (!(most > hover_thrust))
     return fmt::format("actuators.speed_max: {} rad/s gives four rotors at most {:.6g} N, not above the hover "

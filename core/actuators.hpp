@@ -38,7 +38,7 @@ inline double min_rotor_thrust(const Actuators& a) { return a.k_thrust * a.speed
 inline double max_rotor_thrust(const Actuators& a) { return a.k_thrust * a.speed_max * a.speed_max; }
 
 // Names the key and the value of the first bad setting; hover_thrust = m g of the vehicle flown
-// (the rotors must lift it with room to steer).
+// (the rotors must lift it; 0: not checked).
 std::optional<std::string> actuators_problem(const Actuators& a, double hover_thrust);
 const char* layout_name(RotorLayout l);            // "x", "plus"
 std::optional<RotorLayout> parse_layout(const std::string& s);

@@ -10,7 +10,8 @@ namespace sightline {
 std::string_view command_name(const CommandBody& body) {
   static constexpr std::string_view names[] = {"set-gains", "set-task", "reset", "reset", "set-law",
                                                "pause",     "resume",   "step",  "speed", "kick",
-                                               "wind"};
+                                               "wind",      "set-actuators", "set-estimate", "set-law-model",
+                                               "set-vehicle"};
   static_assert(std::size(names) == std::variant_size_v<CommandBody>);
   return names[body.index()];
 }
@@ -77,6 +78,16 @@ struct Checker {
   }
   std::optional<std::string> operator()(const SetDisturbance& c) const {
     return disturbance_problem(c.disturbance, sim.dt);
+  }
+  std::optional<std::string> operator()(const SetActuators& c) const {
+    return actuators_problem(c.actuators, 0.0);  // the hover thrust is checked at apply time
+  }
+  std::optional<std::string> operator()(const SetEstimate& c) const { return estimate_problem(c.estimate, sim.dt); }
+  std::optional<std::string> operator()(const SetLawModel& c) const { return law_model_problem(c.model); }
+  std::optional<std::string> operator()(const SetVehiclePreset& c) const {
+    for (std::string_view p : kVehiclePresets)
+      if (p == c.preset) return std::nullopt;
+    return fmt::format("vehicle.preset: unknown preset '{}' ({})", c.preset, vehicle_preset_list());
   }
 };
 

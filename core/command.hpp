@@ -29,9 +29,16 @@ struct StepOnce { std::uint32_t count = 1; };  // while paused: advance this man
 struct SetSpeed { double speed = 1.0; };       // real-time multiplier
 struct ApplyKick { Kick kick; };
 struct SetDisturbance { Disturbance disturbance; };  // the wind from now on (gust phase: sim time)
+// A real vehicle. The rotors, estimate and model change in flight; a preset is a new airframe,
+// so it restarts the run on the scenario's geometry with the law and gains in force.
+struct SetActuators { Actuators actuators; };
+struct SetEstimate { EstimateModel estimate; };
+struct SetLawModel { LawModel model; };
+struct SetVehiclePreset { std::string preset; };
 
 using CommandBody = std::variant<SetGains, SetTask, ResetScenario, ResetNamed, SetLaw, Pause, Resume,
-                                 StepOnce, SetSpeed, ApplyKick, SetDisturbance>;
+                                 StepOnce, SetSpeed, ApplyKick, SetDisturbance, SetActuators, SetEstimate,
+                                 SetLawModel, SetVehiclePreset>;
 
 struct Command {
   std::uint64_t id = 0;
@@ -56,7 +63,8 @@ inline constexpr std::uint32_t kMaxStepCount = 1000000;
 // Why `c` cannot be applied to a simulation with settings `sim` (its dt, control period and law:
 // the gains' stiff limit uses control_step(sim) and the law, the gust period dt); nullopt if it
 // can. A ResetNamed is checked by resolving it (resolve_named_reset). A SetLaw is checked
-// against the gains in force when it is applied.
+// against the gains in force when it is applied, and so is what depends on the vehicle flown
+// (the rotors must lift it).
 std::optional<std::string> command_problem(const CommandBody& c, const SimSettings& sim);
 
 // The scenario a ResetNamed names: a built-in, or a YAML file given relative to the sim's

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 
 #include "core/actuators.hpp"
 #include "core/estimate.hpp"
@@ -46,6 +47,7 @@ struct Sample {
   Task task;
   RegularityLimits limits;
   Disturbance disturbance;  // the wind in force (the law does not see it)
+  std::string_view vehicle_preset = "paper";  // the last preset applied (a kVehiclePresets entry)
   VehicleParams vehicle;  // the truth
   Actuators actuators;
   EstimateModel estimate;

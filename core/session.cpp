@@ -88,7 +88,8 @@ void Session::drain(double now) {
   }
   bool changed = false;  // an accepted command whose effect no sample shows yet
   for (const Queued& q : batch) {
-    const bool reset = std::holds_alternative<ResetScenario>(q.command.body);
+    const bool reset = std::holds_alternative<ResetScenario>(q.command.body) ||
+                       std::holds_alternative<SetVehiclePreset>(q.command.body);
     if (apply(q)) changed = !reset;  // a reset has just emitted its own Start sample
   }
   if (changed) emit(SampleKind::Update);
@@ -116,6 +117,34 @@ bool Session::apply(const Queued& q) {
     if (auto problem = gains_problem(tuned->gains, control_step(tuned->sim), tuned->sim.law))
       return refuse(q, "reset: " + *problem);
   }
+  // The rest of a real vehicle's settings depend on the vehicle flown: checked on the scenario
+  // they would make (a preset's rotors must lift its airframe, ...).
+  const auto problem_of = [&](auto&& change) -> std::optional<std::string> {
+    Scenario next = sim_.scenario();
+    change(next);
+    try {
+      validate(next);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return std::nullopt;
+  };
+  if (const auto* a = std::get_if<SetActuators>(&body))
+    if (auto p = problem_of([&](Scenario& s) { s.actuators = a->actuators; })) return refuse(q, "set-actuators: " + *p);
+  if (const auto* e = std::get_if<SetEstimate>(&body))
+    if (auto p = problem_of([&](Scenario& s) { s.estimate = e->estimate; })) return refuse(q, "set-estimate: " + *p);
+  if (const auto* m = std::get_if<SetLawModel>(&body))
+    if (auto p = problem_of([&](Scenario& s) { s.law_model = m->model; })) return refuse(q, "set-law-model: " + *p);
+  if (const auto* v = std::get_if<SetVehiclePreset>(&body)) {
+    tuned = sim_.scenario();
+    if (!apply_vehicle_preset(*tuned, v->preset))
+      return refuse(q, fmt::format("set-vehicle: unknown preset '{}' ({})", v->preset, vehicle_preset_list()));
+    try {
+      validate(*tuned);
+    } catch (const ConfigError& e) {
+      return refuse(q, fmt::format("set-vehicle: {}", e.what()));
+    }
+  }
   last_command_id_ = q.command.id;
   struct Visitor {
     Session& s;
@@ -128,6 +157,10 @@ bool Session::apply(const Queued& q) {
     }
     void operator()(const ApplyKick& c) { s.sim_.apply_kick(c.kick); }
     void operator()(const SetDisturbance& c) { s.sim_.set_disturbance(c.disturbance); }
+    void operator()(const SetActuators& c) { s.sim_.set_actuators(c.actuators); }  // validated above
+    void operator()(const SetEstimate& c) { s.sim_.set_estimate(c.estimate); }
+    void operator()(const SetLawModel& c) { s.sim_.set_law_model(c.model); }
+    void operator()(const SetVehiclePreset&) { (*this)(ResetScenario{*tuned, false}); }
     void operator()(const ResetScenario& c) {
       s.sim_.reset(tuned ? *tuned : c.scenario);  // validated on submit (and, tuned, just above)
       s.paused_at_once_ = false;  // a new run pauses at options_.pause_at again

@@ -13,6 +13,9 @@ Simulation::Simulation(Scenario s) { reset(std::move(s)); }
 void Simulation::reset(Scenario s) {
   validate(s);
   scenario_ = std::move(s);
+  preset_ = "";
+  for (std::string_view p : kVehiclePresets)
+    if (p == scenario_.vehicle_preset) preset_ = p;  // static storage: a Sample may carry it anywhere
   x_ = initial_state(scenario_);
   reference_ = orbit_reference_through(x_, scenario_.task);
   z_ = initial_law_state(scenario_.sim.law, to_kinematic(x_), context());
@@ -93,6 +96,7 @@ void Simulation::refresh_sample() {
   s.limits = scenario_.limits;
   s.disturbance = scenario_.disturbance;
   s.vehicle = scenario_.vehicle;
+  s.vehicle_preset = preset_;
   s.actuators = scenario_.actuators;
   s.estimate = scenario_.estimate;
   s.law_mass = c.vehicle.mass;

@@ -57,6 +57,7 @@ class Simulation {
   }
 
   Scenario scenario_;
+  std::string_view preset_;           // scenario_.vehicle_preset's kVehiclePresets entry
   State x_;
   LawState z_ = LawState::Zero();
   RotorSet rotors_;

@@ -110,6 +110,87 @@ std::optional<SampleKind> kind(wire::SampleKind k) {
   return std::nullopt;
 }
 
+constexpr std::pair<ActuatorModel, wire::ActuatorModel> kActuatorModels[] = {
+    {ActuatorModel::Ideal, wire::ACTUATORS_IDEAL}, {ActuatorModel::Rotors, wire::ACTUATORS_ROTORS}};
+constexpr std::pair<RotorLayout, wire::RotorLayout> kLayouts[] = {{RotorLayout::X, wire::ROTORS_X},
+                                                                   {RotorLayout::Plus, wire::ROTORS_PLUS}};
+template <class Ours, class Theirs, std::size_t N>
+Theirs to_theirs(const std::pair<Ours, Theirs> (&table)[N], Ours k) {
+  for (const auto& [ours, theirs] : table)
+    if (ours == k) return theirs;
+  return table[0].second;
+}
+template <class Ours, class Theirs, std::size_t N>
+std::optional<Ours> to_ours(const std::pair<Ours, Theirs> (&table)[N], Theirs k) {
+  for (const auto& [ours, theirs] : table)
+    if (theirs == k) return ours;
+  return std::nullopt;
+}
+
+wire::Actuators actuators(const Actuators& a) {
+  wire::Actuators w;
+  w.model(to_theirs(kActuatorModels, a.model));
+  w.layout(to_theirs(kLayouts, a.layout));
+  w.arm(a.arm);
+  w.k_thrust(a.k_thrust);
+  w.k_drag(a.k_drag);
+  w.speed_min(a.speed_min);
+  w.speed_max(a.speed_max);
+  w.time_constant(a.time_constant);
+  return w;
+}
+// nullopt (and the problem) for an enumerator this build does not know.
+std::optional<Actuators> actuators(const wire::Actuators& w, std::string* problem) {
+  const auto model = to_ours(kActuatorModels, w.model());
+  const auto layout = to_ours(kLayouts, w.layout());
+  if (!model || !layout) {
+    *problem = !model ? fmt::format("unknown actuator model {}", static_cast<std::uint32_t>(w.model()))
+                      : fmt::format("unknown rotor layout {}", static_cast<std::uint32_t>(w.layout()));
+    return std::nullopt;
+  }
+  return Actuators{*model, *layout, w.arm(), w.k_thrust(), w.k_drag(), w.speed_min(), w.speed_max(), w.time_constant()};
+}
+
+wire::Estimate estimate(const EstimateModel& e) {
+  wire::Estimate w;
+  w.seed(e.seed);
+  w.position_noise(e.position_noise);
+  w.velocity_noise(e.velocity_noise);
+  w.attitude_noise(e.attitude_noise);
+  w.rate_noise(e.rate_noise);
+  w.gyro_bias(vec(e.gyro_bias));
+  w.delay(e.delay);
+  return w;
+}
+EstimateModel estimate(const wire::Estimate& w) {
+  return {w.seed(), w.position_noise(), w.velocity_noise(), w.attitude_noise(), w.rate_noise(),
+          vec(w.gyro_bias()), w.delay()};
+}
+
+wire::LawModel law_model(double mass, const Vec3& inertia) {
+  wire::LawModel w;
+  w.mass(mass);
+  w.inertia(vec(inertia));
+  return w;
+}
+
+wire::Quaternion quat(const Quat& q) {
+  wire::Quaternion w;
+  w.w(q.w());
+  w.x(q.x());
+  w.y(q.y());
+  w.z(q.z());
+  return w;
+}
+// Not normalized: the values are the sender's, bit for bit (CSV rows compare exactly).
+Quat quat(const wire::Quaternion& w) { return Quat(w.w(), w.x(), w.y(), w.z()); }
+
+std::string_view preset_named(const std::string& name) {
+  for (std::string_view p : kVehiclePresets)
+    if (p == name) return p;
+  return "";
+}
+
 }  // namespace
 
 std::string clip_for_wire(const std::string& s) {
@@ -124,12 +205,7 @@ void to_wire(const Sample& s, wire::VehicleState& w) {
   w.t(s.t);
   w.position(vec(s.x.p));
   w.velocity(vec(s.x.v));
-  wire::Quaternion q;
-  q.w(s.x.q.w());
-  q.x(s.x.q.x());
-  q.y(s.x.q.y());
-  q.z(s.x.q.z());
-  w.attitude(q);
+  w.attitude(quat(s.x.q));
   w.body_rates(vec(s.x.omega));
   w.thrust(s.u.f);
   w.torque(vec(s.u.tau));
@@ -159,6 +235,16 @@ void to_wire(const Sample& s, wire::VehicleState& w) {
   static_assert(kMaxLawState == 16, "idl/sightline.idl bounds VehicleState.law_state to 16 values");
   const int n = law_spec(s.law).state_size;
   w.law_state().assign(s.law_state.data(), s.law_state.data() + n);  // capacity kept: no allocation
+  for (int i = 0; i < 4; ++i) w.rotor_thrust()[std::size_t(i)] = s.rotor_thrust(i);
+  w.saturated(s.saturated);
+  w.seen_position(vec(s.seen.p));
+  w.seen_attitude(quat(s.seen.q));
+  w.vehicle_preset().assign(s.vehicle_preset.begin(), s.vehicle_preset.end());  // short: no allocation
+  w.vehicle_mass(s.vehicle.mass);
+  w.vehicle_inertia(vec(s.vehicle.inertia));
+  w.actuators(actuators(s.actuators));
+  w.estimate(estimate(s.estimate));
+  w.law_model(law_model(s.law_mass, s.law_inertia));
 }
 
 std::optional<Sample> from_wire(const wire::VehicleState& w, std::string* problem) {
@@ -169,13 +255,14 @@ std::optional<Sample> from_wire(const wire::VehicleState& w, std::string* proble
                   : fmt::format("unknown sample kind {}", static_cast<std::uint32_t>(w.kind()));
     return std::nullopt;
   }
+  const std::optional<Actuators> a = actuators(w.actuators(), problem);
+  if (!a) return std::nullopt;
   Sample s;
   s.seq = w.seq();
   s.t = w.t();
   s.x.p = vec(w.position());
   s.x.v = vec(w.velocity());
-  // Not normalized: the values are the sender's, bit for bit (CSV rows compare exactly).
-  s.x.q = Quat(w.attitude().w(), w.attitude().x(), w.attitude().y(), w.attitude().z());
+  s.x.q = quat(w.attitude());
   s.x.omega = vec(w.body_rates());
   s.u.f = w.thrust();
   s.u.tau = vec(w.torque());
@@ -204,6 +291,17 @@ std::optional<Sample> from_wire(const wire::VehicleState& w, std::string* proble
   s.law_limits = w.law_limits();
   const std::size_t n = std::min<std::size_t>(w.law_state().size(), kMaxLawState);
   for (std::size_t i = 0; i < n; ++i) s.law_state(Eigen::Index(i)) = w.law_state()[i];
+  for (int i = 0; i < 4; ++i) s.rotor_thrust(i) = w.rotor_thrust()[std::size_t(i)];
+  s.saturated = w.saturated();
+  s.seen.p = vec(w.seen_position());
+  s.seen.q = quat(w.seen_attitude());
+  s.vehicle_preset = preset_named(w.vehicle_preset());
+  s.vehicle.mass = w.vehicle_mass();
+  s.vehicle.inertia = vec(w.vehicle_inertia());
+  s.actuators = *a;
+  s.estimate = estimate(w.estimate());
+  s.law_mass = w.law_model().mass();
+  s.law_inertia = vec(w.law_model().inertia());
   return s;
 }
 
@@ -212,6 +310,8 @@ std::optional<std::string> wire_problem(const CommandBody& body, const std::stri
     return fmt::format("vehicle id is {} characters long; at most {} travel over DDS", target_vehicle.size(), kMaxWireString);
   if (std::holds_alternative<ResetScenario>(body))
     return "reset: an in-process scenario does not travel over DDS; name a built-in or a YAML file on the sim's side";
+  if (const auto* v = std::get_if<SetVehiclePreset>(&body); v && v->preset.size() > kMaxWireString)
+    return fmt::format("set-vehicle: preset name is {} characters long; at most {} travel over DDS", v->preset.size(), kMaxWireString);
   if (const auto* r = std::get_if<ResetNamed>(&body); r && r->name.size() > kMaxWireString)
     return fmt::format("reset: scenario name is {} characters long; at most {} travel over DDS", r->name.size(), kMaxWireString);
   return std::nullopt;
@@ -259,6 +359,22 @@ wire::Command to_wire(const CommandBody& body, std::uint64_t id, const std::stri
       c.kind(wire::CMD_SET_DISTURBANCE);
       c.disturbance(disturbance(b.disturbance));
     }
+    void operator()(const SetActuators& b) {
+      c.kind(wire::CMD_SET_ACTUATORS);
+      c.actuators(actuators(b.actuators));
+    }
+    void operator()(const SetEstimate& b) {
+      c.kind(wire::CMD_SET_ESTIMATE);
+      c.estimate(estimate(b.estimate));
+    }
+    void operator()(const SetLawModel& b) {
+      c.kind(wire::CMD_SET_LAW_MODEL);
+      c.law_model(law_model(b.model.mass, b.model.inertia));
+    }
+    void operator()(const SetVehiclePreset& b) {
+      c.kind(wire::CMD_SET_VEHICLE);
+      c.vehicle_preset(b.preset);
+    }
   };
   std::visit(Visitor{c}, body);
   return c;
@@ -280,6 +396,14 @@ std::optional<CommandBody> from_wire(const wire::Command& c, std::string* proble
     }
     case wire::CMD_KICK: return ApplyKick{Kick{vec(c.kick_delta_v()), vec(c.kick_delta_angle())}};
     case wire::CMD_SET_DISTURBANCE: return SetDisturbance{disturbance(c.disturbance())};
+    case wire::CMD_SET_ACTUATORS: {
+      if (auto a = actuators(c.actuators(), problem)) return SetActuators{*a};
+      *problem = "set-actuators: " + *problem;
+      return std::nullopt;
+    }
+    case wire::CMD_SET_ESTIMATE: return SetEstimate{estimate(c.estimate())};
+    case wire::CMD_SET_LAW_MODEL: return SetLawModel{LawModel{c.law_model().mass(), vec(c.law_model().inertia())}};
+    case wire::CMD_SET_VEHICLE: return SetVehiclePreset{c.vehicle_preset()};
   }
   *problem = fmt::format("unknown command kind {}", static_cast<std::uint32_t>(c.kind()));
   return std::nullopt;

@@ -157,6 +157,57 @@ TEST_F(DdsCommands, TheStationLawItsGainsAndItsStateTravel) {
   EXPECT_EQ(s->wind_estimate, s->law_state.segment<3>(3)) << "no wind: the estimate is its state";
 }
 
+// A real vehicle over the wire: each setting travels, is validated against the vehicle flown
+// and shows up in sightline/state; a preset restarts the run on its airframe.
+TEST_F(DdsCommands, TheRotorsTheEstimateTheModelAndThePresetTravel) {
+  start(true, true, 23);
+  const CommandAck cf = send(SetVehiclePreset{"crazyflie"});
+  ASSERT_TRUE(cf.accepted) << cf.reason;
+  const auto flying = wait_state([](const Sample& x) { return x.vehicle_preset == "crazyflie" && x.seq > 20; });
+  ASSERT_TRUE(flying) << "the Crazyflie never showed up in sightline/state";
+  EXPECT_EQ(flying->vehicle.mass, 0.03);
+  EXPECT_EQ(flying->actuators.model, ActuatorModel::Rotors);
+  EXPECT_NEAR(flying->rotor_thrust.sum(), flying->u.f, 1e-6) << "the rotors carry the thrust (within the lag)";
+  EXPECT_EQ(flying->gains, initial_) << "law and gains kept";
+
+  Actuators weak = flying->actuators;
+  weak.speed_max = 1700;  // below the Crazyflie's hover thrust
+  const CommandAck w = send(SetActuators{weak});
+  EXPECT_FALSE(w.accepted);
+  EXPECT_TRUE(contains(w.reason, "actuators.speed_max")) << w.reason;
+  EXPECT_TRUE(contains(w.reason, "hover")) << w.reason;
+  Actuators lagless = flying->actuators;
+  lagless.time_constant = -1;
+  const CommandAck neg = send(SetActuators{lagless});
+  EXPECT_FALSE(neg.accepted);
+  EXPECT_TRUE(contains(neg.reason, "actuators.time_constant")) << neg.reason;
+  lagless.time_constant = 0.02;
+  ASSERT_TRUE(send(SetActuators{lagless}).accepted);
+
+  const CommandAck half = send(SetEstimate{EstimateModel{.delay = 0.0005}});
+  EXPECT_FALSE(half.accepted);
+  EXPECT_TRUE(contains(half.reason, "estimate.delay")) << half.reason;
+  const CommandAck nan = send(SetEstimate{EstimateModel{.rate_noise = std::nan("")}});
+  EXPECT_FALSE(nan.accepted);
+  EXPECT_TRUE(contains(nan.reason, "estimate.rate_noise")) << nan.reason;
+  const EstimateModel noisy{.seed = 5, .position_noise = 1e-3, .delay = 0.002};
+  ASSERT_TRUE(send(SetEstimate{noisy}).accepted);
+  const CommandAck bad_mass = send(SetLawModel{LawModel{.mass = -0.03}});
+  EXPECT_FALSE(bad_mass.accepted);
+  EXPECT_TRUE(contains(bad_mass.reason, "law_model.mass")) << bad_mass.reason;
+  ASSERT_TRUE(send(SetLawModel{LawModel{.mass = 0.033}}).accepted);
+  const CommandAck nope = send(SetVehiclePreset{"hummingbird"});
+  EXPECT_FALSE(nope.accepted);
+  EXPECT_TRUE(contains(nope.reason, "vehicle.preset")) << nope.reason;
+
+  const auto s = wait_state([&](const Sample& x) {
+    return x.actuators == lagless && x.estimate == noisy && x.law_mass == 0.033 && x.seq > flying->seq;
+  });
+  ASSERT_TRUE(s) << "the settings never showed up together in sightline/state";
+  EXPECT_EQ(s->vehicle.mass, 0.03) << "the truth stays the preset's";
+  EXPECT_GT((s->seen.p - s->x.p).norm(), 1e-5) << "the law sees a noisy, delayed position";
+}
+
 TEST_F(DdsCommands, UnknownVehicleIsRefused) {
   start(true, true, 13);
   DdsOptions other = opts_;

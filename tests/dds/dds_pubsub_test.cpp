@@ -59,6 +59,17 @@ Sample distinctive_sample(std::uint64_t seq) {
     s.wind_estimate = Vec3(0.31, -0.07, 1e-9);
     s.law_limits = kRollSaturated | kEstimateClipped;
   }
+  // A real vehicle: rotors, what the law saw, the settings in force.
+  s.rotor_thrust = Vec4(0.071, -0.5, 1e-7, 0.0733 + double(seq));
+  s.saturated = seq % 2 == 1;
+  s.seen.p = Vec3(0.1 + 1e-9, -0.2, 0.3);
+  s.seen.q = Quat(0.89, 0.11, -0.29, 0.21);
+  s.vehicle_preset = "crazyflie";
+  s.vehicle = VehicleParams{0.031, 9.8, Vec3(1.5e-5, 1.6e-5, 2.9e-5)};
+  s.actuators = Actuators{ActuatorModel::Rotors, RotorLayout::Plus, 0.047, 2.4e-8, 7.9e-11, 10.5, 2499.5, 0.071};
+  s.estimate = EstimateModel{(std::uint64_t(1) << 63) + 5, 1e-3, 2e-3, 3e-3, 4e-3, Vec3(0.01, -0.02, 0.03), 0.007};
+  s.law_mass = 0.033;
+  s.law_inertia = Vec3(1.7e-5, 1.8e-5, 3.1e-5);
   return s;
 }
 
@@ -98,6 +109,17 @@ void expect_same(const Sample& a, const Sample& b) {
   EXPECT_EQ(a.law_state, b.law_state);
   EXPECT_EQ(a.wind_estimate, b.wind_estimate);
   EXPECT_EQ(a.law_limits, b.law_limits);
+  EXPECT_EQ(a.rotor_thrust, b.rotor_thrust);
+  EXPECT_EQ(a.saturated, b.saturated);
+  EXPECT_EQ(a.seen.p, b.seen.p);
+  EXPECT_EQ(a.seen.q.coeffs(), b.seen.q.coeffs());
+  EXPECT_EQ(a.vehicle_preset, b.vehicle_preset);
+  EXPECT_EQ(a.vehicle.mass, b.vehicle.mass);
+  EXPECT_EQ(a.vehicle.inertia, b.vehicle.inertia);
+  EXPECT_EQ(a.actuators, b.actuators);
+  EXPECT_EQ(a.estimate, b.estimate);
+  EXPECT_EQ(a.law_mass, b.law_mass);
+  EXPECT_EQ(a.law_inertia, b.law_inertia);
 }
 
 TEST(DdsConvert, StateRoundTripKeepsEveryField) {
