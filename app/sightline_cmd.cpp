@@ -5,6 +5,10 @@
 //                                                 published (read from sightline/state)
 //     task [--altitude Z] [--target X,Y,Z]        same for the omitted half of the task
 //     disturbance [--wind X,Y,Z] [--gust X,Y,Z] [--gust-period S]   same for the omitted parts
+//     actuators [--model ideal|rotors] [--time-constant S] ...   same for the omitted settings
+//     estimate [--position-noise M] [--delay S] ...                same
+//     law-model [--mass KG] [--inertia J1,J2,J3]                   same (0: the vehicle's own)
+//     vehicle PRESET (paper | crazyflie: restarts the run on that airframe)
 //     reset SCENARIO | pause | resume | step [N] | speed X | law NAME | kick ...
 // Exit: 0 accepted, 4 refused (the reason is printed), 5 no acknowledgement (or, for a partial
 // gains/task/disturbance, no state to fill it from) within --timeout, 2 bad arguments.
@@ -67,6 +71,37 @@ int main(int argc, char** argv) {
   kick->add_option("--angle", kick_angle, "attitude nudge: rotation vector RX,RY,RZ [rad] (body)")
       ->delimiter(',')
       ->expected(3);
+  // A real vehicle.
+  std::optional<std::string> act_model, act_layout;
+  std::optional<double> act_arm, act_k_thrust, act_k_drag, act_speed_min, act_speed_max, act_tau;
+  auto* act = app.add_subcommand("actuators", "set the rotors (omitted settings: keep current); README 'Scenario files'");
+  act->add_option("--model", act_model, "ideal (the command is delivered exactly) | rotors");
+  act->add_option("--layout", act_layout, "x | plus");
+  act->add_option("--arm", act_arm, "centre to rotor axis [m], > 0");
+  act->add_option("--k-thrust", act_k_thrust, "rotor thrust k w^2 [N/(rad/s)^2], > 0");
+  act->add_option("--k-drag", act_k_drag, "rotor drag torque k w^2 [N m/(rad/s)^2], > 0");
+  act->add_option("--speed-min", act_speed_min, "rotor speed floor [rad/s], >= 0");
+  act->add_option("--speed-max", act_speed_max, "rotor speed limit [rad/s]; four rotors at it must lift m g");
+  act->add_option("--time-constant", act_tau, "first-order motor lag [s]; 0: none, else >= 2 dt");
+  std::optional<std::uint64_t> est_seed;
+  std::optional<double> est_p, est_v, est_att, est_rate, est_delay;
+  std::vector<double> est_bias;
+  auto* est = app.add_subcommand("estimate", "set what the law sees: noise, gyro bias, delay (omitted: keep current)");
+  est->add_option("--seed", est_seed, "noise seed (the same seed gives the same run)");
+  est->add_option("--position-noise", est_p, "standard deviation per axis [m], >= 0");
+  est->add_option("--velocity-noise", est_v, "[m/s], >= 0");
+  est->add_option("--attitude-noise", est_att, "per axis of a small body rotation [rad], 0 to 0.5");
+  est->add_option("--rate-noise", est_rate, "body rates [rad/s], >= 0");
+  est->add_option("--gyro-bias", est_bias, "added to the body rates X,Y,Z [rad/s]")->delimiter(',')->expected(3);
+  est->add_option("--delay", est_delay, "[s], a whole number of steps dt");
+  std::optional<double> model_mass;
+  std::vector<double> model_inertia;
+  auto* model = app.add_subcommand("law-model", "set what the law believes the vehicle is (omitted: keep current)");
+  model->add_option("--mass", model_mass, "[kg]; 0: the vehicle's own");
+  model->add_option("--inertia", model_inertia, "J1,J2,J3 [kg m^2]; 0,0,0: the vehicle's own")->delimiter(',')->expected(3);
+  std::string preset;
+  auto* vehicle = app.add_subcommand("vehicle", "fly another airframe (restarts the run; law and gains kept)");
+  vehicle->add_option("preset", preset, vehicle_preset_list())->required();
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
 
   const auto given_gains = std::count_if(gain_values.begin(), gain_values.end(), [](const auto& v) { return v.has_value(); });
@@ -84,6 +119,29 @@ int main(int argc, char** argv) {
   }
   if (*kick && kick_dv.empty() && kick_angle.empty()) {
     std::cerr << "sightline-cmd: kick: give --dv and/or --angle\n";
+    return app::kExitBadInput;
+  }
+  if (*act && !act_model && !act_layout && !act_arm && !act_k_thrust && !act_k_drag && !act_speed_min &&
+      !act_speed_max && !act_tau) {
+    std::cerr << "sightline-cmd: actuators: give at least one setting (--model, --time-constant, ...)\n";
+    return app::kExitBadInput;
+  }
+  std::optional<ActuatorModel> model_kind;
+  std::optional<RotorLayout> layout_kind;
+  if (act_model && !(model_kind = parse_actuator_model(*act_model))) {
+    std::cerr << fmt::format("sightline-cmd: actuators: --model: unknown model '{}' (ideal, rotors)\n", *act_model);
+    return app::kExitBadInput;
+  }
+  if (act_layout && !(layout_kind = parse_layout(*act_layout))) {
+    std::cerr << fmt::format("sightline-cmd: actuators: --layout: unknown layout '{}' (x, plus)\n", *act_layout);
+    return app::kExitBadInput;
+  }
+  if (*est && !est_seed && !est_p && !est_v && !est_att && !est_rate && est_bias.empty() && !est_delay) {
+    std::cerr << "sightline-cmd: estimate: give at least one setting (--position-noise, --delay, ...)\n";
+    return app::kExitBadInput;
+  }
+  if (*model && !model_mass && model_inertia.empty()) {
+    std::cerr << "sightline-cmd: law-model: give --mass and/or --inertia\n";
     return app::kExitBadInput;
   }
   std::optional<LawKind> law_kind;
@@ -106,7 +164,8 @@ int main(int argc, char** argv) {
     remote.wait_command_channel(remaining());
     CommandBody body;
     const bool partial = (*gains && given_gains < kGainCount) || (*task && (!altitude || target.empty())) ||
-                         (*wind && (wind_force.empty() || gust.empty() || !gust_period));
+                         (*wind && (wind_force.empty() || gust.empty() || !gust_period)) || *act || *est ||
+                         (*model && (!model_mass || model_inertia.empty()));
     std::optional<Sample> current;
     if (partial && !(current = remote.settled_latest(remaining()))) {
       std::cerr << fmt::format(
@@ -131,6 +190,35 @@ int main(int argc, char** argv) {
       if (altitude) t.altitude = *altitude;
       if (!target.empty()) t.target = Vec3(target[0], target[1], target[2]);
       body = SetTask{t};
+    } else if (*act) {
+      Actuators a = current->actuators;
+      if (model_kind) a.model = *model_kind;
+      if (layout_kind) a.layout = *layout_kind;
+      for (const auto& [given, field] : {std::pair{&act_arm, &a.arm}, {&act_k_thrust, &a.k_thrust},
+                                         {&act_k_drag, &a.k_drag}, {&act_speed_min, &a.speed_min},
+                                         {&act_speed_max, &a.speed_max}, {&act_tau, &a.time_constant}})
+        if (*given) *field = **given;
+      body = SetActuators{a};
+    } else if (*est) {
+      EstimateModel e = current->estimate;
+      if (est_seed) e.seed = *est_seed;
+      for (const auto& [given, field] : {std::pair{&est_p, &e.position_noise}, {&est_v, &e.velocity_noise},
+                                         {&est_att, &e.attitude_noise}, {&est_rate, &e.rate_noise},
+                                         {&est_delay, &e.delay}})
+        if (*given) *field = **given;
+      if (!est_bias.empty()) e.gyro_bias = Vec3(est_bias[0], est_bias[1], est_bias[2]);
+      body = SetEstimate{e};
+    } else if (*model) {
+      LawModel m;  // the omitted half: what the law believes now (0 where that is the truth)
+      if (current) {
+        m.mass = current->law_mass == current->vehicle.mass ? 0.0 : current->law_mass;
+        m.inertia = current->law_inertia == current->vehicle.inertia ? Vec3::Zero() : current->law_inertia;
+      }
+      if (model_mass) m.mass = *model_mass;
+      if (!model_inertia.empty()) m.inertia = Vec3(model_inertia[0], model_inertia[1], model_inertia[2]);
+      body = SetLawModel{m};
+    } else if (*vehicle) {
+      body = SetVehiclePreset{preset};
     } else if (*reset) {
       body = ResetNamed{scenario};  // the sim resolves the name
     } else if (*pause) {

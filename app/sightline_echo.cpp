@@ -28,7 +28,7 @@ namespace {
 void print_human(const sightline::Sample& s, const std::string& vehicle) {
   fmt::print(
       "{}{}t={:.3f} seq={} p=({:.4f},{:.4f},{:.4f}) v=({:.4f},{:.4f},{:.4f}) rho={:.4f} s3={:.4f} e_pt={:.3e} "
-      "e_z={:.3e} mu=({:.3e},{:.3e},{:.3e}) f={:.4f} gains=({}) {} law={} z0={} speed={}{}{}{}{}\n",
+      "e_z={:.3e} mu=({:.3e},{:.3e},{:.3e}) f={:.4f} gains=({}) {} law={} z0={} speed={}{}{}{}{}{}{}\n",
       vehicle.empty() ? std::string() : "vehicle=" + vehicle + " ", s.kind == sightline::SampleKind::Update ? "update " : "", s.t, s.seq, s.x.p.x(), s.x.p.y(), s.x.p.z(), s.x.v.x(), s.x.v.y(), s.x.v.z(), s.m.rho, s.m.s3, s.m.e_pt,
       s.m.e_z, s.m.mu_z, s.m.mu_yaw, s.m.mu_pitch, s.u.f, sightline::describe_gains(s.law, s.gains),
       s.regular() ? "regular" : "IRREGULAR", sightline::law_name(s.law), s.task.altitude, s.speed,
@@ -38,7 +38,19 @@ void print_human(const sightline::Sample& s, const std::string& vehicle) {
           ? fmt::format(" wind_est=({:.4f},{:.4f},{:.4f})", s.wind_estimate.x(), s.wind_estimate.y(), s.wind_estimate.z())
           : std::string(),
       s.law_limits == sightline::kLawWithinLimits ? std::string()
-                                                   : " LAW LIMIT: " + sightline::describe_law_limits(s.law_limits));
+                                                   : " LAW LIMIT: " + sightline::describe_law_limits(s.law_limits),
+      // A real vehicle: the airframe, its rotors and what the law sees, when not the paper's ideal.
+      s.actuators.model == sightline::ActuatorModel::Ideal && s.vehicle_preset == "paper"
+          ? std::string()
+          : fmt::format(" vehicle={} rotors=({:.4f},{:.4f},{:.4f},{:.4f}) N{}", s.vehicle_preset.empty() ? "custom" : s.vehicle_preset,
+                        s.rotor_thrust(0), s.rotor_thrust(1), s.rotor_thrust(2), s.rotor_thrust(3),
+                        s.saturated ? " SATURATED" : ""),
+      s.estimate.active() || s.law_mass != s.vehicle.mass || s.law_inertia != s.vehicle.inertia
+          ? fmt::format(" estimate=(noise {},{},{},{} bias [{},{},{}] delay {} s) law_mass={}", s.estimate.position_noise,
+                        s.estimate.velocity_noise, s.estimate.attitude_noise, s.estimate.rate_noise,
+                        s.estimate.gyro_bias.x(), s.estimate.gyro_bias.y(), s.estimate.gyro_bias.z(), s.estimate.delay,
+                        s.law_mass)
+          : std::string());
 }
 
 // Keeps, in order, only the newest sample of each vehicle (Sample::source).

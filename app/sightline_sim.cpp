@@ -52,7 +52,13 @@ struct Summary {
   double max_e_pt = 0, max_e_z = 0, max_mu = 0, min_rho = 1e300, min_s3 = 1e300;
   std::uint32_t law_limits = 0;  // every LawLimitFlag seen
   double first_limit_t = -1;
+  std::uint64_t saturated_steps = 0;  // the rotors gave (allocation saturated)
+  double first_saturated_t = -1, last_saturated_t = -1;
   void add(const Sample& s) {
+    if (s.saturated) {
+      if (saturated_steps++ == 0) first_saturated_t = s.t;
+      last_saturated_t = s.t;
+    }
     if (s.law_limits != 0 && law_limits == 0) first_limit_t = s.t;
     law_limits |= s.law_limits;
     max_e_pt = std::max(max_e_pt, s.m.e_pt);
@@ -290,6 +296,10 @@ int main(int argc, char** argv) {
     if (sum.law_limits != 0)
       fmt::print(out, "{} reached its limits (from t = {:.3f} s): {}\n", law_name(sc.sim.law), sum.first_limit_t,
                  describe_law_limits(sum.law_limits));
+    if (sum.saturated_steps > 0)
+      fmt::print(out, "rotors saturated in {} steps, from t = {:.3f} s to t = {:.3f} s (the law asked for more than "
+                 "they give: the allocation kept roll and pitch first, then yaw, then thrust)\n",
+                 sum.saturated_steps, sum.first_saturated_t, sum.last_saturated_t);
   }
   if (code == app::kExitIrregular)
     std::cerr << fmt::format("sightline-sim: left the regular set at t = {:.4f} s: {}\n",

@@ -468,6 +468,7 @@ bool apply_vehicle_preset(Scenario& s, std::string_view preset) {
     return false;
   }
   s.vehicle_preset = std::string(preset);
+  s.law_model = LawModel{};  // a model error was the old airframe's: the law knows the new one
   return true;
 }
 

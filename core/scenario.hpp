@@ -71,7 +71,8 @@ struct Scenario {
 // `crazyflie` (the Crazyflie 2.0 identification of RotorPy's lineage, with its rotors).
 inline constexpr std::string_view kVehiclePresets[] = {"paper", "crazyflie"};
 std::string vehicle_preset_list();  // "paper, crazyflie"
-// Sets vehicle and actuators to the preset; false if the name is unknown.
+// Sets vehicle and actuators to the preset, and the law's model to the truth; false if the
+// name is unknown.
 bool apply_vehicle_preset(Scenario& s, std::string_view preset);
 // The vehicle the law computes with: `vehicle` with law_model's mass and inertia where given.
 VehicleParams law_vehicle(const VehicleParams& truth, const LawModel& m);

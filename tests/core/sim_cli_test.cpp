@@ -267,6 +267,40 @@ TEST(SimCli, GainAndWindFlagsAreValidatedByName) {
   EXPECT_NE(r.out.find("wind [0.3, 0, 0] N"), std::string::npos) << r.out;
 }
 
+TEST(SimCli, TheCrazyflieWritesItsRotorsAndBadRotorsExit2NamingTheKey) {
+  const fs::path yaml = temp_dir() / "cf.yaml", csv = temp_dir() / "cf.csv";
+  std::ofstream(yaml) << "vehicle: {preset: crazyflie}\n"
+                         "initial: {orbit: {vertical_speed: -2.0}}\n"  // falling: more thrust than four rotors
+                         "sim: {law: lee-se3, duration: 3}\n";
+  Result r = run_sim("--scenario " + yaml.string() + " --csv " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("rotors saturated in"), std::string::npos) << r.out;
+  const std::vector<std::vector<double>> rows = read_csv(csv);
+  ASSERT_EQ(rows.size(), 3001u);
+  const double t_max = 2.3e-8 * 2500.0 * 2500.0;
+  int saturated = 0;
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 33u);
+    for (int i = 28; i < 32; ++i) {
+      EXPECT_GE(row[std::size_t(i)], 0.0);
+      EXPECT_LE(row[std::size_t(i)], t_max * (1 + 1e-12));
+    }
+    EXPECT_TRUE(row[32] == 0.0 || row[32] == 1.0);
+    saturated += row[32] == 1.0;
+  }
+  EXPECT_GT(saturated, 0);
+  EXPECT_EQ(rows.back()[32], 0.0) << "off the limit again by the end";
+
+  std::ofstream(yaml) << "vehicle: {preset: crazyflie}\nactuators: {time_constant: -0.01}\n";
+  r = run_sim("--scenario " + yaml.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("actuators.time_constant"), std::string::npos) << r.err;
+  std::ofstream(yaml) << "estimate: {delay: 0.0015}\n";
+  r = run_sim("--scenario " + yaml.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("estimate.delay"), std::string::npos) << r.err;
+}
+
 TEST(CompareCli, TabulatesEachLawOnTheScenario) {
   const Result r = run_compare("--scenario vertical-kick --laws vnhc,vnhc-attract,lee-se3 --duration 10");
   ASSERT_EQ(r.code, 0) << r.err;

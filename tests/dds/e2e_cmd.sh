@@ -78,6 +78,23 @@ expect 0 "accepted: speed"    -- "${D[@]}" speed 1
 header=$("$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 3 --timeout 20 --csv - | head -1)
 [ "$header" = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,wind_est_x,wind_est_y,wind_est_z,rotor1,rotor2,rotor3,rotor4,saturated" ] \
   || fail "echo --csv - header: $header"
+# A real vehicle (still paused): the airframe, its rotors, what the law sees and believes.
+expect 0 "accepted: set-vehicle" -- "${D[@]}" vehicle crazyflie
+expect 4 "actuators.time_constant" -- "${D[@]}" actuators --time-constant -0.01
+expect 4 "hover thrust"       -- "${D[@]}" actuators --speed-max 1700
+expect 0 "accepted: set-actuators" -- "${D[@]}" actuators --time-constant 0.03
+expect 4 "estimate.delay"     -- "${D[@]}" estimate --delay 0.0005
+expect 4 "estimate.position_noise" -- "${D[@]}" estimate --position-noise nan
+expect 0 "accepted: set-estimate" -- "${D[@]}" estimate --position-noise 0.001 --delay 0.002
+expect 4 "law_model.mass"     -- "${D[@]}" law-model --mass -1
+expect 0 "accepted: set-law-model" -- "${D[@]}" law-model --mass 0.033
+expect 4 "vehicle.preset"     -- "${D[@]}" vehicle hummingbird
+expect 2 "unknown model 'jet'" -- "${D[@]}" actuators --model jet
+state=$(last_state); echo "state: $state"
+echo "$state" | grep -q "vehicle=crazyflie rotors=(" || fail "the Crazyflie's rotors are not in the published state"
+echo "$state" | grep -q "noise 0.001,0,0,0 bias \[0,0,0\] delay 0.002 s) law_mass=0.033" \
+  || fail "the estimate or the law's model is not in the published state"
+expect 0 "accepted: set-vehicle" -- "${D[@]}" vehicle paper
 expect 0 "accepted: step"     -- "${D[@]}" step 10
 expect 0 "accepted: resume"   -- "${D[@]}" resume
 expect 0 "accepted: reset"    -- "${D[@]}" reset vertical-kick
