@@ -16,6 +16,15 @@ namespace sightline::gui {
 
 // ----------------------------------------------------------------------------- GuiApp
 
+namespace {
+// The kVehiclePresets entry of a scenario's preset name (static storage, as LiveSettings holds).
+std::string_view preset_entry(const std::string& name) {
+  for (std::string_view p : kVehiclePresets)
+    if (p == name) return p;
+  return "";
+}
+}  // namespace
+
 GuiApp::GuiApp(VehicleLink& link, AppConfig config)
     : link_(link),
       config_(std::move(config)),
@@ -23,7 +32,8 @@ GuiApp::GuiApp(VehicleLink& link, AppConfig config)
       history_(config_.history_capacity),
       current_(config_.scenario),
       seam_(LiveSettings{config_.scenario.gains, config_.scenario.task, config_.scenario.sim.law, 1.0, false,
-                         config_.scenario.disturbance}) {}
+                         config_.scenario.disturbance, preset_entry(config_.scenario.vehicle_preset),
+                         config_.scenario.actuators, config_.scenario.estimate, config_.scenario.law_model}) {}
 
 double GuiApp::control_step_guess() const {
   // A remote sim does not tell its dt; validation there still has the last word.
@@ -45,6 +55,14 @@ void GuiApp::ingest(const std::vector<Sample>& fresh) {
     if (s.kind == SampleKind::Start || s.t < history_.last_time()) {  // a reset: start over
       history_.clear();
       trail_.clear();
+      saturation_ = {};
+    }
+    if (s.saturated) {  // a saturation lasts a few hundred ms: the panel keeps when it was
+      if (!saturation_.active) saturation_.from = s.t;
+      saturation_.to = s.t;
+      saturation_.active = saturation_.seen = true;
+    } else {
+      saturation_.active = false;
     }
     const bool gap = gaps_(s.kind, s.seq);
     history_.push(s, gap);
@@ -54,6 +72,7 @@ void GuiApp::ingest(const std::vector<Sample>& fresh) {
 
 void GuiApp::follow(const std::string& vehicle_id) {
   link_.follow(vehicle_id);
+  saturation_ = {};
   history_.clear();
   trail_.clear();
   gaps_.reset();
@@ -149,6 +168,7 @@ void GuiApp::frame(Framebuffer& fb, bool advance) {
     scene.trail_breaks = trail_.breaks();
     scene.regular = latest_->regular();
     scene.others = others_;
+    if (panel_.show_ghost && latest_->estimate.active()) scene.ghost = latest_->seen;
     renderer_->draw(scene, camera_, vp, fb.height());
   }
   fb.bind();

@@ -41,6 +41,7 @@ struct PanelState {
   bool log_scale = true;          // task errors and residuals as log10 |y| (round-off visible)
   bool plots_frozen = false;
   double plots_frozen_t = 0;
+  bool show_ghost = true;         // draw the state the law sees when it is not the truth
 };
 
 // What the last frame showed, for tests and benchmarks.
@@ -51,6 +52,7 @@ struct FrameReport {
   std::optional<Sample> latest;
   std::uint64_t missed = 0, others_missed = 0;  // samples never received (status line), followed / others
   std::uint32_t law_limits = 0;                 // LawLimitFlag bits the status line showed
+  bool saturated = false;                       // the status line lit ROTORS SATURATED
 };
 
 class GuiApp {
@@ -73,6 +75,7 @@ class GuiApp {
   void ingest(const std::vector<Sample>& fresh);
   // panels.cpp
   void controls_panel(float x, float y, float w, float h);
+  void vehicle_section(LiveSettings& e);
   void vehicle_picker();
   void plots_panel(float x, float y, float w, float h);
   void status_bar(float x, float y, float w, float h);
@@ -100,6 +103,10 @@ class GuiApp {
   LinkStatus status_;
   std::vector<FleetEntry> fleet_;               // every vehicle on the domain (remote links)
   SeqGaps gaps_;                                // holes in the followed vehicle's samples
+  struct {
+    bool active = false, seen = false;  // saturated now; at all since the last reset
+    double from = 0, to = 0;            // sim time of the last saturation
+  } saturation_;
   struct OtherTrail {
     Trail trail;
     SeqGaps gaps;

@@ -17,6 +17,13 @@ std::vector<CommandBody> commands_for_edits(const LiveSettings& applied, const L
   if (!same_task(applied.task, edited.task)) out.emplace_back(SetTask{edited.task});
   if (applied.law != edited.law) out.emplace_back(SetLaw{edited.law});
   if (!(applied.wind == edited.wind)) out.emplace_back(SetDisturbance{edited.wind});
+  if (applied.preset != edited.preset) {
+    out.emplace_back(SetVehiclePreset{std::string(edited.preset)});
+  } else {
+    if (!(applied.actuators == edited.actuators)) out.emplace_back(SetActuators{edited.actuators});
+    if (!(applied.law_model == edited.law_model)) out.emplace_back(SetLawModel{edited.law_model});
+  }
+  if (!(applied.estimate == edited.estimate)) out.emplace_back(SetEstimate{edited.estimate});
   if (applied.speed != edited.speed) out.emplace_back(SetSpeed{edited.speed});
   if (applied.paused != edited.paused) {
     if (edited.paused)
@@ -31,6 +38,10 @@ Scenario keep_tuning(Scenario s, const LiveSettings& live) {
   s.sim.law = live.law;
   s.gains = live.gains;
   s.gains_given = ~GainMask{0};
+  if (s.vehicle_preset != live.preset) apply_vehicle_preset(s, live.preset);
+  s.actuators = live.actuators;
+  s.estimate = live.estimate;
+  s.law_model = live.law_model;
   return s;
 }
 
@@ -53,7 +64,11 @@ Kick make_kick(double vertical_speed, double nudge_deg, int axis) {
   return k;
 }
 
-LiveSettings settings_of(const Sample& s) { return {s.gains, s.task, s.law, s.speed, s.paused, s.disturbance}; }
+LiveSettings settings_of(const Sample& s) {
+  const LawModel model{s.law_mass == s.vehicle.mass ? 0.0 : s.law_mass,
+                       s.law_inertia == s.vehicle.inertia ? Vec3::Zero() : s.law_inertia};
+  return {s.gains, s.task, s.law, s.speed, s.paused, s.disturbance, s.vehicle_preset, s.actuators, s.estimate, model};
+}
 
 void ControlSeam::observe(const Sample& s) {
   if (awaiting_) {
@@ -86,6 +101,10 @@ void ControlSeam::sync(VehicleLink& link) {
           if constexpr (std::is_same_v<T, SetTask>) applied_.task = c.task;
           if constexpr (std::is_same_v<T, SetLaw>) applied_.law = c.law;
           if constexpr (std::is_same_v<T, SetDisturbance>) applied_.wind = c.disturbance;
+          if constexpr (std::is_same_v<T, SetVehiclePreset>) applied_.preset = edited.preset;  // (static storage)
+          if constexpr (std::is_same_v<T, SetActuators>) applied_.actuators = c.actuators;
+          if constexpr (std::is_same_v<T, SetEstimate>) applied_.estimate = c.estimate;
+          if constexpr (std::is_same_v<T, SetLawModel>) applied_.law_model = c.model;
           if constexpr (std::is_same_v<T, SetSpeed>) applied_.speed = c.speed;
           if constexpr (std::is_same_v<T, Pause>) applied_.paused = true;
           if constexpr (std::is_same_v<T, Resume>) applied_.paused = false;
@@ -118,6 +137,10 @@ void ControlSeam::handle_acks(VehicleLink& link) {
             if constexpr (std::is_same_v<T, SetTask>) applied_.task = edited.task = before.task;
             if constexpr (std::is_same_v<T, SetLaw>) applied_.law = edited.law = before.law;
             if constexpr (std::is_same_v<T, SetDisturbance>) applied_.wind = edited.wind = before.wind;
+            if constexpr (std::is_same_v<T, SetVehiclePreset>) applied_.preset = edited.preset = before.preset;
+            if constexpr (std::is_same_v<T, SetActuators>) applied_.actuators = edited.actuators = before.actuators;
+            if constexpr (std::is_same_v<T, SetEstimate>) applied_.estimate = edited.estimate = before.estimate;
+            if constexpr (std::is_same_v<T, SetLawModel>) applied_.law_model = edited.law_model = before.law_model;
             if constexpr (std::is_same_v<T, SetSpeed>) applied_.speed = edited.speed = before.speed;
             if constexpr (std::is_same_v<T, Pause> || std::is_same_v<T, Resume>)
               applied_.paused = edited.paused = before.paused;

@@ -28,10 +28,18 @@ struct LiveSettings {
   double speed = 1.0;
   bool paused = false;
   Disturbance wind{};
+  // A real vehicle: the airframe (a kVehiclePresets entry), its rotors, what the law sees and
+  // what it believes (0: the truth).
+  std::string_view preset = "paper";
+  Actuators actuators{};
+  EstimateModel estimate{};
+  LawModel law_model{};
 };
 
 // Commands for what differs between `applied` and `edited`, in a fixed order
-// (gains, task, law, wind, speed, pause/resume). Empty if nothing changed.
+// (gains, task, law, wind, airframe, rotors, estimate, model, speed, pause/resume). Empty if
+// nothing changed. A new airframe brings its own rotors and model: edits of those in the same
+// frame wait for its sample.
 std::vector<CommandBody> commands_for_edits(const LiveSettings& applied, const LiveSettings& edited);
 
 // Slider ranges that agree with validation: each end is a value the sim accepts, and nothing
@@ -43,7 +51,8 @@ SliderRange gain_slider_range(const GainSpec& gain, double control_step);
 SliderRange speed_slider_range();
 
 // A scenario picked in the panel flies with the user's tuning: the law and gains in the panel
-// replace the scenario's own (its wind, part of the scenario, stays).
+// replace the scenario's own, and so do the airframe, its rotors, the estimate and the law's
+// model (its wind, part of the scenario, stays).
 Scenario keep_tuning(Scenario s, const LiveSettings& live);
 
 // Picking a law in the panel loads its default gains, each one it uses clamped to what the

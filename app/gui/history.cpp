@@ -31,7 +31,8 @@ void History::push(const Sample& s, bool gap) {
                                   float(s.u.tau.x()), float(s.u.tau.y()), float(s.u.tau.z()), float(std::abs(s.m.s3)),
                                   float(s.m.rho),    float(wind.x()),      float(wind.y()),
                                   float(wind.z()),   float(s.wind_estimate.x()), float(s.wind_estimate.y()),
-                                  float(s.wind_estimate.z())};
+                                  float(s.wind_estimate.z()), float(s.rotor_thrust(0)), float(s.rotor_thrust(1)),
+                                  float(s.rotor_thrust(2)), float(s.rotor_thrust(3))};
   for (int c = 0; c < kChannelCount; ++c) ch_[std::size_t(c)][k] = v[c];
 }
 

@@ -31,6 +31,10 @@ enum Channel : int {
   kWindEstX, // the force the law believes acts (vnhc-station's estimate; 0 for the others)
   kWindEstY,
   kWindEstZ,
+  kRotor1,   // the rotors' delivered thrusts
+  kRotor2,
+  kRotor3,
+  kRotor4,
   kChannelCount
 };
 

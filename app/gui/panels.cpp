@@ -99,6 +99,8 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
   if (ImGui::DragFloat3("target", target, 0.01f, -10.0f, 10.0f, "%.2f"))
     e.task.target = Vec3(target[0], target[1], target[2]);
 
+  vehicle_section(e);
+
   ImGui::Separator();
   ImGui::TextUnformatted("Scenario");
   // Choices: 0 "as started" (local only), 1..n the built-ins, n+1 a YAML file.
@@ -202,6 +204,75 @@ void GuiApp::controls_panel(float x, float y, float w, float h) {
   ImGui::End();
 }
 
+// The airframe, its rotors (bars against their limits, the saturation light), what the law
+// sees and what it believes.
+void GuiApp::vehicle_section(LiveSettings& e) {
+  ImGui::Separator();
+  ImGui::TextUnformatted("Vehicle");
+  int preset = 0;
+  for (int i = 0; i < int(std::size(kVehiclePresets)); ++i)
+    if (kVehiclePresets[i] == e.preset) preset = i;
+  std::string items;
+  for (std::string_view p : kVehiclePresets) items += std::string(p) + '\0';
+  items += '\0';
+  if (ImGui::Combo("airframe", &preset, items.c_str())) e.preset = kVehiclePresets[std::size_t(preset)];
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("paper: 1 kg, J = diag(2, 2, 6), ideal actuators (the paper's)\n"
+                      "crazyflie: 30 g Crazyflie 2.0 with its rotors and a 72 ms motor lag\n"
+                      "(restarts the run on the new airframe; law and gains kept)");
+  bool rotors = e.actuators.model == ActuatorModel::Rotors;
+  if (ImGui::Checkbox("rotors (off: ideal)", &rotors))
+    e.actuators.model = rotors ? ActuatorModel::Rotors : ActuatorModel::Ideal;
+  if (rotors) {
+    const double tmin = 0.0, tmax = 0.2;
+    ImGui::SliderScalar("motor lag [s]", ImGuiDataType_Double, &e.actuators.time_constant, &tmin, &tmax, "%.3f");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("first-order motor time constant; 0: none, else at least 2 dt");
+  }
+  // The rotors as the newest sample has them: thrust against the per-rotor limit.
+  if (latest_) {
+    const Sample& s = *latest_;
+    const bool ideal = s.actuators.model == ActuatorModel::Ideal;
+    const double top = ideal ? std::max(1e-12, s.rotor_thrust.cwiseAbs().maxCoeff()) : max_rotor_thrust(s.actuators);
+    for (int i = 0; i < 4; ++i) {
+      char label[48];
+      std::snprintf(label, sizeof label, "T%d %.4g N", i + 1, s.rotor_thrust(i));
+      const float fraction = float(std::clamp(s.rotor_thrust(i) / top, 0.0, 1.0));
+      const bool at_limit = !ideal && (fraction > 0.999f || s.rotor_thrust(i) <= min_rotor_thrust(s.actuators) * 1.001);
+      ImGui::PushStyleColor(ImGuiCol_PlotHistogram, at_limit ? ImVec4(0.95f, 0.35f, 0.30f, 1) : ImVec4(0.35f, 0.70f, 0.95f, 1));
+      ImGui::ProgressBar(fraction, ImVec2(-1, 0), label);
+      ImGui::PopStyleColor();
+    }
+    if (ideal)
+      ImGui::TextDisabled("ideal actuators: what rotors would need (no limit)");
+    else if (s.saturated)
+      ImGui::TextColored(ImVec4(1.0f, 0.40f, 0.35f, 1), "ROTORS SATURATED");
+    else if (saturation_.seen)
+      ImGui::TextColored(ImVec4(1.0f, 0.70f, 0.35f, 1), "within limits; saturated t = %.2f-%.2f s", saturation_.from,
+                         saturation_.to);
+    else
+      ImGui::TextDisabled("rotors within limits (max %.3g N each)", max_rotor_thrust(s.actuators));
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("beyond the rotors the allocation keeps roll and pitch first, then yaw, then thrust");
+    // What the law believes: a mass error in per cent of the truth.
+    float error = s.vehicle.mass > 0 && e.law_model.mass > 0 ? float((e.law_model.mass / s.vehicle.mass - 1) * 100) : 0.0f;
+    if (ImGui::SliderFloat("mass error [%]", &error, -30.0f, 30.0f, "%+.0f"))
+      e.law_model.mass = std::abs(error) < 0.5f ? 0.0 : s.vehicle.mass * (1 + double(error) / 100);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the mass the law computes with, against the vehicle's own");
+  }
+  ImGui::TextUnformatted("What the law sees");
+  const ImGuiSliderFlags log = ImGuiSliderFlags_Logarithmic;
+  const double zero = 0.0, pmax = 0.05, amax = 0.1, rmax = 0.5;
+  ImGui::SliderScalar("pos noise [m]", ImGuiDataType_Double, &e.estimate.position_noise, &zero, &pmax, "%.4f", log);
+  ImGui::SliderScalar("vel noise [m/s]", ImGuiDataType_Double, &e.estimate.velocity_noise, &zero, &pmax, "%.4f", log);
+  ImGui::SliderScalar("att noise [rad]", ImGuiDataType_Double, &e.estimate.attitude_noise, &zero, &amax, "%.4f", log);
+  ImGui::SliderScalar("rate noise [rad/s]", ImGuiDataType_Double, &e.estimate.rate_noise, &zero, &rmax, "%.4f", log);
+  const double dt = config_.know_scenario ? current_.sim.dt : 1e-3;  // (a remote sim's dt: its validation says)
+  int delay = int(std::lround(e.estimate.delay / dt));
+  if (ImGui::SliderInt("delay [steps]", &delay, 0, 100)) e.estimate.delay = double(delay) * dt;
+  ImGui::Checkbox("show what the law sees (ghost)", &panel_.show_ghost);
+  if (ImGui::SmallButton("truth")) e.estimate = EstimateModel{.seed = e.estimate.seed};
+}
+
 void GuiApp::plots_panel(float x, float y, float w, float h) {
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
@@ -255,10 +326,22 @@ void GuiApp::plots_panel(float x, float y, float w, float h) {
   o.unit = "";
   report_.plots[1] = plot_widget("residuals", history_, residuals, {}, o);
   o.log_abs = false;
-  o.title = "Thrust";
-  o.unit = "N";
-  o.min_span = 0.5;
-  report_.plots[2] = plot_widget("thrust", history_, thrust, {}, o);
+  if (latest_ && latest_->actuators.model == ActuatorModel::Rotors) {
+    // Real rotors: each one's thrust against its limits (a saturation touches a line).
+    const PlotSeries rotor[] = {{"T1", kRotor1, IM_COL32(255, 170, 80, 255)}, {"T2", kRotor2, IM_COL32(120, 200, 255, 255)},
+                                {"T3", kRotor3, IM_COL32(255, 120, 200, 255)}, {"T4", kRotor4, IM_COL32(150, 255, 150, 255)}};
+    const PlotThreshold rotor_limits[] = {{max_rotor_thrust(latest_->actuators), IM_COL32(255, 90, 80, 220), "max"},
+                                          {min_rotor_thrust(latest_->actuators), IM_COL32(255, 90, 80, 220), "min"}};
+    o.title = "Rotor thrusts";
+    o.unit = "N";
+    o.min_span = 1.2 * max_rotor_thrust(latest_->actuators);
+    report_.plots[2] = plot_widget("thrust", history_, rotor, rotor_limits, o);
+  } else {
+    o.title = "Thrust";
+    o.unit = "N";
+    o.min_span = 0.5;
+    report_.plots[2] = plot_widget("thrust", history_, thrust, {}, o);
+  }
   o.title = "Torques";
   o.unit = "N m";
   o.min_span = 1e-3;
@@ -326,6 +409,13 @@ void GuiApp::status_bar(float x, float y, float w, float h) {
       ImGui::TextColored(ImVec4(1, 0.45f, 0.35f, 1), "%s",
                          s.law_limits & (kRollSaturated | kMomentumFloor) ? "WIND TOO STRONG TO HOLD" : "ESTIMATE CLIPPED");
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", describe_law_limits(s.law_limits).c_str());
+    }
+    report_.saturated = s.saturated;
+    if (s.saturated) {
+      ImGui::SameLine(0, 18);
+      ImGui::TextColored(ImVec4(1, 0.45f, 0.35f, 1), "ROTORS SATURATED");
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("the law asks for more than the rotors give: roll and pitch kept first, then yaw, then thrust");
     }
     if (status_.undecodable > 0) {
       ImGui::SameLine(0, 18);

@@ -258,6 +258,14 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
     ribbon(translucent_, eye, s.trail[i - 1], s.trail[i], 0.010f, rgb(colors::trail, a0), rgb(colors::trail, a1), 2.0f);
   }
 
+  // What the law sees (noise, delay): a muted body with its b1, beside the truth.
+  if (s.ghost) {
+    quadrotor(*s.ghost, true);
+    const Vec3f g = s.ghost->p.cast<float>();
+    const Vec3f gb1 = s.ghost->q.normalized().toRotationMatrix().col(0).cast<float>();
+    ribbon(solid_, eye, g, g + kAxisLength * gb1, 0.6f * aw, rgb(colors::b1, 0.5f), rgb(colors::b1, 0.5f), 2.0f);
+  }
+
   // The other vehicles on the domain: muted bodies, b1 only, their own trails.
   for (const OtherVehicle& o : s.others) {
     quadrotor(o.x, true);

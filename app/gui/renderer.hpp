@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct SceneInput {
   std::span<const std::uint8_t> trail_breaks;  // aligned with trail (or empty): a hole before point i
   bool regular = true;
   std::span<const OtherVehicle> others;
+  std::optional<State> ghost;  // the state the law sees, drawn muted beside the truth
 };
 
 // Colours of the scene (RGBA in [0,1]); the tests look for them.

@@ -192,6 +192,43 @@ TEST(ControlSeam, RefusedGainSnapsBackWithTheReason) {
   EXPECT_FALSE(seam.notice().has_value());
 }
 
+// The panel's Vehicle section: the airframe combo restarts the run on the Crazyflie, a motor
+// lag and a noise edit reach the sim, a rotor limit below the hover thrust is refused with its
+// key and snaps back.
+TEST(ControlSeam, TheAirframeRotorsAndEstimateEditsReachTheSimulation) {
+  const Scenario s = load_scenario("orbit");
+  SteppedLink link(s, 1.0 / 60);
+  ControlSeam seam(settings_of(s));
+  frame(link, seam);
+  seam.edited.preset = "crazyflie";
+  seam.sync(link);
+  Sample latest = frame(link, seam);
+  latest = frame(link, seam);
+  const Scenario& flown = link.session().simulation().scenario();
+  EXPECT_EQ(flown.vehicle.mass, 0.03);
+  EXPECT_EQ(latest.vehicle_preset, "crazyflie");
+  EXPECT_EQ(seam.applied().preset, "crazyflie");
+  EXPECT_EQ(seam.edited.actuators.model, ActuatorModel::Rotors) << "the preset's rotors adopted from its sample";
+
+  seam.edited.actuators.time_constant = 0.03;
+  seam.edited.estimate.attitude_noise = 0.002;
+  seam.sync(link);
+  frame(link, seam);
+  latest = frame(link, seam);
+  EXPECT_EQ(link.session().simulation().scenario().actuators.time_constant, 0.03);
+  EXPECT_EQ(latest.estimate.attitude_noise, 0.002);
+  EXPECT_NE(latest.seen.q.coeffs(), latest.x.q.coeffs()) << "the law sees a noisy attitude";
+
+  seam.edited.actuators.speed_max = 1700;  // 4 x 2.3e-8 x 1700^2 < 0.03 x 9.8
+  seam.sync(link);
+  frame(link, seam);
+  frame(link, seam);
+  EXPECT_EQ(link.session().simulation().scenario().actuators.speed_max, 2500);
+  EXPECT_EQ(seam.edited.actuators.speed_max, 2500) << "the refused edit snaps back";
+  ASSERT_TRUE(seam.notice().has_value());
+  EXPECT_NE(seam.notice()->text.find("actuators.speed_max"), std::string::npos) << seam.notice()->text;
+}
+
 TEST(ControlSeam, RefusedSpeedAndKickCarryReasons) {
   const Scenario s = load_scenario("orbit");
   SteppedLink link(s, 1.0 / 60);
