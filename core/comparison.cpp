@@ -35,7 +35,9 @@ struct Accumulator {
     r.max_radius = std::max(r.max_radius, radius);
     if (std::isfinite(s.u.f)) r.peak_thrust = std::max(r.peak_thrust, s.u.f);
     if (s.u.tau.allFinite()) r.peak_torque = std::max(r.peak_torque, s.u.tau.norm());
+    if (s.saturated) r.saturated_time += dt;
   }
+  double dt = 0;
 };
 
 }  // namespace
@@ -46,6 +48,7 @@ RunSummary summarize_run(Scenario s, LawKind law, double duration,
   if (duration >= 0) s.sim.duration = duration;
   Simulation sim(s);
   Accumulator acc;
+  acc.dt = s.sim.dt;
   acc.r.law = law;
   acc.add(sim.sample());
   const std::uint64_t total = sim.total_steps();
@@ -66,6 +69,27 @@ RunSummary summarize_run(Scenario s, LawKind law, double duration,
   if (r.stayed_regular && !acc.ends_unsettled)
     r.settle_time = acc.ever_unsettled ? acc.last_unsettled + s.sim.dt : 0.0;
   return r;
+}
+
+Scenario robustness_variant(Scenario base, Robustness r) {
+  switch (r) {
+    case Robustness::Noise: base.estimate = kRobustnessNoise; break;
+    case Robustness::Crazyflie: apply_vehicle_preset(base, "crazyflie"); break;
+    case Robustness::MassError: base.law_model.mass = 1.1 * base.vehicle.mass; break;
+  }
+  return base;
+}
+
+std::string describe_robustness(Robustness r) {
+  switch (r) {
+    case Robustness::Noise:
+      return "the law sees noise: 1 mm, 1 mm/s, 1 mrad, 10 mrad/s per axis";
+    case Robustness::Crazyflie:
+      return "on the Crazyflie preset: 30 g, rotors to 2500 rad/s, 72 ms motor lag";
+    case Robustness::MassError:
+      return "the law believes the mass 10 % high";
+  }
+  return "";
 }
 
 }  // namespace sightline

@@ -25,7 +25,20 @@ struct RunSummary {
   double max_radius = 0;
   double peak_thrust = 0;  // max f [N]
   double peak_torque = 0;  // max |tau| [N m]
+  double saturated_time = 0;  // sim time the rotors were saturated [s]
 };
+
+// The robustness block: the same scenario on a less ideal vehicle.
+enum class Robustness {
+  Noise,      // the law sees a noisy state (kRobustnessNoise)
+  Crazyflie,  // the Crazyflie preset: 30 g, its rotors, a 72 ms motor lag
+  MassError,  // the law believes the vehicle 10 % heavier than it is
+};
+inline constexpr Robustness kAllRobustness[] = {Robustness::Noise, Robustness::Crazyflie, Robustness::MassError};
+inline const EstimateModel kRobustnessNoise{.seed = 1, .position_noise = 1e-3, .velocity_noise = 1e-3,
+                                                .attitude_noise = 1e-3, .rate_noise = 1e-2};
+Scenario robustness_variant(Scenario base, Robustness r);
+std::string describe_robustness(Robustness r);  // a title for its table
 
 inline constexpr double kSettleThreshold = 1e-6;
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -330,6 +331,43 @@ TEST(CompareCli, MarkdownEscapesTheBarsAndBadInputExits2) {
   r = run_compare("--scenario no-such-scenario");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unknown scenario 'no-such-scenario'"), std::string::npos) << r.err;
+}
+
+// The robustness block: the scenario's table, then noise, the Crazyflie and a 10 % mass error,
+// each with the time the rotors were saturated.
+TEST(CompareCli, TheRobustnessBlockFliesEachLawOnALessIdealVehicle) {
+  const Result r = run_compare("--scenario vertical-kick --duration 8 --laws vnhc-attract,vnhc-station,vnhc-level --robustness");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> titles;
+  std::istringstream lines(r.out);
+  std::map<std::string, std::vector<std::string>> rows;  // "title|law" -> cells
+  std::string line, title;
+  while (std::getline(lines, line)) {
+    std::istringstream cells(line);
+    std::vector<std::string> c;
+    for (std::string cell; cells >> cell;) c.push_back(cell);
+    if (line.rfind("vertical-kick", 0) == 0) {
+      titles.push_back(title = line);
+    } else if (!c.empty() && sightline::parse_law(c[0])) {
+      rows[title + "|" + c[0]] = c;
+    }
+  }
+  ASSERT_EQ(titles.size(), 4u) << r.out;
+  EXPECT_NE(titles[1].find("noise"), std::string::npos);
+  EXPECT_NE(titles[2].find("Crazyflie"), std::string::npos);
+  EXPECT_NE(titles[3].find("10 %"), std::string::npos);
+  const auto cell = [&](int table, const char* law, int from_end) {
+    const std::vector<std::string>& c = rows.at(titles[std::size_t(table)] + "|" + law);
+    return std::stod(c[c.size() - 1 - std::size_t(from_end)]);
+  };
+  // The mass error: vnhc-station's observer absorbs it (e_z settles as without it); vnhc-attract
+  // keeps an offset (rms e_z; columns from the end: saturated, |tau|, f, radius, |s3|, t, rms e_z).
+  EXPECT_LT(cell(3, "vnhc-station", 6), 1.5 * cell(0, "vnhc-station", 5)) << r.out;
+  EXPECT_GT(cell(3, "vnhc-attract", 6), 1e-2) << r.out;
+  // On the Crazyflie vnhc-station's 40/s observer takes the 72 ms motor lag for a force and
+  // saturates the rotors (docs/laws.md); the ideal vehicle has none to saturate.
+  EXPECT_GT(cell(2, "vnhc-station", 0), 1.0) << r.out;
+  EXPECT_EQ(cell(3, "vnhc-station", 0), 0.0) << r.out;
 }
 
 }  // namespace
