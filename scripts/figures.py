@@ -668,6 +668,85 @@ def fig10(runs, out, cnt, nums):
                             for r, _, lab, _ in cases}
 
 
+TRADE_NOISE = ["0", "0.001", "0.01"]
+TRADE_BW = [5, 10, 20, 40, 80]
+MASS_LAWS = ["vnhc_level", "vnhc_attract", "lee_se3", "vnhc_station"]
+
+
+def fig11(runs, out, cnt, nums):
+    """vnhc-station's observer bandwidth against velocity noise, in the README's wind."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.8))
+    colors = {"0": "0.3", "0.001": "tab:blue", "0.01": "tab:red"}
+    table = {}
+    for noise in TRADE_NOISE:
+        pt, z = [], []
+        for bw in TRADE_BW:
+            r = runs[f"trade_{noise}_{bw}"]
+            m = r.t >= 10
+            est = np.stack([r["wind_est_x"], r["wind_est_y"], r["wind_est_z"]], axis=1)[m]
+            err = np.linalg.norm(est - readme_wind(r.t[m]), axis=1)
+            pt.append(np.sqrt(np.mean(r["e_pt"][m] ** 2)) if r.rc == 0 else np.nan)
+            z.append(np.sqrt(np.mean(err ** 2)) if r.rc == 0 else np.nan)
+        lab = "no noise" if noise == "0" else f"velocity noise {noise} m/s"
+        a1.loglog(TRADE_BW, np.maximum(pt, 1e-16), "o-", color=colors[noise], label=lab)
+        a2.loglog(TRADE_BW, np.maximum(z, 1e-16), "o-", color=colors[noise], label=lab)
+        table[lab] = {f"bw {bw}": (p_, z_) for bw, p_, z_ in zip(TRADE_BW, pt, z)}
+    for a, what in ((a1, r"rms $e_{pt}$ [-]"), (a2, r"rms $|\hat w - w|$ [N]")):
+        a.set_xlabel("observer_bandwidth [1/s]")
+        a.set_ylabel(what + ", t = 10-30 s")
+        a.set_xticks(TRADE_BW)
+        a.set_xticklabels([str(b) for b in TRADE_BW])
+        a.axvline(40, color="k", ls=":", lw=0.8)
+    a1.legend(loc="upper right", fontsize=7.5)
+    fig.suptitle("Fig. 11  vnhc-station in the README's wind, the law seeing a noisy velocity. Right: a slow observer "
+                 "lags the gust, a fast one passes the noise\non (default 40, dotted). Left: the pointing error is set "
+                 "by the noise the inner loop sees directly, not by the estimate's", x=0.01, ha="left", fontsize=9)
+    fig.tight_layout()
+    save(fig, out, "fig11_noise_vs_observer.png", cnt)
+    nums["noise vs observer bandwidth (rms e_pt, rms force estimate error [N])"] = table
+
+
+def fig12(runs, out, cnt, nums):
+    """A real vehicle: the Crazyflie's rotors at their limit; each law with a 10 % mass error."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.4))
+    r = runs["cf_fall"]
+    t_max = 2.3e-8 * 2500.0 ** 2
+    sat = r["saturated"] > 0
+    for i, c in enumerate(("tab:orange", "tab:blue", "tab:pink", "tab:green")):
+        a1.plot(r.t, r[f"rotor{i + 1}"], color=c, lw=1.1, label=f"rotor {i + 1}")
+    a1.axhline(t_max, color="tab:red", ls="--", lw=0.9)
+    a1.axhline(0.03 * 9.8 / 4, color="k", ls=":", lw=0.8)
+    a1.text(2.95, t_max * 1.02, "limit 0.144 N (2500 rad/s)", ha="right", va="bottom", fontsize=8)
+    a1.text(2.95, 0.03 * 9.8 / 4 * 0.9, "hover m g / 4", ha="right", va="top", fontsize=8)
+    a1.fill_between(r.t, 0, t_max * 1.1, where=sat, color="tab:red", alpha=0.12, lw=0,
+                    label="command beyond the rotors")
+    a1.set_xlim(0, 3)
+    a1.set_ylim(0, t_max * 1.15)
+    a1.set_ylabel("rotor thrust [N]")
+    a1.set_xlabel("t [s]")
+    a1.legend(loc="lower right", fontsize=7.5, ncol=5)
+    a1.set_title("Fig. 12  top: the Crazyflie preset falling at 3 m/s under lee-se3 (the allocation clips the command; "
+                 "the motors,\n72 ms behind, follow it); bottom: the vertical kick, the law believing the mass 10 % high",
+                 loc="left", fontsize=9)
+    colors = {"vnhc_level": C_LEVEL, "vnhc_attract": C_ATTRACT, "lee_se3": C_LEE, "vnhc_station": C_STATION}
+    late = {}
+    for name in MASS_LAWS:
+        m = runs[f"mass_{name}"]
+        a2.semilogy(m.t, floor_log(m["e_z"], 1e-16), color=colors[name], lw=1.1, label=m.law)
+        late[m.law] = m["e_z"][m.t >= 15].max()
+    a2.axhline(1e-4, color="k", ls="--", lw=0.8)
+    a2.text(29.5, 1.3e-4, "1e-4", ha="right", fontsize=8)
+    a2.set_ylim(1e-16, 10)
+    a2.set_xlim(0, 30)
+    a2.set_ylabel(r"$e_z$ [m]  (log)")
+    a2.set_xlabel("t [s]")
+    a2.legend(loc="lower left", fontsize=7.5, ncol=4)
+    fig.tight_layout()
+    save(fig, out, "fig12_real_vehicle.png", cnt)
+    nums["crazyflie fall"] = {"saturated_s": sat.sum() * (r.t[1] - r.t[0]), "rotor_max": max(r[f"rotor{i}"].max() for i in range(1, 5))}
+    nums["10 % mass error, max e_z after 15 s"] = late
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -675,10 +754,11 @@ def main():
     names = ["orbit", "kick_k0", "kick_k5", "kick_level", "kick_attract", "orbit20_vnhc",
              "orbit20_level", "orbit20_attract", "yaw_vnhc", "yaw_level", "yaw_attract",
              "wind_level", "wind_attract", "wind_lee", "wind_station", "wind2_station", "kick_station",
-             "orbit_station"]
+             "orbit_station", "cf_fall"] + [f"mass_{n}" for n in MASS_LAWS] + \
+            [f"trade_{n}_{b}" for n in TRADE_NOISE for b in TRADE_BW]
     runs = {n: Run(csv_dir, n) for n in names}
     figs = [fig1, fig2, fig3, fig4, fig5, fig6, fig7,
-            fig2_laws, fig3_laws, fig4_laws, fig5_laws, fig6_laws, fig7_laws, fig8, fig9, fig10]
+            fig2_laws, fig3_laws, fig4_laws, fig5_laws, fig6_laws, fig7_laws, fig8, fig9, fig10, fig11, fig12]
     cnt = [0, len(figs)]
     nums = {}
     os.makedirs(out, exist_ok=True)

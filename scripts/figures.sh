@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the paper's Figures 1-7 (and the same experiments under vnhc-level and
-# vnhc-attract), the yaw-offset recovery and the wind cases with vnhc-station from sightline-sim
-# CSVs into docs/figures/. See docs/figures.md.
+# vnhc-attract), the yaw-offset recovery, the wind cases with vnhc-station and the real vehicle
+# (rotors, a wrong mass, a noisy state) from sightline-sim CSVs into docs/figures/. See
+# docs/figures.md.
 #
 #   scripts/figures.sh [BUILD_DIR [OUT_DIR]]   # defaults: build (the repo's build/), docs/figures
 # (tests/docs/figures_test.cmake writes into OUT_DIR and compares with the committed figures)
@@ -59,7 +60,28 @@ runs=(
   "wind2_station  --scenario $root/scenarios/strong-wind.yaml --law vnhc-station --duration 600"
   "kick_station   --scenario vertical-kick --law vnhc-station --duration 600"
   "orbit_station  --scenario orbit --law vnhc-station --duration 600"
+  "cf_fall        --scenario $tmp/cf_fall.yaml --duration 6"
 )
+# A real vehicle (docs/laws.md, "A real vehicle"). The Crazyflie falling at 3 m/s on its orbit:
+# more than its rotors give.
+cat >"$tmp/cf_fall.yaml" <<EOF
+vehicle: {preset: crazyflie}
+initial: {orbit: {vertical_speed: -3.0}}
+sim: {law: lee-se3}
+EOF
+# The vertical kick with the law believing the mass 10 % high, under each law that holds it.
+{ echo "initial: {orbit: {vertical_speed: 0.2}}"; echo "law_model: {mass: 1.1}"; } >"$tmp/mass.yaml"
+for law in vnhc-level vnhc-attract lee-se3 vnhc-station; do
+  runs+=("mass_${law//-/_} --scenario $tmp/mass.yaml --law $law --duration 30")
+done
+# vnhc-station in the README's wind with a noisy velocity, across observer bandwidths: the
+# observer differentiates velocity, so its bandwidth trades wind rejection against noise.
+for noise in 0 0.001 0.01; do
+  { cat "$root/scenarios/wind.yaml"; echo "estimate: {seed: 1, velocity_noise: $noise}"; } >"$tmp/noise_$noise.yaml"
+  for bw in 5 10 20 40 80; do
+    runs+=("trade_${noise}_$bw --scenario $tmp/noise_$noise.yaml --law vnhc-station --observer-bandwidth $bw --duration 30")
+  done
+done
 
 echo "sightline-sim: $sim"
 i=0

@@ -121,6 +121,25 @@ TEST(RealVehicle, TheStationLawHoldsTheAltitudeWithATenPercentMassError) {
   EXPECT_GT(std::abs(sim.sample().m.e_z), 1e-2);
 }
 
+// A proportional altitude loop that believes the mass m_law commands f = m_law (g - K e) and
+// settles where that lifts the true mass: e = (m_law - m) g / (m_law K), K = k_z lambda_z for
+// vnhc-attract (mu = e' + lambda e, mu' = -k mu) and k_position for lee-se3.
+TEST(RealVehicle, TheProportionalLawsKeepTheOffsetTheirGainsPredict) {
+  for (const LawKind law : {LawKind::VnhcAttract, LawKind::LeeSe3}) {
+    Scenario s = builtin_scenario("vertical-kick");
+    choose_law(s, law);
+    s.law_model.mass = 1.1;
+    s.sim.duration = 30;
+    const double stiffness = law == LawKind::LeeSe3 ? s.gains.k_position : s.gains.k_z * s.gains.lambda_z;
+    ASSERT_GT(stiffness, 0);
+    const double expected = (1.1 - s.vehicle.mass) * s.vehicle.gravity / (1.1 * stiffness);
+    Simulation sim(s);
+    test::run(sim, [](const Sample&) {});
+    ASSERT_EQ(sim.steps(), sim.total_steps()) << law_name(law);
+    EXPECT_NEAR(std::abs(sim.sample().m.e_z), expected, 0.02 * expected) << law_name(law);
+  }
+}
+
 TEST(RealVehicle, ScenarioKeysSetTheVehicleTheRotorsTheEstimateAndTheModel) {
   const Scenario s = parse_scenario_yaml(R"(
 vehicle: {preset: crazyflie, mass: 0.032}
