@@ -5,6 +5,9 @@ target_link_libraries(sightline_app_options PUBLIC sightline_core CLI11::CLI11 P
 add_executable(sightline-compare sightline_compare.cpp)
 target_link_libraries(sightline-compare PRIVATE sightline_app_options sightline_warnings)
 
+add_executable(sightline-sweep sightline_sweep.cpp)
+target_link_libraries(sightline-sweep PRIVATE sightline_app_options sightline_warnings)
+
 add_executable(sightline-sim sightline_sim.cpp)
 target_link_libraries(sightline-sim PRIVATE sightline_app_options sightline_warnings)
 if(SIGHTLINE_WITH_DDS)

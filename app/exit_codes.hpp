@@ -15,6 +15,7 @@ inline constexpr int kExitBadInput = 2;   // bad arguments or scenario (the mess
 inline constexpr int kExitIrregular = 3;  // the run left the regular set
 inline constexpr int kExitRefused = 4;    // sightline-cmd: the sim refused the command
 inline constexpr int kExitNoAck = 5;      // sightline-cmd: no ack / echo: --timeout passed
+inline constexpr int kExitInterrupted = 6;  // sightline-sweep: stopped by SIGINT/SIGTERM
 
 struct ExitCode {
   int code;
@@ -49,6 +50,13 @@ inline constexpr ExitCode kCompareExitCodes[] = {
     {kExitOk, "the table was printed (leaving the regular set is a result, not an error)"},
     {kExitIoError, "the table could not be written (a closed pipe, disk full)"},
     {kExitBadInput, "bad arguments or scenario"},
+};
+
+inline constexpr ExitCode kSweepExitCodes[] = {
+    {kExitOk, "every run flew and runs.csv was written (a run leaving the regular set is a result, not an error); merge: the shards were joined"},
+    {kExitIoError, "runs.csv (or merge's output) could not be written"},
+    {kExitBadInput, "bad arguments or spec: an unknown axis, an empty range, a value some run cannot fly (the message names the axis and the value); merge: shards that do not fit together (a run missing or twice, other columns)"},
+    {kExitInterrupted, "stopped by SIGINT/SIGTERM: the runs finished by then are written"},
 };
 
 // "Exit status:\n  0  meaning\n  1  meaning\n...": the --help footer.

@@ -15,6 +15,7 @@ add_library(sightline_core STATIC
   scenario.cpp
   session.cpp
   simulation.cpp
+  sweep.cpp
 )
 target_include_directories(sightline_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_core

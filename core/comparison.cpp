@@ -13,6 +13,7 @@ struct Accumulator {
   RunSummary r;
   double sum_e_pt2 = 0, sum_e_z2 = 0;
   std::uint64_t n = 0;
+  double threshold = kSettleThreshold;
   double last_unsettled = 0;  // the last t with e_pt or e_z at or above the threshold
   bool ever_unsettled = false, ends_unsettled = false;
 
@@ -23,7 +24,7 @@ struct Accumulator {
     sum_e_pt2 += e_pt * e_pt;
     sum_e_z2 += e_z * e_z;
     ++n;
-    ends_unsettled = !(e_pt < kSettleThreshold && e_z < kSettleThreshold);
+    ends_unsettled = !(e_pt < threshold && e_z < threshold);
     if (ends_unsettled) {
       last_unsettled = s.t;
       ever_unsettled = true;
@@ -40,35 +41,55 @@ struct Accumulator {
   double dt = 0;
 };
 
-}  // namespace
-
-RunSummary summarize_run(Scenario s, LawKind law, double duration,
-                         const std::function<void(double)>& progress) {
-  choose_law(s, law);
-  if (duration >= 0) s.sim.duration = duration;
+RunSummary fly(const Scenario& s, const RunOptions& options, const std::function<void(double)>& progress) {
   Simulation sim(s);
   Accumulator acc;
   acc.dt = s.sim.dt;
-  acc.r.law = law;
+  acc.threshold = options.settle_threshold;
+  acc.r.law = s.sim.law;
   acc.add(sim.sample());
   const std::uint64_t total = sim.total_steps();
   const std::uint64_t report_every = std::max<std::uint64_t>(1, total / 100);
   while (sim.steps() < total) {
     if (!sim.step()) {
       acc.r.stayed_regular = false;
+      acc.r.exit_flags = sim.sample().regularity;
       acc.r.left_because = describe_regularity(sim.sample().regularity, sim.sample().m, s.limits);
       break;
     }
     acc.add(sim.sample());
     if (progress && sim.steps() % report_every == 0) progress(double(sim.steps()) / double(total));
+    if (options.cancel && sim.steps() % 1024 == 0 && options.cancel->load(std::memory_order_relaxed)) {
+      acc.r.cancelled = true;
+      break;
+    }
   }
   RunSummary r = acc.r;
   r.duration = sim.time();
   r.rms_e_pt = std::sqrt(acc.sum_e_pt2 / double(acc.n));
   r.rms_e_z = std::sqrt(acc.sum_e_z2 / double(acc.n));
-  if (r.stayed_regular && !acc.ends_unsettled)
+  if (r.stayed_regular && !r.cancelled && !acc.ends_unsettled)
     r.settle_time = acc.ever_unsettled ? acc.last_unsettled + s.sim.dt : 0.0;
   return r;
+}
+
+}  // namespace
+
+RunSummary summarize_run(Scenario s, LawKind law, double duration,
+                         const std::function<void(double)>& progress) {
+  choose_law(s, law);
+  if (duration >= 0) s.sim.duration = duration;
+  return fly(s, RunOptions{}, progress);
+}
+
+RunSummary summarize_scenario(const Scenario& s, const RunOptions& options) { return fly(s, options, {}); }
+
+std::string regularity_monitor_names(std::uint32_t flags) {
+  std::string out;
+  for (const auto& [bit, name] : {std::pair{kS3Low, "s3"}, {kRhoLow, "rho"}, {kCondHigh, "cond"},
+                                  {kNonFinite, "non-finite"}})
+    if (flags & bit) out += (out.empty() ? "" : "+") + std::string(name);
+  return out;
 }
 
 Scenario robustness_variant(Scenario base, Robustness r) {

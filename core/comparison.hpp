@@ -1,6 +1,7 @@
 // One scenario flown under one law, summarized: the figures sightline-compare tabulates.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -15,6 +16,8 @@ struct RunSummary {
   double duration = 0;        // sim time flown [s] (less than asked if the run left the regular set)
   bool stayed_regular = true;
   std::string left_because;   // describe_regularity() at the exit, when it did not stay regular
+  std::uint32_t exit_flags = 0;  // the RegularityFlag bits at the exit (0: stayed regular)
+  bool cancelled = false;        // stopped by `cancel` before the end: the figures are partial
   double max_e_pt = 0, rms_e_pt = 0;
   double max_e_z = 0, rms_e_z = 0;
   // Earliest t after which e_pt and e_z both stay below the settle threshold to the end of
@@ -47,5 +50,16 @@ inline constexpr double kSettleThreshold = 1e-6;
 // with the fraction done.
 RunSummary summarize_run(Scenario s, LawKind law, double duration = -1,
                          const std::function<void(double)>& progress = {});
+
+// The same for a scenario flown as it is, with its own settle threshold; stops early (cancelled)
+// once `cancel` is set, if given. What sightline-sweep runs.
+struct RunOptions {
+  double settle_threshold = kSettleThreshold;
+  const std::atomic<bool>* cancel = nullptr;
+};
+RunSummary summarize_scenario(const Scenario& s, const RunOptions& options);
+
+// "s3", "rho", "cond", "non-finite", joined by '+' when several tripped at once; "" for 0.
+std::string regularity_monitor_names(std::uint32_t flags);
 
 }  // namespace sightline

@@ -10,7 +10,7 @@ import re
 import subprocess
 import sys
 
-TOOLS = ["sightline-sim", "sightline-echo", "sightline-cmd", "sightline", "sightline-compare"]
+TOOLS = ["sightline-sim", "sightline-echo", "sightline-cmd", "sightline", "sightline-compare", "sightline-sweep"]
 
 
 def readme_tables(path):

@@ -3,7 +3,7 @@
 
 A session is a fenced block whose info string is `sh session` (GitHub still highlights it as sh).
 Each line is one command, run in order with bash from a scratch directory that has `build/bin`
-(the binaries under test) and `scenarios/` (the repository's) in it. A comment at the end of a
+(the binaries under test), `scenarios/` and `scripts/` (the repository's) in it. A comment at the end of a
 line states what the command does:
 
     build/bin/sightline-cmd gains --k-z -1   # exit 4; prints 'must be >= 0'
@@ -167,7 +167,7 @@ def run_session(path, start, lines, workdir, domain, env):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bin", required=True, help="directory of the binaries under test")
-    ap.add_argument("--repo", required=True, help="repository root (for scenarios/)")
+    ap.add_argument("--repo", required=True, help="repository root (for scenarios/ and scripts/)")
     ap.add_argument("--domain", type=int, default=10 + (os.getpid() * 7) % 200)
     ap.add_argument("files", nargs="+")
     a = ap.parse_args()
@@ -177,6 +177,7 @@ def main():
         os.makedirs(os.path.join(work, "build"))
         os.symlink(os.path.abspath(a.bin), os.path.join(work, "build", "bin"))
         os.symlink(os.path.join(os.path.abspath(a.repo), "scenarios"), os.path.join(work, "scenarios"))
+        os.symlink(os.path.join(os.path.abspath(a.repo), "scripts"), os.path.join(work, "scripts"))
         for path in a.files:
             for start, lines in sessions(path):
                 count += 1

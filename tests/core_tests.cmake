@@ -16,6 +16,7 @@ add_executable(core_math_tests
   core/real_vehicle_test.cpp
   core/rotor_test.cpp
   core/station_test.cpp
+  core/sweep_test.cpp
 )
 target_link_libraries(core_math_tests PRIVATE sightline_core GTest::gtest_main sightline_warnings)
 target_include_directories(core_math_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -35,6 +36,6 @@ target_link_libraries(sim_cli_tests PRIVATE sightline_core GTest::gtest_main sig
 target_include_directories(sim_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sim_cli_tests PRIVATE
   SIGHTLINE_SIM_BIN="$<TARGET_FILE:sightline-sim>" SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SIGHTLINE_COMPARE_BIN="$<TARGET_FILE:sightline-compare>")
-add_dependencies(sim_cli_tests sightline-sim sightline-compare)
+  SIGHTLINE_COMPARE_BIN="$<TARGET_FILE:sightline-compare>" SIGHTLINE_SWEEP_BIN="$<TARGET_FILE:sightline-sweep>")
+add_dependencies(sim_cli_tests sightline-sim sightline-compare sightline-sweep)
 gtest_discover_tests(sim_cli_tests PROPERTIES LABELS "cli" DISCOVERY_TIMEOUT 60)

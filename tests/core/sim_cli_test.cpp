@@ -389,3 +389,101 @@ TEST(SimCli, AnUnopenableCsvPathExitsTwoNamingIt) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--csv: cannot open '/nonexistent-dir/x.csv'"), std::string::npos) << r.err;
 }
+
+// sightline-sweep as a user runs it: the documented example, shards merged back byte for byte,
+// a bad spec, an interrupted sweep.
+namespace {
+
+Result run_sweep(const std::string& args) { return run(SIGHTLINE_SWEEP_BIN, args); }
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+fs::path write_spec(const std::string& name, const std::string& yaml) {
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p) << yaml;
+  return p;
+}
+
+}  // namespace
+
+TEST(SweepCli, TheDocumentedExampleWritesARowPerRun) {
+  const fs::path out = temp_dir() / "sweep_kick";
+  const Result r = run_sweep(std::string(SIGHTLINE_SOURCE_DIR) + "/scenarios/sweeps/kick.yaml --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = lines_of(slurp(out / "runs.csv"));
+  ASSERT_EQ(rows.size(), 81u) << "a header and 4 laws x 4 k_z x 5 kicks";
+  EXPECT_TRUE(rows[0].starts_with("law,gains.k_z,initial.orbit.vertical_speed,regular,exit_time,exit_monitor,"));
+  EXPECT_NE(r.err.find("80 runs in"), std::string::npos) << r.err;
+  // The paper's law leaves the regular set after every kick (by s3); vnhc-attract holds them all.
+  int vnhc_left = 0, attract_held = 0;
+  for (const std::string& row : rows) {
+    vnhc_left += row.starts_with("vnhc,") && row.find(",0,") != std::string::npos && row.find(",s3,") != std::string::npos;
+    attract_held += row.starts_with("vnhc-attract,") && row.find(",1,,,") != std::string::npos;
+  }
+  EXPECT_EQ(vnhc_left, 20);
+  EXPECT_EQ(attract_held, 20);
+}
+
+TEST(SweepCli, ThreeShardsMergeIntoTheBytesOfOneRun) {
+  const fs::path spec = write_spec("shard.yaml",
+                                   "base: vertical-kick\nduration: 3\nruns: {random: 20, seed: 3}\naxes:\n"
+                                   "  law: [vnhc, vnhc-level, lee-se3]\n  gains.k_z: {linear: [0, 5, 2]}\n");
+  const fs::path one = temp_dir() / "sweep_one", parts = temp_dir() / "sweep_parts";
+  ASSERT_EQ(run_sweep(spec.string() + " -q --out " + one.string()).code, 0);
+  std::string shards;
+  for (int i = 0; i < 3; ++i) {
+    const Result r = run_sweep(spec.string() + " -q --threads 1 --out " + parts.string() + " --shard " +
+                               std::to_string(i) + "/3");
+    ASSERT_EQ(r.code, 0) << r.err;
+    shards = (parts / ("runs.shard-" + std::to_string(i) + "-of-3.csv")).string() + " " + shards;  // any order
+  }
+  const fs::path merged = temp_dir() / "merged.csv";
+  const Result m = run_sweep("merge " + shards + "-o " + merged.string());
+  ASSERT_EQ(m.code, 0) << m.err;
+  const std::string single = slurp(one / "runs.csv");
+  EXPECT_EQ(lines_of(single).size(), 21u);
+  EXPECT_EQ(slurp(merged), single);
+  // A shard left out is an error that says so; so is a shard given twice.
+  const std::string two = (parts / "runs.shard-0-of-3.csv").string() + " " + (parts / "runs.shard-2-of-3.csv").string();
+  const Result missing = run_sweep("merge " + two + " -o " + merged.string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("7 of 20 runs are missing (the first: run 1)"), std::string::npos) << missing.err;
+  const Result twice = run_sweep("merge " + two + " " + (parts / "runs.shard-0-of-3.csv").string() + " -o " +
+                                 merged.string());
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(twice.err.find("run 0 is also in"), std::string::npos) << twice.err;
+  EXPECT_EQ(run_sweep(spec.string() + " --shard 3/3").code, 2);
+}
+
+TEST(SweepCli, ABadSpecIsExitTwoNamingTheAxisAndTheValueBeforeAnythingFlies) {
+  const fs::path out = temp_dir() / "sweep_bad";
+  const fs::path spec = write_spec("bad.yaml", "base: orbit\naxes:\n  gains.k_z: [1, 2, 600]\n");
+  const Result r = run_sweep(spec.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("run 2 (gains.k_z = 600)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "runs.csv")) << "nothing flew";
+  const Result unknown = run_sweep(write_spec("unk.yaml", "base: orbit\naxes:\n  gains.k_q: [1]\n").string());
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("k_q"), std::string::npos) << unknown.err;
+  EXPECT_EQ(run_sweep("").code, 2);
+}
+
+TEST(SweepCli, AnInterruptedSweepWritesTheRunsItFinished) {
+  // 400 runs of 60 s: minutes of work, interrupted after a second.
+  const fs::path spec = write_spec("long.yaml", "base: orbit\nduration: 60\naxes:\n  gains.k_z: {linear: [0, 4, 400]}\n"
+                                                "  law: [vnhc-station]\n");
+  const fs::path out = temp_dir() / "sweep_int";
+  const Result r = run("timeout --preserve-status -s INT 2", std::string(SIGHTLINE_SWEEP_BIN) + " " + spec.string() +
+                                                                  " --out " + out.string());
+  EXPECT_EQ(r.code, 6) << r.err;
+  EXPECT_NE(r.err.find("stopped:"), std::string::npos) << r.err;
+  const auto rows = lines_of(slurp(out / "runs.csv"));
+  ASSERT_GE(rows.size(), 1u);
+  EXPECT_LT(rows.size(), 401u);
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i].find(",1,,,"), std::string::npos) << rows[i];
+}

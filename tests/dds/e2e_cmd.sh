@@ -74,10 +74,6 @@ echo "$state" | grep -q "gains=(k_z 1 k_yaw 3 k_pitch 4 k_roll 3 lambda_roll 2) 
 echo "$state" | grep -q "wind=\[0.1, 0, 0\] N + \[0, 0.2, 0\] N sin(2 pi t / 0.5 s)" || fail "the wind is not in the published state"
 expect 2 "give --wind"        -- "${D[@]}" disturbance
 expect 0 "accepted: speed"    -- "${D[@]}" speed 1
-# sightline-echo --csv - writes the CSV contract to stdout.
-header=$("$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 3 --timeout 20 --csv - | head -1)
-[ "$header" = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,wind_est_x,wind_est_y,wind_est_z,rotor1,rotor2,rotor3,rotor4,saturated" ] \
-  || fail "echo --csv - header: $header"
 # A real vehicle (still paused): the airframe, its rotors, what the law sees and believes.
 expect 0 "accepted: set-vehicle" -- "${D[@]}" vehicle crazyflie
 expect 4 "actuators.time_constant" -- "${D[@]}" actuators --time-constant -0.01
@@ -98,6 +94,11 @@ expect 0 "accepted: set-vehicle" -- "${D[@]}" vehicle paper
 expect 0 "accepted: step"     -- "${D[@]}" step 10
 expect 0 "accepted: resume"   -- "${D[@]}" resume
 expect 0 "accepted: reset"    -- "${D[@]}" reset vertical-kick
+# sightline-echo --csv - writes the CSV contract to stdout (running again: a paused sim writes
+# no rows, and the echo would wait out its timeout for them).
+header=$("$ECHO" --domain "$DOMAIN" --vehicle "$VEHICLE" --count 3 --timeout 20 --csv - | head -1)
+[ "$header" = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,f,tau1,tau2,tau3,e_pt,e_z,mu_z,mu_yaw,mu_pitch,rho,s3,wind_est_x,wind_est_y,wind_est_z,rotor1,rotor2,rotor3,rotor4,saturated" ] \
+  || fail "echo --csv - header: $header"
 
 # Clean shutdown on SIGINT / SIGTERM: exit status 0, nothing left in /dev/shm.
 kill -INT "$SIM_PID"; wait_pid "$SIM_PID" 20

@@ -1,0 +1,229 @@
+// sightline-sweep: one base scenario flown over a grid (or a random sample) of its keys, one
+// summary row per run in runs.csv (docs/sweeps.md). Every run's scenario is built and validated
+// before the first one flies; the runs go to --threads workers; the rows are written in run order
+// when all are done, or, on SIGINT/SIGTERM, those finished.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "app/exit_codes.hpp"
+#include "app/shutdown.hpp"
+#include "app/sim_options.hpp"
+#include "core/sweep.hpp"
+
+namespace {
+
+using namespace sightline;
+namespace fs = std::filesystem;
+
+// Writes `text` to `path` through a temporary file, so a crash or a full disk never leaves a
+// half-written runs.csv where a whole one was.
+bool write_file(const fs::path& path, const std::string& text, std::string& error) {
+  const fs::path tmp = path.string() + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      error = fmt::format("cannot write '{}'", tmp.string());
+      return false;
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) error = fmt::format("cannot rename '{}' to '{}': {}", tmp.string(), path.string(), ec.message());
+  return !ec;
+}
+
+struct Shard {
+  std::uint64_t index = 0, count = 1;
+};
+
+std::optional<Shard> parse_shard(const std::string& s) {
+  const auto slash = s.find('/');
+  if (slash == std::string::npos) return std::nullopt;
+  try {
+    std::size_t a = 0, b = 0;
+    const unsigned long long i = std::stoull(s.substr(0, slash), &a), n = std::stoull(s.substr(slash + 1), &b);
+    if (a != slash || b != s.size() - slash - 1 || n < 1 || i >= n || s[0] == '-' || s[slash + 1] == '-')
+      return std::nullopt;
+    return Shard{i, n};
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::string eta(double s) {
+  if (!std::isfinite(s)) return "?";
+  if (s < 120) return fmt::format("{:.0f} s", s);
+  if (s < 7200) return fmt::format("{:.0f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+
+int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned threads, const Shard& shard, bool quiet) {
+  SweepSpec spec;
+  std::vector<SweepRun> runs;
+  std::string spec_text;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    spec = load_sweep_spec(spec_path);
+    runs = build_sweep_runs(spec, shard.index, shard.count);
+    std::ifstream in(spec_path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    spec_text = resolved_spec_yaml(text.str(), spec);
+  } catch (const ConfigError& e) {
+    std::cerr << "sightline-sweep: " << e.what() << "\n";
+    return app::kExitBadInput;
+  }
+  const std::uint64_t total = sweep_run_count(spec);
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    std::cerr << fmt::format("sightline-sweep: --out: cannot create '{}': {}\n", out_dir.string(), ec.message());
+    return app::kExitBadInput;
+  }
+  const fs::path out = out_dir / (shard.count == 1 ? std::string("runs.csv")
+                                                   : fmt::format("runs.shard-{}-of-{}.csv", shard.index, shard.count));
+  const bool tty = !quiet && isatty(STDERR_FILENO);
+  if (!quiet)
+    std::cerr << fmt::format("sightline-sweep: {} runs{} of {} s ({}), {} thread{}\n", runs.size(),
+                             shard.count == 1 ? "" : fmt::format(" (shard {}/{} of {})", shard.index, shard.count, total),
+                             runs.empty() ? spec.duration : runs.front().scenario.sim.duration, spec.base, threads,
+                             threads == 1 ? "" : "s");
+
+  std::vector<std::optional<RunSummary>> results(runs.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> cancel{false};
+  app::install_shutdown_signals();
+  {
+    std::vector<std::jthread> workers;
+    for (unsigned w = 0; w < threads; ++w)
+      workers.emplace_back([&] {
+        const RunOptions options{.settle_threshold = spec.threshold, .cancel = &cancel};
+        for (std::size_t i; !cancel.load(std::memory_order_relaxed) && (i = next.fetch_add(1)) < runs.size();) {
+          RunSummary r = summarize_scenario(runs[i].scenario, options);
+          if (!r.cancelled) results[i] = r;  // each worker writes its own slots; joined below
+          done.fetch_add(1, std::memory_order_release);
+        }
+      });
+    const auto bar = [&](std::size_t n) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double rate = double(n) / std::max(elapsed, 1e-9);
+      const int width = 30, filled = runs.empty() ? width : int(width * double(n) / double(runs.size()));
+      std::cerr << fmt::format("\r[{:#<{}}{:<{}}] {}/{} runs  {:.1f} runs/s  ETA {}\033[K", "", filled, "",
+                               width - filled, n, runs.size(), rate, eta(double(runs.size() - n) / rate))
+                << std::flush;
+    };
+    while (done.load(std::memory_order_acquire) < runs.size()) {
+      if (app::shutdown_requested()) {
+        cancel.store(true);
+        break;
+      }
+      if (tty) bar(done.load(std::memory_order_acquire));
+      app::sleep_unless_shutdown(std::chrono::milliseconds(200));
+    }
+    if (tty) bar(done.load(std::memory_order_acquire));
+  }  // joins the workers
+  if (tty) std::cerr << "\n";
+
+  const bool header_with_run = shard.count != 1;
+  std::string text = std::string(header_with_run ? kShardColumns : "") + sweep_csv_header(spec) + "\n";
+  std::size_t written = 0, regular = 0;
+  const std::uint64_t first = shard.index;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!results[i]) continue;
+    if (header_with_run) text += fmt::format("{},{},", first + i * shard.count, total);
+    text += sweep_csv_row(runs[i].values, *results[i]) + "\n";
+    ++written;
+    regular += results[i]->stayed_regular;
+  }
+  std::string error;
+  if (!write_file(out, text, error) || !write_file(out_dir / "spec.yaml", spec_text, error)) {
+    std::cerr << "sightline-sweep: " << error << "\n";
+    return app::kExitIoError;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (cancel.load()) {
+    std::cerr << fmt::format("sightline-sweep: stopped: {} of {} runs finished and written to {}\n", written,
+                             runs.size(), out.string());
+    return app::kExitInterrupted;
+  }
+  if (!quiet)
+    std::cerr << fmt::format("sightline-sweep: {} runs in {:.2f} s ({} stayed regular) -> {}\n", written, wall, regular,
+                             out.string());
+  return app::kExitOk;
+}
+
+int merge(const std::vector<std::string>& files, const std::string& output) {
+  std::string text;
+  try {
+    text = merge_sweep_shards(files);
+  } catch (const ConfigError& e) {
+    std::cerr << "sightline-sweep merge: " << e.what() << "\n";
+    return app::kExitBadInput;
+  }
+  std::string error;
+  if (!write_file(output, text, error)) {
+    std::cerr << "sightline-sweep merge: " << error << "\n";
+    return app::kExitIoError;
+  }
+  return app::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "sightline-sweep: fly one base scenario over a grid (or a random sample) of its keys and write\n"
+      "one row of figures per run to DIR/runs.csv: where each law holds, recovers or leaves the regular\n"
+      "set. The spec and the columns: docs/sweeps.md. Draw maps with scripts/sweep_maps.sh.",
+      "sightline-sweep"};
+  app.get_formatter()->column_width(30);
+  app.footer(app::exit_status_help(app::kSweepExitCodes));
+  std::string spec, shard_text;
+  std::string out_dir = "sweep";
+  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  bool quiet = false;
+  app.add_option("spec", spec, "the sweep spec (YAML: base, duration, runs, axes)");
+  app.add_option("--out", out_dir, "folder for runs.csv (created if missing)")->capture_default_str();
+  app.add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1u, 1024u));
+  app.add_option("--shard", shard_text,
+                 "I/N: fly only the runs whose index % N == I (0 <= I < N), into DIR/runs.shard-I-of-N.csv; join "
+                 "the shards with 'merge'");
+  app.add_flag("-q,--quiet", quiet, "no progress bar and no summary");
+  CLI::App* merge_cmd = app.add_subcommand("merge", "join the shards' CSV files into the runs.csv one run writes");
+  std::vector<std::string> files;
+  std::string output;
+  merge_cmd->add_option("files", files, "the shards' CSV files, in any order")->required();
+  merge_cmd->add_option("-o,--output", output, "the merged runs.csv")->required();
+  app.require_subcommand(0, 1);
+  if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
+  if (merge_cmd->parsed()) return merge(files, output);
+  if (spec.empty()) {
+    std::cerr << "sightline-sweep: give a sweep spec (sightline-sweep SPEC.yaml; --help)\n";
+    return app::kExitBadInput;
+  }
+  Shard shard;
+  if (!shard_text.empty()) {
+    const auto s = parse_shard(shard_text);
+    if (!s) {
+      std::cerr << fmt::format("sightline-sweep: --shard: expected I/N with 0 <= I < N, got '{}'\n", shard_text);
+      return app::kExitBadInput;
+    }
+    shard = *s;
+  }
+  return sweep(spec, out_dir, threads, shard, quiet);
+}

@@ -1,0 +1,409 @@
+#include "core/sweep.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/estimate.hpp"
+
+namespace sightline {
+
+namespace {
+
+constexpr std::uint64_t kMaxSweepRuns = 10'000'000;
+
+[[noreturn]] void fail(const SweepSpec& spec, const std::string& what) {
+  throw ConfigError(fmt::format("{}: {}", spec.source, what));
+}
+
+std::string shortest(double v) { return fmt::format("{}", v); }
+// A computed grid point at 15 significant digits: 0.3, not the 0.30000000000000004 that
+// 0.1 + 2 * 0.1 gives. The value flown is the one written, so the CSV still reads back exactly.
+std::string grid_point(double v) { return shortest(std::strtod(fmt::format("{:.15g}", v).c_str(), nullptr)); }
+
+double number(const SweepSpec& spec, const YAML::Node& n, const std::string& key) {
+  double v;
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
+    fail(spec, fmt::format("{}: expected a finite number, got '{}'", key, n.IsScalar() ? n.Scalar() : "?"));
+  return v;
+}
+
+std::string scalar_value(const SweepSpec& spec, const YAML::Node& n, const std::string& key) {
+  if (!n.IsScalar()) fail(spec, fmt::format("{}: each value must be a single number or name", key));
+  const std::string& v = n.Scalar();
+  if (v.empty() || v.find_first_of(",\"\n\r") != std::string::npos)
+    fail(spec, fmt::format("{}: the value '{}' cannot be a CSV field (empty, or with a comma or quote)", key, v));
+  return v;
+}
+
+SweepAxis parse_axis(const SweepSpec& spec, const std::string& path, const YAML::Node& n) {
+  SweepAxis a;
+  a.path = path;
+  const std::string key = "axes." + path;
+  if (n.IsScalar()) {
+    a.values.push_back(scalar_value(spec, n, key));
+  } else if (n.IsSequence()) {
+    for (const YAML::Node& v : n) a.values.push_back(scalar_value(spec, v, key));
+    if (a.values.empty()) fail(spec, fmt::format("{}: an empty list of values", key));
+  } else if (n.IsMap()) {
+    if (n.size() != 1 || !(n["linear"] || n["log"]))
+      fail(spec, fmt::format("{}: expected a list, {{linear: [a, b, n]}} or {{log: [a, b, n]}}", key));
+    const bool log = bool(n["log"]);
+    const YAML::Node r = log ? n["log"] : n["linear"];
+    const std::string rk = key + (log ? ".log" : ".linear");
+    if (!r.IsSequence() || r.size() != 3) fail(spec, fmt::format("{}: expected [a, b, n]", rk));
+    a.kind = log ? SweepAxis::Kind::Log : SweepAxis::Kind::Linear;
+    a.lo = number(spec, r[0], rk + "[0]");
+    a.hi = number(spec, r[1], rk + "[1]");
+    const double count = number(spec, r[2], rk + "[2]");
+    if (count < 1 || count != std::floor(count) || count > 1e6)
+      fail(spec, fmt::format("{}[2]: the number of points must be a whole number in [1, 1e6], got {}", rk, r[2].Scalar()));
+    if (log && !(a.lo > 0 && a.hi > 0))
+      fail(spec, fmt::format("{}: a log range needs a > 0 and b > 0, got [{}, {}]", rk, a.lo, a.hi));
+    const int m = int(count);
+    for (int i = 0; i < m; ++i) {
+      const double f = m == 1 ? 0.0 : double(i) / double(m - 1);
+      const double v = log ? std::exp(std::log(a.lo) + f * (std::log(a.hi) - std::log(a.lo))) : a.lo + f * (a.hi - a.lo);
+      // The ends exactly as written (exp(log(b)) need not be b).
+      a.values.push_back(i == 0 ? shortest(a.lo) : i == m - 1 ? shortest(a.hi) : grid_point(v));
+    }
+  } else {
+    fail(spec, fmt::format("{}: no values", key));
+  }
+  return a;
+}
+
+// The base scenario's 3-vector at `path`, for an axis over one of its components when the base
+// file does not spell the vector out.
+std::optional<Vec3> base_vector(const Scenario& s, const std::string& path) {
+  const State x0 = initial_state(s);
+  if (path == "vehicle.inertia") return s.vehicle.inertia;
+  if (path == "task.target") return s.task.target;
+  if (path == "disturbance.wind") return s.disturbance.wind;
+  if (path == "disturbance.gust_amplitude") return s.disturbance.gust_amplitude;
+  if (path == "estimate.gyro_bias") return s.estimate.gyro_bias;
+  if (path == "law_model.inertia") return s.law_model.inertia;
+  if (path == "initial.position") return x0.p;
+  if (path == "initial.velocity") return x0.v;
+  if (path == "initial.omega") return x0.omega;
+  return std::nullopt;
+}
+
+// Writes `value` at the dotted `path` of `root`, creating maps on the way.
+void set_path(const SweepSpec& spec, YAML::Node root, const std::string& axis, const std::string& value,
+              const Scenario& base) {
+  const std::string path = axis == "law" ? "sim.law" : axis;
+  std::vector<std::string> parts;
+  std::stringstream in(path);
+  for (std::string p; std::getline(in, p, '.');) parts.push_back(p);
+  std::optional<int> index;
+  std::string& last = parts.back();
+  if (const auto open = last.find('['); open != std::string::npos) {
+    if (last.back() != ']' || last.size() < open + 3) fail(spec, fmt::format("axes.{}: expected name[0..2]", axis));
+    const std::string digits = last.substr(open + 1, last.size() - open - 2);
+    if (digits != "0" && digits != "1" && digits != "2")
+      fail(spec, fmt::format("axes.{}: a vector component is [0], [1] or [2], got [{}]", axis, digits));
+    index = std::stoi(digits);
+    last = last.substr(0, open);
+  }
+  for (const std::string& p : parts)
+    if (p.empty()) fail(spec, fmt::format("axes.{}: an empty key in the path", axis));
+  YAML::Node n = root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node child = n[parts[i]];
+    if (!child.IsDefined() || child.IsNull()) {
+      n[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      child.reset(n[parts[i]]);  // reset() rebinds a handle; operator= would overwrite what it refers to
+    } else if (!child.IsMap()) {
+      fail(spec, fmt::format("axes.{}: '{}' is not a group of keys", axis, parts[i]));
+    }
+    n.reset(child);
+  }
+  if (!index) {
+    n[last] = value;
+    return;
+  }
+  YAML::Node v = n[last];
+  if (!v.IsDefined() || !v.IsSequence()) {
+    const std::string vector_path = path.substr(0, path.find('['));
+    const std::optional<Vec3> d = base_vector(base, vector_path);
+    if (!d) fail(spec, fmt::format("axes.{}: '{}' is not a 3-vector key", axis, vector_path));
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (int i = 0; i < 3; ++i) seq.push_back(shortest((*d)(i)));
+    n[last] = seq;
+    v.reset(n[last]);
+  }
+  if (v.size() != 3) fail(spec, fmt::format("axes.{}: the base's vector has {} entries, not 3", axis, v.size()));
+  v[*index] = value;
+}
+
+double uniform01(std::uint64_t seed, std::uint64_t run, std::uint64_t axis) {
+  const std::uint64_t x = splitmix64(seed ^ splitmix64(run * 0x100000001B3ull + axis));
+  return (double(x >> 11) + 0.5) * 0x1p-53;
+}
+
+std::string random_value(const SweepAxis& a, double u) {
+  switch (a.kind) {
+    case SweepAxis::Kind::List: return a.values[std::min(a.values.size() - 1, std::size_t(u * double(a.values.size())))];
+    case SweepAxis::Kind::Linear: return shortest(a.lo + u * (a.hi - a.lo));
+    case SweepAxis::Kind::Log: return shortest(std::exp(std::log(a.lo) + u * (std::log(a.hi) - std::log(a.lo))));
+  }
+  return {};
+}
+
+struct Base {
+  YAML::Node root;
+  Scenario scenario;
+  std::string name;
+};
+
+Base load_base(const SweepSpec& spec) {
+  Base b;
+  if (is_builtin_scenario(spec.base)) {
+    b.root = YAML::Load(builtin_scenario_yaml(spec.base));
+    b.name = spec.base;
+  } else {
+    std::filesystem::path p = spec.base;
+    if (p.is_relative()) p = std::filesystem::path(spec.source).parent_path() / p;
+    std::ifstream in(p, std::ios::binary);
+    if (!in) fail(spec, fmt::format("base: no built-in scenario or readable file '{}' (built-ins: {})", spec.base,
+                                    builtin_scenario_list()));
+    std::stringstream text;
+    text << in.rdbuf();
+    parse_scenario_yaml(text.str(), p.string());  // its own errors first, with its own name
+    b.root = YAML::Load(text.str());
+    if (b.root.IsNull()) b.root = YAML::Node(YAML::NodeType::Map);
+    b.name = p.stem().string();
+  }
+  b.scenario = parse_scenario_yaml(YAML::Dump(b.root), b.name);
+  return b;
+}
+
+}  // namespace
+
+std::string builtin_scenario_yaml(const std::string& name) {
+  if (name == "orbit") return "{}";
+  if (name == "vertical-kick") return "initial: {orbit: {vertical_speed: 0.2}}";
+  if (name == "yaw-offset") return "initial: {orbit: {yaw_offset_deg: 10.0, altitude_offset: 0.1}}";
+  builtin_scenario(name);  // throws naming the built-ins
+  return {};
+}
+
+SweepSpec parse_sweep_spec(const std::string& text, const std::string& source) {
+  SweepSpec spec;
+  spec.source = source;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail(spec, fmt::format("not valid YAML: {}", e.what()));
+  }
+  if (!root.IsMap()) fail(spec, "expected keys base, duration, runs, axes (docs/sweeps.md)");
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "base" && k != "duration" && k != "runs" && k != "axes" && k != "threshold")
+      fail(spec, fmt::format("unknown key '{}' (base, duration, runs, axes, threshold)", k));
+  }
+  const YAML::Node base = root["base"];
+  if (!base || !base.IsScalar() || base.Scalar().empty())
+    fail(spec, fmt::format("base: give a built-in scenario ({}) or a scenario file", builtin_scenario_list()));
+  spec.base = base.Scalar();
+  if (const YAML::Node d = root["duration"]) {
+    spec.duration = number(spec, d, "duration");
+    if (!(spec.duration > 0)) fail(spec, fmt::format("duration: must be > 0 s, got {}", d.Scalar()));
+  }
+  if (const YAML::Node t = root["threshold"]) {
+    spec.threshold = number(spec, t, "threshold");
+    if (!(spec.threshold > 0)) fail(spec, fmt::format("threshold: must be > 0, got {}", t.Scalar()));
+  }
+  if (const YAML::Node r = root["runs"]) {
+    if (r.IsScalar() && r.Scalar() == "grid") {
+      spec.random = false;
+    } else if (r.IsMap() && r["random"]) {
+      for (const auto& kv : r)
+        if (const std::string k = kv.first.as<std::string>(); k != "random" && k != "seed")
+          fail(spec, fmt::format("runs: unknown key '{}' (random, seed)", k));
+      const double n = number(spec, r["random"], "runs.random");
+      if (n < 1 || n != std::floor(n) || n > double(kMaxSweepRuns))
+        fail(spec, fmt::format("runs.random: the number of runs must be a whole number in [1, {}], got {}",
+                               kMaxSweepRuns, r["random"].Scalar()));
+      spec.random = true;
+      spec.random_count = std::uint64_t(n);
+      if (const YAML::Node s = r["seed"]) {
+        if (!s.IsScalar() || !YAML::convert<std::uint64_t>::decode(s, spec.random_seed))
+          fail(spec, fmt::format("runs.seed: expected a whole number >= 0, got '{}'", s.IsScalar() ? s.Scalar() : "?"));
+      }
+    } else {
+      fail(spec, "runs: expected 'grid' or {random: N, seed: S}");
+    }
+  }
+  const YAML::Node axes = root["axes"];
+  if (!axes || !axes.IsMap() || axes.size() == 0) fail(spec, "axes: give at least one axis (key: values)");
+  for (const auto& kv : axes) {
+    const std::string path = kv.first.as<std::string>();
+    for (const SweepAxis& a : spec.axes)
+      if (a.path == path) fail(spec, fmt::format("axes.{}: given twice", path));
+    if (path == "sim.law") fail(spec, "axes.sim.law: write it as 'law'");
+    spec.axes.push_back(parse_axis(spec, path, kv.second));
+  }
+  sweep_run_count(spec);  // throws when too many
+  return spec;
+}
+
+SweepSpec load_sweep_spec(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(fmt::format("{}: cannot read the sweep spec", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_sweep_spec(text.str(), path);
+}
+
+std::uint64_t sweep_run_count(const SweepSpec& spec) {
+  if (spec.random) return spec.random_count;
+  std::uint64_t n = 1;
+  for (const SweepAxis& a : spec.axes) {
+    if (n > kMaxSweepRuns / a.values.size())
+      fail(spec, fmt::format("axes: the grid has more than {} runs; use runs: {{random: N}}", kMaxSweepRuns));
+    n *= a.values.size();
+  }
+  return n;
+}
+
+namespace {
+
+Scenario run_scenario(const SweepSpec& spec, const Base& base, std::uint64_t index,
+                      const std::vector<std::string>& values) {
+  std::string label;
+  for (std::size_t k = 0; k < spec.axes.size(); ++k)
+    label += fmt::format("{}{} = {}", k ? ", " : "", spec.axes[k].path, values[k]);
+  YAML::Node root = YAML::Clone(base.root);
+  if (spec.duration > 0) set_path(spec, root, "sim.duration", shortest(spec.duration), base.scenario);
+  for (std::size_t k = 0; k < spec.axes.size(); ++k) set_path(spec, root, spec.axes[k].path, values[k], base.scenario);
+  try {
+    return parse_scenario_yaml(YAML::Dump(root), base.name);
+  } catch (const ConfigError& e) {
+    fail(spec, fmt::format("run {} ({}): {}", index, label, e.what()));
+  }
+}
+
+}  // namespace
+
+std::vector<SweepRun> build_sweep_runs(const SweepSpec& spec, std::uint64_t only_shard, std::uint64_t shards) {
+  const Base base = load_base(spec);
+  const std::uint64_t total = sweep_run_count(spec);
+  std::vector<SweepRun> runs;
+  runs.reserve(std::size_t(total / shards + 1));
+  for (std::uint64_t i = only_shard; i < total; i += shards) {
+    SweepRun run;
+    if (spec.random) {
+      for (std::size_t k = 0; k < spec.axes.size(); ++k)
+        run.values.push_back(random_value(spec.axes[k], uniform01(spec.random_seed, i, k)));
+    } else {
+      run.values.resize(spec.axes.size());
+      std::uint64_t rest = i;
+      for (std::size_t k = spec.axes.size(); k-- > 0;) {
+        const std::vector<std::string>& v = spec.axes[k].values;
+        run.values[k] = v[std::size_t(rest % v.size())];
+        rest /= v.size();
+      }
+    }
+    run.scenario = run_scenario(spec, base, i, run.values);
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+Scenario sweep_scenario(const SweepSpec& spec, const std::vector<std::string>& values) {
+  if (values.size() != spec.axes.size())
+    fail(spec, fmt::format("a run needs {} axis values, got {}", spec.axes.size(), values.size()));
+  return run_scenario(spec, load_base(spec), 0, values);
+}
+
+std::string resolved_spec_yaml(const std::string& text, const SweepSpec& spec) {
+  YAML::Node root = YAML::Load(text);
+  if (!is_builtin_scenario(spec.base)) {
+    std::filesystem::path p = spec.base;
+    if (p.is_relative()) p = std::filesystem::path(spec.source).parent_path() / p;
+    root["base"] = std::filesystem::absolute(p).lexically_normal().string();
+  }
+  return "# The spec this sweep flew (base as an absolute path); sightline --sweep reads it.\n" + YAML::Dump(root) + "\n";
+}
+
+std::string sweep_csv_header(const SweepSpec& spec) {
+  std::string h;
+  for (const SweepAxis& a : spec.axes) h += a.path + ",";
+  for (const char* m : kSweepMetricColumns) h.append(m).append(",");
+  h.pop_back();
+  return h;
+}
+
+std::string sweep_csv_row(const std::vector<std::string>& values, const RunSummary& r) {
+  // Never a NaN or an infinity in the file: a figure that has none is an empty field.
+  const auto num = [](double v) { return std::isfinite(v) ? shortest(v) : std::string(); };
+  std::string row;
+  for (const std::string& v : values) row += v + ",";
+  row += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.stayed_regular ? 1 : 0,
+                     r.stayed_regular ? "" : num(r.duration), regularity_monitor_names(r.exit_flags),
+                     num(r.max_e_pt), num(r.rms_e_pt), num(r.max_e_z), num(r.rms_e_z), num(r.settle_time),
+                     num(r.min_abs_s3), num(r.min_radius), num(r.max_radius), num(r.peak_thrust),
+                     num(r.peak_torque), num(r.saturated_time));
+  return row;
+}
+
+std::string merge_sweep_shards(const std::vector<std::string>& paths) {
+  if (paths.empty()) throw ConfigError("merge: give the shards' CSV files");
+  std::string header;
+  std::uint64_t total = 0;
+  std::map<std::uint64_t, std::string> rows;
+  std::map<std::uint64_t, std::string> seen_in;
+  for (const std::string& path : paths) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError(fmt::format("merge: cannot read '{}'", path));
+    std::string line;
+    if (!std::getline(in, line) || !line.starts_with(kShardColumns))
+      throw ConfigError(fmt::format("{}: line 1: not a shard of sightline-sweep (its header starts with '{}')", path,
+                                    kShardColumns));
+    const std::string h = line.substr(std::string_view(kShardColumns).size());
+    if (header.empty()) header = h;
+    if (h != header) throw ConfigError(fmt::format("{}: line 1: another sweep's columns than {}'s", path, paths.front()));
+    for (int n = 2; std::getline(in, line); ++n) {
+      const std::size_t a = line.find(','), b = a == std::string::npos ? a : line.find(',', a + 1);
+      std::uint64_t run = 0, runs = 0;
+      try {
+        if (b == std::string::npos) throw std::invalid_argument("fields");
+        std::size_t used = 0;
+        run = std::stoull(line.substr(0, a), &used);
+        if (used != a) throw std::invalid_argument("run");
+        runs = std::stoull(line.substr(a + 1, b - a - 1), &used);
+        if (used != b - a - 1) throw std::invalid_argument("runs");
+      } catch (const std::exception&) {
+        throw ConfigError(fmt::format("{}: line {}: expected run,runs,... (whole numbers)", path, n));
+      }
+      if (total == 0) total = runs;
+      if (runs != total || run >= total)
+        throw ConfigError(fmt::format("{}: line {}: run {} of {}, where the first shard has {} runs", path, n, run,
+                                      runs, total));
+      if (!rows.emplace(run, line.substr(b + 1)).second)
+        throw ConfigError(fmt::format("{}: line {}: run {} is also in {}", path, n, run, seen_in[run]));
+      seen_in[run] = path;
+    }
+  }
+  if (rows.size() != total) {
+    std::uint64_t missing = 0;
+    while (rows.count(missing)) ++missing;
+    throw ConfigError(fmt::format("merge: {} of {} runs are missing (the first: run {}); is a shard left out?",
+                                  total - rows.size(), total, missing));
+  }
+  std::string out = header + "\n";
+  for (const auto& [run, row] : rows) out += row + "\n";
+  return out;
+}
+
+}  // namespace sightline
