@@ -34,6 +34,8 @@ add_library(sightline_gui STATIC
   panels.cpp
   plot.cpp
   renderer.cpp
+  sweep_map.cpp
+  sweep_panel.cpp
   trail.cpp
   ui_context.cpp
 )

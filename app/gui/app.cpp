@@ -33,7 +33,13 @@ GuiApp::GuiApp(VehicleLink& link, AppConfig config)
       current_(config_.scenario),
       seam_(LiveSettings{config_.scenario.gains, config_.scenario.task, config_.scenario.sim.law, 1.0, false,
                          config_.scenario.disturbance, preset_entry(config_.scenario.vehicle_preset),
-                         config_.scenario.actuators, config_.scenario.estimate, config_.scenario.law_model}) {}
+                         config_.scenario.actuators, config_.scenario.estimate, config_.scenario.law_model}) {
+  if (!config_.sweep_csv.empty()) {
+    SweepLoad l = load_sweep_table(config_.sweep_csv);
+    if (l.table) sweep_ = std::move(*l.table);
+    else sweep_error_ = "sweep map: " + l.error;
+  }
+}
 
 double GuiApp::control_step_guess() const {
   // A remote sim does not tell its dt; validation there still has the last word.
@@ -142,6 +148,7 @@ void GuiApp::frame(Framebuffer& fb, bool advance) {
   plots_panel(W - right_w, 0, right_w, H - status_h);
   status_bar(0, H - status_h, W, status_h);
   viewport_overlay(vp);
+  sweep_panel(vp);
   if (latest_ && !latest_->regular()) banner(vp);
   camera_input(vp);
   keyboard_shortcuts();

@@ -16,6 +16,7 @@
 #include "app/gui/history.hpp"
 #include "app/gui/plot.hpp"
 #include "app/gui/renderer.hpp"
+#include "app/gui/sweep_map.hpp"
 #include "app/gui/trail.hpp"
 #include "app/gui/ui_context.hpp"
 #include "app/gui/vehicle_link.hpp"
@@ -28,6 +29,7 @@ struct AppConfig {
   bool deterministic = false;    // no wall-clock readings anywhere in the frame
   std::size_t history_capacity = 60000;  // 60 s at 1 kHz
   bool know_scenario = true;     // false for --connect: the scenario lives in the other process
+  std::string sweep_csv;         // --sweep: a sightline-sweep runs.csv to map (empty: no map)
 };
 
 // What the panels' own widgets hold between frames (the live settings are the ControlSeam's).
@@ -53,6 +55,7 @@ struct FrameReport {
   std::uint64_t missed = 0, others_missed = 0;  // samples never received (status line), followed / others
   std::uint32_t law_limits = 0;                 // LawLimitFlag bits the status line showed
   bool saturated = false;                       // the status line lit ROTORS SATURATED
+  int sweep_cells = 0;                          // cells the sweep map drew (0: no map)
 };
 
 class GuiApp {
@@ -69,6 +72,9 @@ class GuiApp {
   const FrameReport& report() const { return report_; }
   History& history() { return history_; }
   ControlSeam& controls() { return seam_; }
+  // The sweep map: fly the run of that runs.csv row, as a click on its cell does.
+  void fly_sweep_row(int row) { fly_sweep_run(row); }
+  const std::string& sweep_error() const { return sweep_error_; }
   void set_plot_window(float seconds) { panel_.window_s = seconds; }
 
  private:
@@ -84,6 +90,9 @@ class GuiApp {
   void camera_input(const Viewport& vp);
   void keyboard_shortcuts();
   void reset_to(const Scenario& s);
+  // sweep_panel.cpp
+  void sweep_panel(const Viewport& vp);
+  void fly_sweep_run(int row);
   void follow(const std::string& vehicle_id);  // --connect: plot and command another vehicle
   void track_fleet();                          // the other vehicles' poses and trails
   double arc_radius() const;
@@ -117,6 +126,13 @@ class GuiApp {
   FrameReport report_;
 
   PanelState panel_;
+  std::optional<SweepTable> sweep_;  // --sweep, once loaded
+  std::string sweep_error_;          // why it was refused (shown in the map's window)
+  struct {
+    int x = 0, y = 1, metric = 0;
+    std::vector<std::string> fixed;  // the value each other axis is held at
+    int flying = -1;                 // the run last clicked
+  } sweep_ui_;
 };
 
 }  // namespace sightline::gui

@@ -33,6 +33,7 @@ struct GuiOptions {
   std::string size = "1280x720";
   double sim_time_per_frame = 1.0 / 60.0;
   bool connect = false;
+  std::string sweep;
 };
 
 float font_for(int height) { return height <= 400 ? 13.0f : height <= 800 ? 15.0f : 17.0f; }
@@ -90,6 +91,9 @@ int main(int argc, char** argv) {
                  "headless: simulated seconds per frame (deterministic stepping)")
       ->capture_default_str();
   cli.add_flag("--connect", o.connect, "show a sim running in another process over DDS");
+  cli.add_option("--sweep", o.sweep,
+                 "a sightline-sweep runs.csv (with its spec.yaml beside it) to show as a map: a click on a cell flies "
+                 "that run");
   net::DdsOptions dds;
   app::add_dds_flags(cli, dds, "vehicle id to follow and command with --connect");
   if (auto code = app::parse_or_exit(cli, argc, argv)) return *code;
@@ -137,6 +141,7 @@ int main(int argc, char** argv) {
   config.scenario_label = scenario.name;  // "collision" for scenarios/collision.yaml: no checkout path in any image
   config.deterministic = o.headless;
   config.know_scenario = !o.connect;
+  config.sweep_csv = o.sweep;
 
   try {
     std::unique_ptr<VehicleLink> link;

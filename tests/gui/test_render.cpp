@@ -5,8 +5,12 @@
 
 #include <imgui.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <span>
 #include <tuple>
 #include <map>
@@ -19,6 +23,7 @@
 #include "app/gui/local_link.hpp"
 #include "app/gui/plot.hpp"
 #include "app/gui/trail.hpp"
+#include "core/sweep.hpp"
 
 #include <backends/imgui_impl_opengl3.h>
 
@@ -511,4 +516,74 @@ TEST(GuiFrame, HoverReadOutAndCameraGestures) {
   g.ui.new_frame(kW, kH, 1.0 / 60, true, &p);
   g.app->frame(g.fb);
   EXPECT_LT(g.app->camera().distance, dist0 * 0.9f);
+}
+
+namespace {
+
+// A sweep written as sightline-sweep writes it: spec.yaml and runs.csv in one folder.
+std::string write_sweep(const std::string& name, const std::string& spec_yaml) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const SweepSpec spec = parse_sweep_spec(spec_yaml, (dir / "spec.yaml").string());
+  std::ofstream(dir / "spec.yaml") << spec_yaml;
+  std::ofstream csv(dir / "runs.csv");
+  csv << sweep_csv_header(spec) << "\n";
+  for (const SweepRun& r : build_sweep_runs(spec)) csv << sweep_csv_row(r.values, summarize_scenario(r.scenario, {})) << "\n";
+  return (dir / "runs.csv").string();
+}
+
+}  // namespace
+
+TEST(GuiFrame, ASweepMapCellFliesItsRun) {
+  const std::string csv = write_sweep("sightline-gui-sweep",
+                                      "base: vertical-kick\nduration: 3\naxes:\n  law: [vnhc, vnhc-attract]\n"
+                                      "  gains.k_z: [1, 4]\n  initial.orbit.vertical_speed: [0.1, 0.3, 0.5]\n");
+  const Scenario s = load_scenario("orbit");
+  UiContext ui(nullptr, 13.0f);
+  Framebuffer fb(kW, kH);
+  SteppedLink link(s, 1.0 / 60);
+  AppConfig c;
+  c.scenario = s;
+  c.scenario_label = s.name;
+  c.deterministic = true;
+  c.sweep_csv = csv;
+  GuiApp app(link, c);
+  const auto frames = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      ui.new_frame(kW, kH, 1.0 / 60, true);
+      app.frame(fb);
+    }
+  };
+  frames(3);
+  EXPECT_EQ(app.sweep_error(), "");
+  EXPECT_EQ(app.report().sweep_cells, 2 * 2) << "law x k_z, the kick held at its first value";
+  // Row 8 = 1 * 6 + 0 * 3 + 2: vnhc-attract, k_z 1, kick 0.5 m/s (the first axis slowest).
+  app.fly_sweep_row(8);
+  frames(2);
+  const FrameReport& rep = app.report();
+  ASSERT_TRUE(rep.latest.has_value());
+  EXPECT_EQ(rep.latest->law, LawKind::VnhcAttract);
+  EXPECT_EQ(rep.latest->gains.k_z, 1.0);
+  EXPECT_LT(rep.latest->t, 0.1) << "the run starts over";
+  // The kick's 0.5 m/s, decaying under vnhc-attract but not gone within 2 frames.
+  EXPECT_GT(rep.latest->x.v.z(), 0.3);
+}
+
+TEST(GuiFrame, ASweepFromAnotherVersionIsRefusedWithAReason) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("sightline-gui-badsweep" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "runs.csv") << "law,regular,exit_time\nvnhc,1,\n";
+  Gui g(load_scenario("orbit"));
+  AppConfig c;
+  c.scenario = load_scenario("orbit");
+  c.deterministic = true;
+  c.sweep_csv = (dir / "runs.csv").string();
+  GuiApp app(g.link, c);
+  for (int i = 0; i < 3; ++i) {
+    g.ui.new_frame(kW, kH, 1.0 / 60, true);
+    app.frame(g.fb);
+  }
+  EXPECT_NE(app.sweep_error().find("no 'exit_monitor' column"), std::string::npos) << app.sweep_error();
+  EXPECT_EQ(app.report().sweep_cells, 0);
+  EXPECT_TRUE(app.report().latest.has_value()) << "the sim flies on";
 }
