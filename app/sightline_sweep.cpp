@@ -106,8 +106,7 @@ int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned thread
 
   std::vector<std::optional<RunSummary>> results(runs.size());
   std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> cancel{false};
-  app::install_shutdown_signals();
+  std::atomic<bool> cancel{app::shutdown_requested()};  // a signal while the runs were being built
   {
     std::vector<std::jthread> workers;
     for (unsigned w = 0; w < threads; ++w)
@@ -186,6 +185,7 @@ int merge(const std::vector<std::string>& files, const std::string& output) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  app::install_shutdown_signals();  // first: a SIGINT while the spec is read still ends in exit 6
   CLI::App app{
       "sightline-sweep: fly one base scenario over a grid (or a random sample) of its keys and write\n"
       "one row of figures per run to DIR/runs.csv: where each law holds, recovers or leaves the regular\n"

@@ -39,3 +39,9 @@ target_compile_definitions(sim_cli_tests PRIVATE
   SIGHTLINE_COMPARE_BIN="$<TARGET_FILE:sightline-compare>" SIGHTLINE_SWEEP_BIN="$<TARGET_FILE:sightline-sweep>")
 add_dependencies(sim_cli_tests sightline-sim sightline-compare sightline-sweep)
 gtest_discover_tests(sim_cli_tests PROPERTIES LABELS "cli" DISCOVERY_TIMEOUT 60)
+
+# sightline-sweep's workers under ThreadSanitizer (the tsan pass builds every target with it).
+add_test(NAME sweep.ThreadsShareNothing
+  COMMAND sightline-sweep ${CMAKE_CURRENT_SOURCE_DIR}/core/sweep_threads.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_threads
+          --threads 4 -q)
+set_tests_properties(sweep.ThreadsShareNothing PROPERTIES LABELS "tsan;cli" TIMEOUT 300)
