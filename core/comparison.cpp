@@ -88,7 +88,7 @@ std::string regularity_monitor_names(std::uint32_t flags) {
   std::string out;
   for (const auto& [bit, name] : {std::pair{kS3Low, "s3"}, {kRhoLow, "rho"}, {kCondHigh, "cond"},
                                   {kNonFinite, "non-finite"}})
-    if (flags & bit) out += (out.empty() ? "" : "+") + std::string(name);
+    if (flags & bit) out.append(out.empty() ? "" : "+").append(name);
   return out;
 }
 
