@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -72,61 +73,32 @@ std::string eta(double s) {
   return fmt::format("{:.1f} h", s / 3600);
 }
 
-int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned threads, const Shard& shard, bool quiet) {
-  SweepSpec spec;
-  std::vector<SweepRun> runs;
-  std::string spec_text;
+// Calls work(i) for i in [0, n) on `threads` workers while this thread shows the progress bar and
+// watches for SIGINT/SIGTERM (then `cancel` is set, the workers stop taking work, and it returns
+// false). work() must only touch its own i.
+template <class Work>
+bool parallel_for(std::size_t n, unsigned threads, std::atomic<bool>& cancel, bool tty, const char* what,
+                  const Work& work) {
   const auto t0 = std::chrono::steady_clock::now();
-  try {
-    spec = load_sweep_spec(spec_path);
-    runs = build_sweep_runs(spec, shard.index, shard.count);
-    std::ifstream in(spec_path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    spec_text = resolved_spec_yaml(text.str(), spec);
-  } catch (const ConfigError& e) {
-    std::cerr << "sightline-sweep: " << e.what() << "\n";
-    return app::kExitBadInput;
-  }
-  const std::uint64_t total = sweep_run_count(spec);
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) {
-    std::cerr << fmt::format("sightline-sweep: --out: cannot create '{}': {}\n", out_dir.string(), ec.message());
-    return app::kExitBadInput;
-  }
-  const fs::path out = out_dir / (shard.count == 1 ? std::string("runs.csv")
-                                                   : fmt::format("runs.shard-{}-of-{}.csv", shard.index, shard.count));
-  const bool tty = !quiet && isatty(STDERR_FILENO);
-  if (!quiet)
-    std::cerr << fmt::format("sightline-sweep: {} runs{} of {} s ({}), {} thread{}\n", runs.size(),
-                             shard.count == 1 ? "" : fmt::format(" (shard {}/{} of {})", shard.index, shard.count, total),
-                             runs.empty() ? spec.duration : runs.front().scenario.sim.duration, spec.base, threads,
-                             threads == 1 ? "" : "s");
-
-  std::vector<std::optional<RunSummary>> results(runs.size());
   std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> cancel{app::shutdown_requested()};  // a signal while the runs were being built
   {
     std::vector<std::jthread> workers;
-    for (unsigned w = 0; w < threads; ++w)
+    for (unsigned w = 0; w < std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)); ++w)
       workers.emplace_back([&] {
-        const RunOptions options{.settle_threshold = spec.threshold, .cancel = &cancel};
-        for (std::size_t i; !cancel.load(std::memory_order_relaxed) && (i = next.fetch_add(1)) < runs.size();) {
-          RunSummary r = summarize_scenario(runs[i].scenario, options);
-          if (!r.cancelled) results[i] = r;  // each worker writes its own slots; joined below
+        for (std::size_t i; !cancel.load(std::memory_order_relaxed) && (i = next.fetch_add(1)) < n;) {
+          work(i);
           done.fetch_add(1, std::memory_order_release);
         }
       });
-    const auto bar = [&](std::size_t n) {
+    const auto bar = [&](std::size_t k) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double rate = double(n) / std::max(elapsed, 1e-9);
-      const int width = 30, filled = runs.empty() ? width : int(width * double(n) / double(runs.size()));
-      std::cerr << fmt::format("\r[{:#<{}}{:<{}}] {}/{} runs  {:.1f} runs/s  ETA {}\033[K", "", filled, "",
-                               width - filled, n, runs.size(), rate, eta(double(runs.size() - n) / rate))
+      const double rate = double(k) / std::max(elapsed, 1e-9);
+      const int width = 30, filled = n == 0 ? width : int(width * double(k) / double(n));
+      std::cerr << fmt::format("\r{} [{:#<{}}{:<{}}] {}/{} runs  {:.1f} runs/s  ETA {}\033[K", what, "", filled, "",
+                               width - filled, k, n, rate, eta(double(n - k) / rate))
                 << std::flush;
     };
-    while (done.load(std::memory_order_acquire) < runs.size()) {
+    while (done.load(std::memory_order_acquire) < n) {
       if (app::shutdown_requested()) {
         cancel.store(true);
         break;
@@ -137,15 +109,83 @@ int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned thread
     if (tty) bar(done.load(std::memory_order_acquire));
   }  // joins the workers
   if (tty) std::cerr << "\n";
+  return !cancel.load();
+}
+
+int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned threads, const Shard& shard, bool quiet) {
+  SweepSpec spec;
+  std::string spec_text;
+  std::optional<SweepBuilder> builder;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    spec = load_sweep_spec(spec_path);
+    builder.emplace(spec);
+    std::ifstream in(spec_path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    spec_text = resolved_spec_yaml(text.str(), spec);
+  } catch (const ConfigError& e) {
+    std::cerr << "sightline-sweep: " << e.what() << "\n";
+    return app::kExitBadInput;
+  }
+  const std::uint64_t total = sweep_run_count(spec);
+  // This shard's runs, by their values only: a run's scenario is built when it is checked and
+  // again when it flies, so memory does not grow with the scenarios (a few hundred bytes a run).
+  std::vector<std::uint64_t> index;
+  for (std::uint64_t i = shard.index; i < total; i += shard.count) index.push_back(i);
+  std::vector<std::vector<std::string>> values(index.size());
+  for (std::size_t k = 0; k < index.size(); ++k) values[k] = sweep_run_values(spec, index[k]);
+  const bool tty = !quiet && isatty(STDERR_FILENO);
+  std::atomic<bool> cancel{app::shutdown_requested()};
+
+  // Every run checked before the first flies; the lowest bad run is the one reported.
+  std::mutex error_mutex;
+  std::size_t first_bad = index.size();
+  std::string bad_run;
+  parallel_for(index.size(), threads, cancel, tty, "checking", [&](std::size_t k) {
+    {
+      std::lock_guard lock(error_mutex);
+      if (k > first_bad) return;
+    }
+    try {
+      builder->scenario(index[k], values[k]);
+    } catch (const ConfigError& e) {
+      std::lock_guard lock(error_mutex);
+      if (k < first_bad) first_bad = k, bad_run = e.what();
+    }
+  });
+  if (!bad_run.empty()) {
+    std::cerr << "sightline-sweep: " << bad_run << "\n";
+    return app::kExitBadInput;
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    std::cerr << fmt::format("sightline-sweep: --out: cannot create '{}': {}\n", out_dir.string(), ec.message());
+    return app::kExitBadInput;
+  }
+  const fs::path out = out_dir / (shard.count == 1 ? std::string("runs.csv")
+                                                   : fmt::format("runs.shard-{}-of-{}.csv", shard.index, shard.count));
+  const double duration = index.empty() ? spec.duration : builder->scenario(index[0], values[0]).sim.duration;
+  if (!quiet)
+    std::cerr << fmt::format("sightline-sweep: {} runs{} of {} s ({}), {} thread{}\n", index.size(),
+                             shard.count == 1 ? "" : fmt::format(" (shard {}/{} of {})", shard.index, shard.count, total),
+                             duration, spec.base, threads, threads == 1 ? "" : "s");
+
+  std::vector<std::optional<RunSummary>> results(index.size());
+  const RunOptions options{.settle_threshold = spec.threshold, .cancel = &cancel};
+  parallel_for(index.size(), threads, cancel, tty, "flying", [&](std::size_t k) {
+    RunSummary r = summarize_scenario(builder->scenario(index[k], values[k]), options);
+    if (!r.cancelled) results[k] = r;  // each worker writes its own slots; read after the join
+  });
 
   const bool header_with_run = shard.count != 1;
   std::string text = std::string(header_with_run ? kShardColumns : "") + sweep_csv_header(spec) + "\n";
   std::size_t written = 0, regular = 0;
-  const std::uint64_t first = shard.index;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
+  for (std::size_t i = 0; i < index.size(); ++i) {
     if (!results[i]) continue;
-    if (header_with_run) text += fmt::format("{},{},", first + i * shard.count, total);
-    text += sweep_csv_row(runs[i].values, *results[i]) + "\n";
+    if (header_with_run) text += fmt::format("{},{},", index[i], total);
+    text += sweep_csv_row(values[i], *results[i]) + "\n";
     ++written;
     regular += results[i]->stayed_regular;
   }
@@ -157,7 +197,7 @@ int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned thread
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (cancel.load()) {
     std::cerr << fmt::format("sightline-sweep: stopped: {} of {} runs finished and written to {}\n", written,
-                             runs.size(), out.string());
+                             index.size(), out.string());
     return app::kExitInterrupted;
   }
   if (!quiet)

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -18,6 +19,11 @@ namespace sightline {
 namespace {
 
 constexpr std::uint64_t kMaxSweepRuns = 10'000'000;
+
+std::mutex& clone_mutex() {
+  static std::mutex m;
+  return m;
+}
 
 [[noreturn]] void fail(const SweepSpec& spec, const std::string& what) {
   throw ConfigError(fmt::format("{}: {}", spec.source, what));
@@ -158,14 +164,14 @@ std::string random_value(const SweepAxis& a, double u) {
   return {};
 }
 
-struct Base {
+struct BaseScenario {
   YAML::Node root;
   Scenario scenario;
   std::string name;
 };
 
-Base load_base(const SweepSpec& spec) {
-  Base b;
+BaseScenario load_base(const SweepSpec& spec) {
+  BaseScenario b;
   if (is_builtin_scenario(spec.base)) {
     b.root = YAML::Load(builtin_scenario_yaml(spec.base));
     b.name = spec.base;
@@ -278,7 +284,7 @@ std::uint64_t sweep_run_count(const SweepSpec& spec) {
 
 namespace {
 
-Scenario run_scenario(const SweepSpec& spec, const Base& base, std::uint64_t index,
+Scenario run_scenario(const SweepSpec& spec, const BaseScenario& base, std::uint64_t index,
                       const std::vector<std::string>& values) {
   std::string label;
   for (std::size_t k = 0; k < spec.axes.size(); ++k)
@@ -295,26 +301,47 @@ Scenario run_scenario(const SweepSpec& spec, const Base& base, std::uint64_t ind
 
 }  // namespace
 
+std::vector<std::string> sweep_run_values(const SweepSpec& spec, std::uint64_t index) {
+  std::vector<std::string> values(spec.axes.size());
+  if (spec.random) {
+    for (std::size_t k = 0; k < spec.axes.size(); ++k)
+      values[k] = random_value(spec.axes[k], uniform01(spec.random_seed, index, k));
+    return values;
+  }
+  std::uint64_t rest = index;
+  for (std::size_t k = spec.axes.size(); k-- > 0;) {
+    const std::vector<std::string>& v = spec.axes[k].values;
+    values[k] = v[std::size_t(rest % v.size())];
+    rest /= v.size();
+  }
+  return values;
+}
+
+struct SweepBuilder::Base : BaseScenario {};
+
+SweepBuilder::SweepBuilder(const SweepSpec& spec) : spec_(spec), base_(std::make_shared<Base>(Base{load_base(spec)})) {}
+
+Scenario SweepBuilder::scenario(std::uint64_t index, const std::vector<std::string>& values) const {
+  // yaml-cpp nodes share state even when only read: each call works on its own deep copy, made
+  // under a lock.
+  YAML::Node root;
+  {
+    std::lock_guard lock(clone_mutex());
+    root = YAML::Clone(base_->root);
+  }
+  BaseScenario own{root, base_->scenario, base_->name};
+  return run_scenario(spec_, own, index, values);
+}
+
 std::vector<SweepRun> build_sweep_runs(const SweepSpec& spec, std::uint64_t only_shard, std::uint64_t shards) {
-  const Base base = load_base(spec);
+  const SweepBuilder builder(spec);
   const std::uint64_t total = sweep_run_count(spec);
   std::vector<SweepRun> runs;
   runs.reserve(std::size_t(total / shards + 1));
   for (std::uint64_t i = only_shard; i < total; i += shards) {
     SweepRun run;
-    if (spec.random) {
-      for (std::size_t k = 0; k < spec.axes.size(); ++k)
-        run.values.push_back(random_value(spec.axes[k], uniform01(spec.random_seed, i, k)));
-    } else {
-      run.values.resize(spec.axes.size());
-      std::uint64_t rest = i;
-      for (std::size_t k = spec.axes.size(); k-- > 0;) {
-        const std::vector<std::string>& v = spec.axes[k].values;
-        run.values[k] = v[std::size_t(rest % v.size())];
-        rest /= v.size();
-      }
-    }
-    run.scenario = run_scenario(spec, base, i, run.values);
+    run.values = sweep_run_values(spec, i);
+    run.scenario = builder.scenario(i, run.values);
     runs.push_back(std::move(run));
   }
   return runs;
@@ -323,7 +350,7 @@ std::vector<SweepRun> build_sweep_runs(const SweepSpec& spec, std::uint64_t only
 Scenario sweep_scenario(const SweepSpec& spec, const std::vector<std::string>& values) {
   if (values.size() != spec.axes.size())
     fail(spec, fmt::format("a run needs {} axis values, got {}", spec.axes.size(), values.size()));
-  return run_scenario(spec, load_base(spec), 0, values);
+  return SweepBuilder(spec).scenario(0, values);
 }
 
 std::string resolved_spec_yaml(const std::string& text, const SweepSpec& spec) {

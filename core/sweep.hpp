@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,10 +43,25 @@ struct SweepRun {
 SweepSpec parse_sweep_spec(const std::string& text, const std::string& source);
 SweepSpec load_sweep_spec(const std::string& path);
 
-// Every run, in order: grid runs with the first axis slowest, random runs by draw. Each scenario
-// is built and validated here (ConfigError: "run 17 (gains.k_z = 600): ..."). `only_shard` and
-// `shards` keep the runs whose index % shards == only_shard (the others are not built).
 std::uint64_t sweep_run_count(const SweepSpec& spec);
+// Run `index`'s axis values: grid runs with the first axis slowest, random runs by their draw
+// (a pure function of the seed, the run and the axis, so a shard draws what the whole sweep would).
+std::vector<std::string> sweep_run_values(const SweepSpec& spec, std::uint64_t index);
+
+// Builds runs' scenarios: the base is read once, each run is the base with its values written in,
+// read and validated as a scenario file (ConfigError: "run 17 (gains.k_z = 600): ..."). Safe to
+// call from several threads at once (it only reads its own state).
+class SweepBuilder {
+ public:
+  explicit SweepBuilder(const SweepSpec& spec);
+  Scenario scenario(std::uint64_t index, const std::vector<std::string>& values) const;
+ private:
+  const SweepSpec& spec_;
+  struct Base;
+  std::shared_ptr<const Base> base_;
+};
+
+// Every run (of one shard: index % shards == only_shard), built and validated.
 std::vector<SweepRun> build_sweep_runs(const SweepSpec& spec, std::uint64_t only_shard = 0,
                                        std::uint64_t shards = 1);
 
