@@ -369,12 +369,15 @@ TEST(DdsLateJoiner, ALiveClientStartsWithTheCurrentStateAHistoryClientWithTheLas
     RemoteVehicle client(c);
     ASSERT_TRUE(test::wait_until([&] { return client.first().has_value(); }, milliseconds(20000)));
     const Sample first = *client.first();
+    const std::uint64_t seq_now = sim.runner->steps();
+    const std::int64_t now_ns = realtime_ns();
     if (history) {
-      // The oldest of the writer's 1000 when the reader matched: from before the client joined
-      // (the window moves on while it matches, half a second and more under ThreadSanitizer),
-      // where a live client's first sample is from after it.
-      EXPECT_LT(first.seq + 100, joined_seq) << "history starts with the last second";
-      EXPECT_LT(first.stamp_ns, joined_ns - 100'000'000);
+      // The oldest of the writer's 1000 when the reader matched: about a second older than the
+      // stream when it arrives, however long matching took (over a second under ThreadSanitizer
+      // on a loaded machine: measured against the join, the window had moved past it, CI of this
+      // stop). A live client's first sample is milliseconds old.
+      EXPECT_LT(first.seq + 500, seq_now) << "history starts with the last second (joined at " << joined_seq << ")";
+      EXPECT_LT(first.stamp_ns, now_ns - 500'000'000);
       ASSERT_TRUE(test::wait_until([&] { return client.received() >= 1000; }, milliseconds(20000)));
     } else {
       // A sample of the live stream: produced after the client was created.
