@@ -132,6 +132,10 @@ class GuiApp {
     int x = 0, y = 1, metric = 0;
     std::vector<std::string> fixed;  // the value each other axis is held at
     int flying = -1;                 // the run last clicked
+    std::optional<SweepMap> map;     // the map for these picks:
+    int map_x = -1, map_y = -1;
+    std::string map_metric;
+    std::vector<std::string> map_fixed;
   } sweep_ui_;
 };
 

@@ -89,6 +89,7 @@ SweepLoad load_sweep_table(const std::string& runs_csv) {
     r.error = fmt::format("{}: its axes are not those of {} (another sweep's spec?)", runs_csv, spec_path);
     return r;
   }
+  for (int a = 0; a < int(t.axes.size()); ++a) t.values.push_back(axis_values(t, a));
   r.table = std::move(t);
   return r;
 }
@@ -105,8 +106,8 @@ std::vector<std::string> axis_values(const SweepTable& t, int axis) {
 SweepMap sweep_map(const SweepTable& t, int x_axis, int y_axis, const std::string& metric,
                    const std::vector<std::string>& fixed) {
   SweepMap m;
-  m.xs = axis_values(t, x_axis);
-  m.ys = axis_values(t, y_axis);
+  m.xs = t.values[std::size_t(x_axis)];
+  m.ys = t.values[std::size_t(y_axis)];
   m.cells.assign(m.xs.size(), std::vector<MapCell>(m.ys.size()));
   const int mc = t.column(metric), rc = t.column("regular");
   bool any = false;

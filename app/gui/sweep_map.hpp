@@ -17,6 +17,7 @@ struct SweepTable {
   std::vector<std::string> axes;              // the axis columns, in order
   std::vector<std::string> metrics;           // the metric columns (kSweepMetricColumns, then any newer)
   std::vector<std::vector<std::string>> rows;  // every field, as written
+  std::vector<std::vector<std::string>> values;  // each axis's distinct values, ordered (axis_values)
   int column(const std::string& name) const;  // -1 if absent
 };
 
@@ -45,7 +46,7 @@ struct SweepMap {
   std::vector<std::vector<MapCell>> cells;
   double lo = 0, hi = 1;  // the range of the values shown
 };
-std::vector<std::string> axis_values(const SweepTable& t, int axis);  // ordered as above
+std::vector<std::string> axis_values(const SweepTable& t, int axis);  // ordered as above; cached in t.values
 SweepMap sweep_map(const SweepTable& t, int x_axis, int y_axis, const std::string& metric,
                    const std::vector<std::string>& fixed);
 

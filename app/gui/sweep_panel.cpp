@@ -112,7 +112,7 @@ void GuiApp::sweep_panel(const Viewport& vp) {
   const int y_axis = ui.y;
   for (int a = 0; a < n_axes; ++a) {
     if (a == ui.x || a == y_axis) continue;
-    const std::vector<std::string> values = axis_values(t, a);
+    const std::vector<std::string>& values = t.values[std::size_t(a)];
     if (ui.fixed[std::size_t(a)].empty() ||
         std::find(values.begin(), values.end(), ui.fixed[std::size_t(a)]) == values.end())
       ui.fixed[std::size_t(a)] = values.front();
@@ -129,7 +129,12 @@ void GuiApp::sweep_panel(const Viewport& vp) {
   }
 
   const std::string metric = kMapMetrics[std::clamp(ui.metric, 0, int(std::size(kMapMetrics)) - 1)];
-  const SweepMap m = sweep_map(t, ui.x, y_axis, metric, ui.fixed);
+  // The map changes only with the picks: rebuilt then, not every frame (a sweep may hold 10^5 rows).
+  if (!ui.map || ui.map_x != ui.x || ui.map_y != y_axis || ui.map_metric != metric || ui.map_fixed != ui.fixed) {
+    ui.map = sweep_map(t, ui.x, y_axis, metric, ui.fixed);
+    ui.map_x = ui.x, ui.map_y = y_axis, ui.map_metric = metric, ui.map_fixed = ui.fixed;
+  }
+  const SweepMap& m = *ui.map;
   const bool log = log_metric(metric) && m.lo > 0;
   const auto scale = [&](double v) {
     return log ? (std::log(v) - std::log(m.lo)) / std::max(std::log(m.hi) - std::log(m.lo), 1e-300)
