@@ -160,6 +160,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
         const wire::SampleKind kind = msg.kind();
         msg.kind(wire::SampleKind::SAMPLE_UPDATE);
         resent = write_state(msg);
+        if (resent) resent_.fetch_add(1, std::memory_order_relaxed);
         msg.kind(kind);
         join_pending = false;
       }
@@ -282,6 +283,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     BridgeStats s;
     s.published = published_.load(std::memory_order_relaxed);
     s.lost = lost_.load(std::memory_order_relaxed);
+    s.resent = resent_.load(std::memory_order_relaxed);
     s.commands_accepted = accepted_.load(std::memory_order_relaxed);
     s.commands_refused = refused_.load(std::memory_order_relaxed);
     s.publisher_cpu_seconds = 1e-9 * double(publisher_cpu_ns_.load(std::memory_order_relaxed));
@@ -307,7 +309,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   std::atomic<bool> stop_{false}, finishing_{false};
   std::atomic<bool> reader_joined_{false};  // set by the writer listener, taken by the publisher
   StateWriterListener state_writer_listener_{this};
-  std::atomic<std::uint64_t> published_{0}, lost_{0}, write_failed_{0};
+  std::atomic<std::uint64_t> published_{0}, lost_{0}, write_failed_{0}, resent_{0};
   std::atomic<std::uint64_t> publisher_cpu_ns_{0};  // set when the publisher thread ends
 
   std::mutex command_mutex_;

@@ -21,6 +21,9 @@ namespace sightline::net {
 struct BridgeStats {
   std::uint64_t published = 0;
   std::uint64_t lost = 0;  // samples the publisher fell too far behind to send
+  // The current state sent again as an Update to a reader that matched while the stream was
+  // quiet (a paused sim); every reader receives these, on top of `published`.
+  std::uint64_t resent = 0;
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_refused = 0;
   double publisher_cpu_seconds = 0;  // CPU time of the publisher thread; set once it has stopped

@@ -122,6 +122,23 @@ void expect_same(const Sample& a, const Sample& b) {
   EXPECT_EQ(a.law_inertia, b.law_inertia);
 }
 
+// The bridge sends the current state again (an Update of the sample before it) to a reader whose
+// match it hears while the stream is quiet, which under TSan can follow the first writes. The
+// samples without those resends; each resend must repeat the state before it.
+std::vector<Sample> without_resends(const std::vector<Sample>& got, std::uint64_t& resends) {
+  std::vector<Sample> out;
+  resends = 0;
+  for (const Sample& s : got) {
+    if (s.kind == SampleKind::Update && !out.empty() && s.seq == out.back().seq) {
+      EXPECT_EQ(s.x.p, out.back().x.p) << "a resend of seq " << s.seq << " is not the state before it";
+      ++resends;
+      continue;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
 TEST(DdsConvert, StateRoundTripKeepsEveryField) {
   const Sample s = distinctive_sample(42);
   wire::VehicleState w;
@@ -218,13 +235,18 @@ TEST(DdsPubSub, EveryFieldSurvivesTheWire) {
   SimBridge bridge(ring, o);
   ASSERT_TRUE(test::wait_until([&] { return remote.received() >= sent.size(); }, milliseconds(10000)))
       << "received " << remote.received();
-  std::vector<Sample> got;
+  bridge.finish();
+  ASSERT_TRUE(test::wait_until([&] { return remote.received() >= sent.size() + bridge.stats().resent; },
+                               milliseconds(10000)));
+  std::vector<Sample> all;
   SampleRing::Cursor c = remote.samples().cursor(false);
-  remote.samples().read(c, got);
+  remote.samples().read(c, all);
+  std::uint64_t resends = 0;
+  const std::vector<Sample> got = without_resends(all, resends);
+  EXPECT_EQ(resends, bridge.stats().resent);
   ASSERT_EQ(got.size(), sent.size());
   for (std::size_t i = 0; i < sent.size(); ++i) expect_same(sent[i], got[i]);
   EXPECT_TRUE(remote.state_writer_matched());
-  bridge.finish();
   EXPECT_EQ(bridge.stats().published, sent.size());
   EXPECT_EQ(bridge.stats().lost, 0u);
 }
@@ -254,9 +276,13 @@ TEST(DdsPubSub, PublishEveryNthStep) {
   SimBridge bridge(ring, o);
   ASSERT_TRUE(test::wait_until([&] { return remote.received() >= 10; }, milliseconds(10000)));
   bridge.finish();
-  std::vector<Sample> got;
+  ASSERT_TRUE(test::wait_until([&] { return remote.received() >= 10 + bridge.stats().resent; }, milliseconds(10000)));
+  std::vector<Sample> all;
   SampleRing::Cursor c = remote.samples().cursor(false);
-  remote.samples().read(c, got);
+  remote.samples().read(c, all);
+  std::uint64_t resends = 0;
+  const std::vector<Sample> got = without_resends(all, resends);
+  EXPECT_EQ(resends, bridge.stats().resent);
   ASSERT_EQ(got.size(), 10u);
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].seq, 10 * i);
 }
@@ -280,12 +306,18 @@ TEST(DdsPubSub, ReliableSubscriberLosesNothingAt1kHz) {
   const BridgeStats st = bridge.stats();
   EXPECT_GE(st.published, kSteps + 1);  // sample 0 + every step
   EXPECT_EQ(st.lost, 0u);
-  ASSERT_TRUE(test::wait_until([&] { return remote.received() >= st.published; }, milliseconds(10000)))
-      << remote.received() << " of " << st.published;
-  std::vector<Sample> got;
+  // Plus the bridge's resends (see without_resends).
+  const std::uint64_t expected = st.published + st.resent;
+  ASSERT_TRUE(test::wait_until([&] { return remote.received() >= expected; }, milliseconds(10000)))
+      << remote.received() << " of " << expected;
+  std::vector<Sample> all;
   SampleRing::Cursor c = remote.samples().cursor(false);
-  remote.samples().read(c, got);
+  remote.samples().read(c, all);
   EXPECT_EQ(c.lost, 0u);
+  ASSERT_EQ(all.size(), expected);
+  std::uint64_t resends = 0;
+  const std::vector<Sample> got = without_resends(all, resends);
+  EXPECT_EQ(resends, st.resent);
   ASSERT_EQ(got.size(), st.published);
   for (std::size_t i = 0; i < got.size(); ++i) {
     ASSERT_EQ(got[i].seq, i) << "gap or reorder at " << i;
@@ -325,6 +357,9 @@ TEST(DdsPubSub, BatchModeDeliversEverySampleToASlowReliableReader) {
   remote.samples().release(c);
   EXPECT_EQ(bridge.stats().lost, 0u);
   EXPECT_EQ(c.lost, 0u);
+  std::uint64_t resends = 0;
+  got = without_resends(got, resends);
+  EXPECT_LE(resends, bridge.stats().resent);
   ASSERT_EQ(got.size(), 15001u);
   for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i].seq, i) << "gap or reorder";
 }
