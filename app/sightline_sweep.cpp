@@ -22,6 +22,7 @@
 #include "app/exit_codes.hpp"
 #include "app/shutdown.hpp"
 #include "app/sim_options.hpp"
+#include "core/fleet.hpp"
 #include "core/sweep.hpp"
 
 namespace {
@@ -73,21 +74,22 @@ std::string eta(double s) {
   return fmt::format("{:.1f} h", s / 3600);
 }
 
-// Calls work(i) for i in [0, n) on `threads` workers while this thread shows the progress bar and
-// watches for SIGINT/SIGTERM (then `cancel` is set, the workers stop taking work, and it returns
-// false). work() must only touch its own i.
+// Calls work(i) for i in [0, items) on `threads` workers while this thread shows the progress bar
+// and watches for SIGINT/SIGTERM (then `cancel` is set, the workers stop taking work, and it
+// returns false). work() must only touch its own i, and adds the runs it finished to `done`; the
+// bar counts n runs.
 template <class Work>
-bool parallel_for(std::size_t n, unsigned threads, std::atomic<bool>& cancel, bool tty, const char* what,
-                  const Work& work) {
+bool parallel_for(std::size_t items, std::size_t n, unsigned threads, std::atomic<bool>& cancel, bool tty,
+                  const char* what, const Work& work) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> next{0}, done{0}, finished{0};
   {
     std::vector<std::jthread> workers;
-    for (unsigned w = 0; w < std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)); ++w)
+    for (unsigned w = 0; w < std::min<std::size_t>(threads, std::max<std::size_t>(items, 1)); ++w)
       workers.emplace_back([&] {
-        for (std::size_t i; !cancel.load(std::memory_order_relaxed) && (i = next.fetch_add(1)) < n;) {
-          work(i);
-          done.fetch_add(1, std::memory_order_release);
+        for (std::size_t i; !cancel.load(std::memory_order_relaxed) && (i = next.fetch_add(1)) < items;) {
+          work(i, done);
+          finished.fetch_add(1, std::memory_order_release);
         }
       });
     const auto bar = [&](std::size_t k) {
@@ -98,7 +100,7 @@ bool parallel_for(std::size_t n, unsigned threads, std::atomic<bool>& cancel, bo
                                width - filled, k, n, rate, eta(double(n - k) / rate))
                 << std::flush;
     };
-    while (done.load(std::memory_order_acquire) < n) {
+    while (finished.load(std::memory_order_acquire) < items) {
       if (app::shutdown_requested()) {
         cancel.store(true);
         break;
@@ -142,7 +144,8 @@ int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned thread
   std::mutex error_mutex;
   std::size_t first_bad = index.size();
   std::string bad_run;
-  parallel_for(index.size(), threads, cancel, tty, "checking", [&](std::size_t k) {
+  parallel_for(index.size(), index.size(), threads, cancel, tty, "checking", [&](std::size_t k, auto& done) {
+    done.fetch_add(1, std::memory_order_relaxed);
     {
       std::lock_guard lock(error_mutex);
       if (k > first_bad) return;
@@ -172,11 +175,26 @@ int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned thread
                              shard.count == 1 ? "" : fmt::format(" (shard {}/{} of {})", shard.index, shard.count, total),
                              duration, spec.base, threads, threads == 1 ? "" : "s");
 
+  // The fleet (core/fleet.hpp) flies chunks of runs on every thread, tiles of the closed-form
+  // laws vectorised; a chunk's scenarios are built when it flies, so memory holds one chunk.
   std::vector<std::optional<RunSummary>> results(index.size());
-  const RunOptions options{.settle_threshold = spec.threshold, .cancel = &cancel};
-  parallel_for(index.size(), threads, cancel, tty, "flying", [&](std::size_t k) {
-    RunSummary r = summarize_scenario(builder->scenario(index[k], values[k]), options);
-    if (!r.cancelled) results[k] = r;  // each worker writes its own slots; read after the join
+  constexpr std::size_t kChunk = 64 * kFleetTile;
+  const std::size_t chunks = (index.size() + kChunk - 1) / kChunk;
+  parallel_for(chunks, index.size(), 1, cancel, tty, "flying", [&](std::size_t c, auto& done) {
+    const std::size_t begin = c * kChunk, end = std::min(index.size(), begin + kChunk);
+    std::vector<Scenario> runs;
+    runs.reserve(end - begin);
+    for (std::size_t k = begin; k < end; ++k) runs.push_back(builder->scenario(index[k], values[k]));
+    FleetOptions options;
+    options.threads = threads;
+    options.settle_threshold = spec.threshold;
+    options.cancel = &cancel;
+    options.on_done = [&](std::span<const std::size_t> finished) {
+      done.fetch_add(finished.size(), std::memory_order_relaxed);
+    };
+    const std::vector<FleetResult> flown = fly_fleet(runs, options);
+    for (std::size_t k = begin; k < end; ++k)  // the one worker writes; read after the join
+      if (!flown[k - begin].summary.cancelled) results[k] = flown[k - begin].summary;
   });
 
   const bool header_with_run = shard.count != 1;

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/csv.hpp"
+#include "core/fleet.hpp"
 #include "core/lee_se3.hpp"
 #include "core/session.hpp"
 #include "core/simulation.hpp"
@@ -10,6 +11,63 @@
 
 namespace sightline {
 namespace {
+
+// The fleet (core/fleet.hpp) on 2 threads: N vehicles of the vertical kick, each with its own
+// kick and k_z, every law; N x steps = 2^20 vehicle-steps per iteration at most. Reported as
+// vehicle_steps: steps flown per second of wall time. Budgets (issue 18) at N = 1024: vnhc and vnhc-level >= 5e7,
+// vnhc-attract and lee-se3 >= 1e7. The scalar Simulation::step of the same law is
+// BM_SimulationStep_Plain below, in the same run.
+void BM_Fleet(benchmark::State& st) {
+  const LawKind law = kAllLaws[std::size_t(st.range(0))];
+  const std::size_t n = std::size_t(st.range(1));
+  const std::uint64_t steps = (std::uint64_t(1) << 20) / n;
+  std::vector<Scenario> runs;
+  for (std::size_t i = 0; i < n; ++i) {
+    Scenario s = builtin_scenario("vertical-kick");
+    choose_law(s, law);
+    s.initial = OrbitPlacement{.vertical_speed = 0.05 + 0.5 * double(i % 97) / 97.0};
+    if (law == LawKind::Vnhc || law == LawKind::VnhcGeneric) s.gains.k_z = 1.0 + 5.0 * double(i % 13) / 13.0;
+    s.sim.duration = double(steps) * s.sim.dt;
+    validate(s);
+    runs.push_back(s);
+  }
+  FleetOptions o;
+  o.threads = 2;
+  double flown = 0;  // steps actually flown: a vehicle that leaves the regular set stops
+  for (auto _ : st) {
+    const std::vector<FleetResult> r = fly_fleet(runs, o);
+    for (const FleetResult& x : r) flown += double(x.steps);
+  }
+  st.counters["vehicle_steps"] = benchmark::Counter(flown, benchmark::Counter::kIsRate);
+  st.SetLabel(std::string(law_name(law)) + (fleet_scalar_reason(runs[0]).empty() ? " tiled" : " scalar"));
+}
+BENCHMARK(BM_Fleet)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 6, 1), {64, 1024, 16384}})
+    ->ArgNames({"law", "n"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Simulation::step of each law on the vertical kick, one thread: the fleet's scalar reference.
+void BM_SimulationStep_Plain(benchmark::State& st) {
+  const LawKind law = kAllLaws[std::size_t(st.range(0))];
+  Scenario s = builtin_scenario("vertical-kick");
+  choose_law(s, law);
+  if (law == LawKind::Vnhc || law == LawKind::VnhcGeneric) s.gains.k_z = 5.0;
+  s.sim.duration = 1e6;
+  Simulation sim(s);
+  std::int64_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(sim.step());
+    if (++k == 1000) {
+      st.PauseTiming();
+      sim.reset(s);
+      k = 0;
+      st.ResumeTiming();
+    }
+  }
+  st.SetLabel(std::string(law_name(law)));
+}
+BENCHMARK(BM_SimulationStep_Plain)->DenseRange(0, 6, 1)->ArgName("law");
 
 // One RK4 step of the closed loop (the law at all four stages) on the vertical kick, each law
 // with its defaults (vnhc with k_z = 5, as in the paper's Figs. 3-7). Budgets (issue 8): each

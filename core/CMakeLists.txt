@@ -4,6 +4,7 @@ add_library(sightline_core STATIC
   command.cpp
   csv.cpp
   estimate.cpp
+  fleet.cpp
   laws.cpp
   lee_se3.cpp
   vnhc_station.cpp
@@ -17,6 +18,8 @@ add_library(sightline_core STATIC
   simulation.cpp
   sweep.cpp
 )
+# The fleet's tile loops call sqrt; without errno to set it is one instruction and they vectorise.
+set_source_files_properties(fleet.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 target_include_directories(sightline_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_core
   PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads

@@ -9,71 +9,59 @@ namespace sightline {
 
 namespace {
 
-struct Accumulator {
-  RunSummary r;
-  double sum_e_pt2 = 0, sum_e_z2 = 0;
-  std::uint64_t n = 0;
-  double threshold = kSettleThreshold;
-  double last_unsettled = 0;  // the last t with e_pt or e_z at or above the threshold
-  bool ever_unsettled = false, ends_unsettled = false;
-
-  void add(const Sample& s) {
-    const double e_pt = s.m.e_pt, e_z = s.m.e_z;
-    r.max_e_pt = std::max(r.max_e_pt, e_pt);
-    r.max_e_z = std::max(r.max_e_z, e_z);
-    sum_e_pt2 += e_pt * e_pt;
-    sum_e_z2 += e_z * e_z;
-    ++n;
-    ends_unsettled = !(e_pt < threshold && e_z < threshold);
-    if (ends_unsettled) {
-      last_unsettled = s.t;
-      ever_unsettled = true;
-    }
-    r.min_abs_s3 = std::min(r.min_abs_s3, std::abs(s.m.s3));
-    const Vec3 d = s.x.p - s.task.target;
-    const double radius = std::hypot(d.x(), d.y());
-    r.min_radius = std::min(r.min_radius, radius);
-    r.max_radius = std::max(r.max_radius, radius);
-    if (std::isfinite(s.u.f)) r.peak_thrust = std::max(r.peak_thrust, s.u.f);
-    if (s.u.tau.allFinite()) r.peak_torque = std::max(r.peak_torque, s.u.tau.norm());
-    if (s.saturated) r.saturated_time += dt;
-  }
-  double dt = 0;
-};
-
-RunSummary fly(const Scenario& s, const RunOptions& options, const std::function<void(double)>& progress) {
+RunSummary fly(const Scenario& s, const RunOptions& options, const std::function<void(double)>& progress,
+               State* final_state = nullptr, std::uint64_t* steps = nullptr) {
   Simulation sim(s);
-  Accumulator acc;
-  acc.dt = s.sim.dt;
-  acc.threshold = options.settle_threshold;
-  acc.r.law = s.sim.law;
-  acc.add(sim.sample());
+  SummaryAccumulator acc(s.sim.law, s.sim.dt, options.settle_threshold);
+  const auto add = [&](const Sample& x) { acc.add(x.t, x.m, x.x.p, x.task.target, x.u, x.saturated); };
+  add(sim.sample());
   const std::uint64_t total = sim.total_steps();
   const std::uint64_t report_every = std::max<std::uint64_t>(1, total / 100);
+  std::uint32_t exit_flags = 0;
+  bool cancelled = false;
   while (sim.steps() < total) {
     if (!sim.step()) {
-      acc.r.stayed_regular = false;
-      acc.r.exit_flags = sim.sample().regularity;
-      acc.r.left_because = describe_regularity(sim.sample().regularity, sim.sample().m, s.limits);
+      exit_flags = sim.sample().regularity;
       break;
     }
-    acc.add(sim.sample());
+    add(sim.sample());
     if (progress && sim.steps() % report_every == 0) progress(double(sim.steps()) / double(total));
     if (options.cancel && sim.steps() % 1024 == 0 && options.cancel->load(std::memory_order_relaxed)) {
-      acc.r.cancelled = true;
+      cancelled = true;
       break;
     }
   }
-  RunSummary r = acc.r;
-  r.duration = sim.time();
-  r.rms_e_pt = std::sqrt(acc.sum_e_pt2 / double(acc.n));
-  r.rms_e_z = std::sqrt(acc.sum_e_z2 / double(acc.n));
-  if (r.stayed_regular && !r.cancelled && !acc.ends_unsettled)
-    r.settle_time = acc.ever_unsettled ? acc.last_unsettled + s.sim.dt : 0.0;
-  return r;
+  const Sample& last = sim.sample();
+  if (final_state) *final_state = sim.state();
+  if (steps) *steps = sim.steps();
+  return acc.finish(sim.time(), exit_flags,
+                    exit_flags ? describe_regularity(exit_flags, last.m, s.limits) : std::string(), cancelled);
 }
 
 }  // namespace
+
+SummaryAccumulator::SummaryAccumulator(LawKind law, double dt, double settle_threshold)
+    : dt_(dt), threshold_(settle_threshold) {
+  r_.law = law;
+}
+
+RunSummary SummaryAccumulator::finish(double duration, std::uint32_t exit_flags, const std::string& why,
+                                      bool cancelled) const {
+  RunSummary r = r_;
+  r.duration = duration;
+  r.stayed_regular = exit_flags == 0;
+  r.exit_flags = exit_flags;
+  if (exit_flags) r.left_because = why;
+  r.cancelled = cancelled;
+  r.rms_e_pt = std::sqrt(sum_e_pt2_ / double(n_));
+  r.rms_e_z = std::sqrt(sum_e_z2_ / double(n_));
+  r.min_radius = std::sqrt(min_radius2_);
+  r.max_radius = std::sqrt(max_radius2_);
+  r.peak_torque = std::sqrt(peak_torque2_);
+  if (r.stayed_regular && !r.cancelled && !ends_unsettled_)
+    r.settle_time = ever_unsettled_ ? last_unsettled_ + dt_ : 0.0;
+  return r;
+}
 
 RunSummary summarize_run(Scenario s, LawKind law, double duration,
                          const std::function<void(double)>& progress) {
@@ -82,7 +70,10 @@ RunSummary summarize_run(Scenario s, LawKind law, double duration,
   return fly(s, RunOptions{}, progress);
 }
 
-RunSummary summarize_scenario(const Scenario& s, const RunOptions& options) { return fly(s, options, {}); }
+RunSummary summarize_scenario(const Scenario& s, const RunOptions& options, State* final_state,
+                              std::uint64_t* steps) {
+  return fly(s, options, {}, final_state, steps);
+}
 
 std::string regularity_monitor_names(std::uint32_t flags) {
   std::string out;

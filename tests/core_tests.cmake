@@ -17,6 +17,7 @@ add_executable(core_math_tests
   core/rotor_test.cpp
   core/station_test.cpp
   core/sweep_test.cpp
+  core/fleet_test.cpp
 )
 target_link_libraries(core_math_tests PRIVATE sightline_core GTest::gtest_main sightline_warnings)
 target_include_directories(core_math_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,47 @@
+// Many independent vehicles flown together: what sightline-sweep runs. Each vehicle has its own
+// scenario. Those whose law has a closed form (vnhc, vnhc-level) on ideal rotors, seeing the true
+// state, fly in tiles of kFleetTile lanes that share the law, dt, duration and regularity limits:
+// structure of arrays, the closed-loop RK4 step written once over a tile so the compiler
+// vectorises it across vehicles, a tile small enough to stay in L1. Every other vehicle flies the
+// scalar Simulation. Either way a vehicle's summary is SummaryAccumulator's, as sightline-compare
+// computes it, and its trajectory is the scalar path's to round-off (tests/core/fleet_test.cpp).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/comparison.hpp"
+
+namespace sightline {
+
+// Lanes per tile: ~90 arrays of doubles (state, four stages, parameters) x 64 lanes ~ 46 KB, the
+// working set of one step, which a core's L1 and L2 hold.
+inline constexpr std::size_t kFleetTile = 64;
+
+// "" if `s` flies on the tiled path, else why not (the law, the rotors, the estimate, a hold).
+std::string fleet_scalar_reason(const Scenario& s);
+
+struct FleetOptions {
+  unsigned threads = 0;  // 0: every hardware thread
+  double settle_threshold = kSettleThreshold;
+  const std::atomic<bool>* cancel = nullptr;  // once set, unfinished vehicles stop (summary.cancelled)
+  // Called from a worker thread as vehicles finish, with their indices (a tile's together).
+  std::function<void(std::span<const std::size_t>)> on_done;
+};
+
+struct FleetResult {
+  RunSummary summary;
+  State final_state;       // where it ended: its last regular state if it left the regular set
+  std::uint64_t steps = 0;  // steps flown
+  bool tiled = false;       // flew on the tiled path
+};
+
+// Flies every scenario for its sim.duration (they must be valid: validate()). Results are in the
+// order of `runs`, whichever thread or tile flew them.
+std::vector<FleetResult> fly_fleet(std::span<const Scenario> runs, const FleetOptions& options = {});
+
+}  // namespace sightline

@@ -1,0 +1,194 @@
+// The fleet against the scalar path: every vehicle of a random fleet, tiled or not, ends where
+// summarize_scenario's Simulation ends, with the same figures, to 1e-12 relative over 10 s.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "core/fleet.hpp"
+#include "core/simulation.hpp"
+
+namespace sightline {
+namespace {
+
+double relative(double a, double b) {
+  if (a == b) return 0;  // also equal infinities
+  return std::abs(a - b) / std::max(1.0, std::max(std::abs(a), std::abs(b)));
+}
+
+double state_distance(const State& a, const State& b) {
+  double d = 0;
+  const auto vec = [&](const auto& x, const auto& y) {
+    for (int i = 0; i < int(x.size()); ++i) d = std::max(d, relative(x(i), y(i)));
+  };
+  vec(a.p, b.p), vec(a.v, b.v), vec(a.q.coeffs(), b.q.coeffs()), vec(a.omega, b.omega);
+  return d;
+}
+
+// A vehicle with random gains, placement, wind, gusts and (sometimes) a wrong mass in its law.
+// Kicks up to 3 m/s and yaw offsets to 60 degrees make some of them leave the regular set.
+Scenario random_vehicle(LawKind law, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scenario s = builtin_scenario("orbit");
+  choose_law(s, law);
+  OrbitPlacement o;
+  o.radius = 0.5 + u(rng);
+  o.angle_deg = 60 * u(rng);
+  o.vertical_speed = 3 * u(rng) * u(rng);
+  o.yaw_offset_deg = 120 * (u(rng) - 0.5) * u(rng);
+  o.altitude_offset = 0.4 * (u(rng) - 0.5);
+  s.initial = o;
+  s.gains.k_z = 8 * u(rng);
+  s.gains.k_yaw = 8 * u(rng);
+  s.gains.k_pitch = 8 * u(rng);
+  s.gains.k_roll = 1 + 8 * u(rng);
+  s.gains.lambda_roll = 1 + 8 * u(rng);
+  s.disturbance.wind = Vec3(0.4 * (u(rng) - 0.5), 0.4 * (u(rng) - 0.5), 0.2 * (u(rng) - 0.5));
+  if (u(rng) < 0.3) s.disturbance.gust_amplitude = Vec3(0.2 * u(rng), 0, 0.1 * u(rng));
+  if (u(rng) < 0.3) s.law_model.mass = s.vehicle.mass * (0.9 + 0.2 * u(rng));
+  s.sim.duration = 10.0;
+  validate(s);
+  return s;
+}
+
+FleetOptions two_threads() {
+  FleetOptions o;
+  o.threads = 2;
+  return o;
+}
+
+struct Tally {
+  int tiled = 0, exited = 0, stayed = 0;
+  double worst = 0;  // the largest relative state difference seen
+};
+
+Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
+  const std::vector<FleetResult> fleet = fly_fleet(runs, two_threads());
+  Tally tally;
+  EXPECT_EQ(fleet.size(), runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    State end;
+    std::uint64_t steps = 0;
+    const RunSummary want = summarize_scenario(runs[i], RunOptions{}, &end, &steps);
+    const FleetResult& got = fleet[i];
+    const RunSummary& g = got.summary;
+    SCOPED_TRACE(testing::Message() << "vehicle " << i << " (" << law_name(runs[i].sim.law) << ")");
+    EXPECT_EQ(got.tiled, fleet_scalar_reason(runs[i]).empty());
+    EXPECT_EQ(got.steps, steps);
+    EXPECT_EQ(g.stayed_regular, want.stayed_regular);
+    EXPECT_EQ(g.exit_flags, want.exit_flags);
+    EXPECT_EQ(g.left_because.empty(), want.left_because.empty());
+    tally.worst = std::max(tally.worst, state_distance(got.final_state, end));
+    EXPECT_LE(state_distance(got.final_state, end), 1e-12);
+    for (const auto& [a, b] : {std::pair{g.duration, want.duration}, {g.max_e_pt, want.max_e_pt},
+                               {g.rms_e_pt, want.rms_e_pt}, {g.max_e_z, want.max_e_z}, {g.rms_e_z, want.rms_e_z},
+                               {g.min_abs_s3, want.min_abs_s3}, {g.min_radius, want.min_radius},
+                               {g.max_radius, want.max_radius}, {g.peak_thrust, want.peak_thrust},
+                               {g.peak_torque, want.peak_torque}, {g.saturated_time, want.saturated_time}})
+      EXPECT_LE(relative(a, b), 1e-12) << a << " vs " << b;
+    // The settle time is a sample's time: equal, or both never.
+    EXPECT_EQ(std::isinf(g.settle_time), std::isinf(want.settle_time));
+    if (!std::isinf(want.settle_time)) {
+      EXPECT_NEAR(g.settle_time, want.settle_time, 1.5 * runs[i].sim.dt);
+    }
+    tally.tiled += got.tiled;
+    (g.stayed_regular ? tally.stayed : tally.exited) += 1;
+  }
+  return tally;
+}
+
+TEST(Fleet, TiledLawsMatchTheScalarPathIncludingVehiclesThatExit) {
+  std::mt19937_64 rng(20261221);
+  std::vector<Scenario> runs;
+  // 70 of each: a full tile, and one of 6 (the rest of its lanes padding).
+  for (LawKind law : {LawKind::Vnhc, LawKind::VnhcLevel})
+    for (int i = 0; i < 70; ++i) runs.push_back(random_vehicle(law, rng));
+  const Tally t = expect_fleet_matches_scalar(runs);
+  EXPECT_EQ(t.tiled, 140);
+  // The test means something only if both kinds of vehicle are in it.
+  EXPECT_GE(t.exited, 5);
+  EXPECT_GE(t.stayed, 5);
+  std::printf("fleet vs scalar: %d exited, %d stayed, largest relative difference %.3g\n", t.exited, t.stayed, t.worst);
+}
+
+TEST(Fleet, EveryOtherLawFliesTheScalarPathAndSaysWhy) {
+  std::mt19937_64 rng(7);
+  std::vector<Scenario> runs;
+  for (LawKind law : kAllLaws) {
+    if (law == LawKind::Vnhc || law == LawKind::VnhcLevel) continue;
+    for (int i = 0; i < 3; ++i) {
+      Scenario s = random_vehicle(law, rng);
+      s.sim.duration = 2.0;
+      runs.push_back(s);
+    }
+  }
+  // A tiled law that needs the scalar path for its rotors, its estimate or a held input.
+  Scenario rotors = builtin_scenario("orbit");
+  ASSERT_TRUE(apply_vehicle_preset(rotors, "crazyflie"));
+  Scenario noisy = builtin_scenario("orbit");
+  noisy.estimate = kRobustnessNoise;
+  Scenario held = builtin_scenario("orbit");
+  held.sim.control_period = 0.01;
+  for (Scenario* s : {&rotors, &noisy, &held}) {
+    s->sim.duration = 2.0;
+    validate(*s);
+    runs.push_back(*s);
+  }
+  EXPECT_NE(fleet_scalar_reason(runs[0]).find("no closed form"), std::string::npos) << fleet_scalar_reason(runs[0]);
+  EXPECT_NE(fleet_scalar_reason(rotors).find("rotors"), std::string::npos);
+  EXPECT_NE(fleet_scalar_reason(noisy).find("estimate"), std::string::npos);
+  EXPECT_NE(fleet_scalar_reason(held).find("control_period"), std::string::npos);
+  EXPECT_EQ(expect_fleet_matches_scalar(runs).tiled, 0);
+}
+
+TEST(Fleet, MixedSettingsAreGroupedIntoTilesThatShareThem) {
+  // Two dt and two durations in one fleet: each vehicle flies its own, tiled with its like.
+  std::mt19937_64 rng(3);
+  std::vector<Scenario> runs;
+  for (int i = 0; i < 20; ++i) {
+    Scenario s = random_vehicle(i % 2 ? LawKind::Vnhc : LawKind::VnhcLevel, rng);
+    s.sim.dt = i % 3 ? 1e-3 : 2e-3;
+    s.sim.duration = i % 4 ? 3.0 : 1.5;
+    validate(s);
+    runs.push_back(s);
+  }
+  EXPECT_EQ(expect_fleet_matches_scalar(runs).tiled, 20);
+}
+
+TEST(Fleet, AVehicleThatExitsAtOnceIsFrozenThereAndNeverWritesNaN) {
+  Scenario s = builtin_scenario("orbit");
+  s.sim.duration = 1.0;
+  Scenario bad = s;
+  bad.limits.min_abs_s3 = 1.1;  // |s3| <= 1 everywhere: outside the regular set at t = 0
+  std::vector<Scenario> runs{s, bad};
+  // Same tile only if the limits are the same: give both the strict limits, and a kick to one.
+  runs[0].limits = bad.limits;
+  const std::vector<FleetResult> r = fly_fleet(runs);
+  for (const FleetResult& x : r) {
+    EXPECT_EQ(x.steps, 0u);
+    EXPECT_FALSE(x.summary.stayed_regular);
+    EXPECT_EQ(x.summary.exit_flags, std::uint32_t(kS3Low));
+    EXPECT_EQ(x.summary.duration, 0.0);
+    EXPECT_TRUE(std::isfinite(x.summary.max_e_pt));
+    EXPECT_TRUE(x.final_state.p.allFinite());
+    EXPECT_NE(x.summary.left_because.find("e3'b3"), std::string::npos) << x.summary.left_because;
+  }
+}
+
+TEST(Fleet, CancelStopsEveryVehicleWithPartialFigures) {
+  std::vector<Scenario> runs(3, builtin_scenario("orbit"));
+  for (Scenario& s : runs) s.sim.duration = 100.0;
+  std::atomic<bool> cancel{true};  // set before it starts: each stops at its first check
+  FleetOptions o;
+  o.cancel = &cancel;
+  const std::vector<FleetResult> r = fly_fleet(runs, o);
+  for (const FleetResult& x : r) {
+    EXPECT_TRUE(x.summary.cancelled);
+    EXPECT_EQ(x.steps, 1024u);
+  }
+}
+
+}  // namespace
+}  // namespace sightline
