@@ -182,9 +182,15 @@ int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned thread
   const std::size_t chunks = (index.size() + kChunk - 1) / kChunk;
   parallel_for(chunks, index.size(), 1, cancel, tty, "flying", [&](std::size_t c, auto& done) {
     const std::size_t begin = c * kChunk, end = std::min(index.size(), begin + kChunk);
-    std::vector<Scenario> runs;
-    runs.reserve(end - begin);
-    for (std::size_t k = begin; k < end; ++k) runs.push_back(builder->scenario(index[k], values[k]));
+    std::vector<Scenario> runs(end - begin);
+    {  // built on every thread: a scenario costs about a tenth of a 10 s run in a tile
+      std::atomic<std::size_t> next{begin};
+      std::vector<std::jthread> builders;
+      for (unsigned w = 0; w < threads; ++w)
+        builders.emplace_back([&] {
+          for (std::size_t k; (k = next.fetch_add(1)) < end;) runs[k - begin] = builder->scenario(index[k], values[k]);
+        });
+    }
     FleetOptions options;
     options.threads = threads;
     options.settle_threshold = spec.threshold;

@@ -26,10 +26,11 @@ std::string fleet_scalar_reason(const Scenario& s) {
 namespace {
 
 // --- the tiled path ---------------------------------------------------------------------------
-// Every function below is a loop over the lanes of a tile whose body is the scalar path's
-// arithmetic, operation for operation (Simulation, rk4_step, vnhc_closed_form,
-// vnhc_level_closed_form, evaluate_metrics, Disturbance::at): straight-line code over arrays,
-// which GCC vectorises. Lanes past a tile's vehicles repeat its first vehicle and are ignored.
+// A tile is a structure of arrays. Each kernel below is one loop over its lanes whose body is the
+// scalar path's arithmetic for one vehicle, operation for operation and in Eigen's order
+// (Simulation, rk4_step, vnhc_closed_form, vnhc_level_closed_form, evaluate_metrics,
+// Disturbance::at): straight-line code that GCC vectorises across vehicles, so each lane rounds
+// exactly as the scalar path does. Lanes past a tile's vehicles repeat its last one, ignored.
 
 constexpr std::size_t L = kFleetTile;
 using Lane = std::array<double, L>;
@@ -37,12 +38,7 @@ using Lane = std::array<double, L>;
 struct TileState {
   Lane px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz;
 };
-struct TileDerivative {  // the same 13 components
-  Lane px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz;
-};
-struct TileRotation {
-  Lane r00, r01, r02, r10, r11, r12, r20, r21, r22;
-};
+using TileDerivative = TileState;  // the same 13 components
 struct TileInputs {
   Lane f, t1, t2, t3;
 };
@@ -61,156 +57,226 @@ struct TileParams {
   bool level = false;  // vnhc-level: tau1 from the roll residual
 };
 
+// One vehicle's values inside a loop body (scalar replacement keeps them in registers).
+struct One {
+  double px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz;
+};
+struct Rot {
+  double r00, r01, r02, r10, r11, r12, r20, r21, r22;
+};
+struct Wrench {
+  double f, t1, t2, t3;
+};
+
+inline One lane(const TileState& x, std::size_t l) {
+  return {x.px[l], x.py[l], x.pz[l], x.vx[l], x.vy[l], x.vz[l], x.qw[l], x.qx[l], x.qy[l], x.qz[l],
+          x.wx[l], x.wy[l], x.wz[l]};
+}
+// advance(): x + h k, component by component.
+inline One advanced(const TileState& x, const TileDerivative& k, double h, std::size_t l) {
+  return {x.px[l] + h * k.px[l], x.py[l] + h * k.py[l], x.pz[l] + h * k.pz[l], x.vx[l] + h * k.vx[l],
+          x.vy[l] + h * k.vy[l], x.vz[l] + h * k.vz[l], x.qw[l] + h * k.qw[l], x.qx[l] + h * k.qx[l],
+          x.qy[l] + h * k.qy[l], x.qz[l] + h * k.qz[l], x.wx[l] + h * k.wx[l], x.wy[l] + h * k.wy[l],
+          x.wz[l] + h * k.wz[l]};
+}
+inline void put(TileState& x, std::size_t l, const One& s) {
+  x.px[l] = s.px, x.py[l] = s.py, x.pz[l] = s.pz, x.vx[l] = s.vx, x.vy[l] = s.vy, x.vz[l] = s.vz;
+  x.qw[l] = s.qw, x.qx[l] = s.qx, x.qy[l] = s.qy, x.qz[l] = s.qz, x.wx[l] = s.wx, x.wy[l] = s.wy, x.wz[l] = s.wz;
+}
+
+// Eigen's squaredNorm of (x, y, z, w) in two-wide packets: (x^2 + z^2) + (y^2 + w^2).
+inline double quat_squared_norm(const One& s) {
+  return (s.qx * s.qx + s.qz * s.qz) + (s.qy * s.qy + s.qw * s.qw);
+}
+
 // R of the normalised quaternion (Quaternion::normalized().toRotationMatrix()).
-inline void rotation(const TileState& x, TileRotation& R) {
-#pragma GCC ivdep
-  for (std::size_t l = 0; l < L; ++l) {
-    // Eigen's squaredNorm of (x, y, z, w) in two-wide packets: (x^2 + z^2) + (y^2 + w^2).
-    const double n = std::sqrt((x.qx[l] * x.qx[l] + x.qz[l] * x.qz[l]) + (x.qy[l] * x.qy[l] + x.qw[l] * x.qw[l]));
-    const double qw = x.qw[l] / n, qx = x.qx[l] / n, qy = x.qy[l] / n, qz = x.qz[l] / n;
-    const double tx = 2.0 * qx, ty = 2.0 * qy, tz = 2.0 * qz;
-    const double twx = tx * qw, twy = ty * qw, twz = tz * qw;
-    const double txx = tx * qx, txy = ty * qx, txz = tz * qx;
-    const double tyy = ty * qy, tyz = tz * qy, tzz = tz * qz;
-    R.r00[l] = 1.0 - (tyy + tzz);
-    R.r01[l] = txy - twz;
-    R.r02[l] = txz + twy;
-    R.r10[l] = txy + twz;
-    R.r11[l] = 1.0 - (txx + tzz);
-    R.r12[l] = tyz - twx;
-    R.r20[l] = txz - twy;
-    R.r21[l] = tyz + twx;
-    R.r22[l] = 1.0 - (txx + tyy);
-  }
+inline Rot rotation(const One& s) {
+  const double n = std::sqrt(quat_squared_norm(s));
+  const double qw = s.qw / n, qx = s.qx / n, qy = s.qy / n, qz = s.qz / n;
+  const double tx = 2.0 * qx, ty = 2.0 * qy, tz = 2.0 * qz;
+  const double twx = tx * qw, twy = ty * qw, twz = tz * qw;
+  const double txx = tx * qx, txy = ty * qx, txz = tz * qx;
+  const double tyy = ty * qy, tyz = tz * qy, tzz = tz * qz;
+  return {1.0 - (tyy + tzz), txy - twz, txz + twy, txy + twz, 1.0 - (txx + tzz),
+          tyz - twx,         txz - twy, tyz + twx, 1.0 - (txx + tyy)};
 }
 
-// vnhc_closed_form (and vnhc_level_closed_form's tau1) at every lane.
+// vnhc_closed_form, and with Level vnhc_level_closed_form's tau1.
 template <bool Level>
-inline void law(const TileState& x, const TileRotation& R, const TileParams& P, TileInputs& u) {
-#pragma GCC ivdep
-  for (std::size_t l = 0; l < L; ++l) {
-    const double m = P.law_mass[l], g = P.gravity[l];
-    const double J1 = P.law_j1[l], J2 = P.law_j2[l], J3 = P.law_j3[l];
-    const double dx = x.px[l] - P.tx[l], dy = x.py[l] - P.ty[l], dz = x.pz[l] - P.tz[l];
-    const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double inv_rho = 1.0 / rho;
-    const double rho_dot_over_rho2 = (dx * x.vx[l] + dy * x.vy[l] + dz * x.vz[l]) * inv_rho * inv_rho * inv_rho;
-    const double v1 = R.r00[l] * x.vx[l] + R.r10[l] * x.vy[l] + R.r20[l] * x.vz[l];
-    const double v2 = R.r01[l] * x.vx[l] + R.r11[l] * x.vy[l] + R.r21[l] * x.vz[l];
-    const double v3 = R.r02[l] * x.vx[l] + R.r12[l] * x.vy[l] + R.r22[l] * x.vz[l];
-    [[maybe_unused]] const double s1 = R.r20[l];
-    const double s2 = R.r21[l], s3 = R.r22[l];
-    const double w1 = x.wx[l], w2 = x.wy[l], w3 = x.wz[l];
-    const double mu_z = x.vz[l], mu_yaw = w3 + v2 / rho, mu_pitch = w2 - v3 / rho;
-    const double f = m * (g - P.k_z[l] * mu_z) / s3;
-    const double tau2 = (J1 - J3) * w1 * w3 +
-                        J2 * (-P.k_pitch[l] * mu_pitch + (w2 * v1 - w1 * v2 + f / m - g * s3) * inv_rho -
-                              v3 * rho_dot_over_rho2);
-    const double tau3 = (J2 - J1) * w1 * w2 +
-                        J3 * (-P.k_yaw[l] * mu_yaw - (w1 * v3 - w3 * v1 - g * s2) * inv_rho + v2 * rho_dot_over_rho2);
-    double tau1 = 0.0;
-    if constexpr (Level) {  // mu_roll' = -k_roll mu_roll solved for tau1
-      const double s1_dot = w3 * s2 - w2 * s3, s2_dot = w1 * s3 - w3 * s1, s3_dot = w2 * s1 - w1 * s2;
-      const double w3_dot = (tau3 - (J2 - J1) * w1 * w2) / J3;
-      const double mu_roll = s2_dot + P.lambda_roll[l] * s2;
-      const double w1_dot = (-P.k_roll[l] * mu_roll - w1 * s3_dot + w3_dot * s1 + w3 * s1_dot -
-                             P.lambda_roll[l] * s2_dot) / s3;
-      tau1 = J1 * w1_dot + (J3 - J2) * w2 * w3;
-    }
-    u.f[l] = f;
-    u.t1[l] = tau1;
-    u.t2[l] = tau2;
-    u.t3[l] = tau3;
+inline Wrench law(const One& x, const Rot& R, const TileParams& P, std::size_t l) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double J1 = P.law_j1[l], J2 = P.law_j2[l], J3 = P.law_j3[l];
+  const double dx = x.px - P.tx[l], dy = x.py - P.ty[l], dz = x.pz - P.tz[l];
+  const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double inv_rho = 1.0 / rho;
+  const double rho_dot_over_rho2 = (dx * x.vx + dy * x.vy + dz * x.vz) * inv_rho * inv_rho * inv_rho;
+  const double v1 = R.r00 * x.vx + R.r10 * x.vy + R.r20 * x.vz;
+  const double v2 = R.r01 * x.vx + R.r11 * x.vy + R.r21 * x.vz;
+  const double v3 = R.r02 * x.vx + R.r12 * x.vy + R.r22 * x.vz;
+  const double s2 = R.r21, s3 = R.r22;
+  const double w1 = x.wx, w2 = x.wy, w3 = x.wz;
+  const double mu_z = x.vz, mu_yaw = w3 + v2 / rho, mu_pitch = w2 - v3 / rho;
+  Wrench u;
+  u.f = m * (g - P.k_z[l] * mu_z) / s3;
+  u.t1 = 0.0;
+  u.t2 = (J1 - J3) * w1 * w3 +
+         J2 * (-P.k_pitch[l] * mu_pitch + (w2 * v1 - w1 * v2 + u.f / m - g * s3) * inv_rho - v3 * rho_dot_over_rho2);
+  u.t3 = (J2 - J1) * w1 * w2 +
+         J3 * (-P.k_yaw[l] * mu_yaw - (w1 * v3 - w3 * v1 - g * s2) * inv_rho + v2 * rho_dot_over_rho2);
+  if constexpr (Level) {  // mu_roll' = -k_roll mu_roll solved for tau1
+    const double s1 = R.r20;
+    const double s1_dot = w3 * s2 - w2 * s3, s2_dot = w1 * s3 - w3 * s1, s3_dot = w2 * s1 - w1 * s2;
+    const double w3_dot = (u.t3 - (J2 - J1) * w1 * w2) / J3;
+    const double mu_roll = s2_dot + P.lambda_roll[l] * s2;
+    const double w1_dot =
+        (-P.k_roll[l] * mu_roll - w1 * s3_dot + w3_dot * s1 + w3 * s1_dot - P.lambda_roll[l] * s2_dot) / s3;
+    u.t1 = J1 * w1_dot + (J3 - J2) * w2 * w3;
   }
+  return u;
 }
 
-// plant_derivative with Disturbance::at(t) (gust_sin[l]: its sine at this stage, if any gusts).
+// plant_derivative with Disturbance::at(t) (gust_sin[l]: its sine at this stage, with Gusts).
 template <bool Gusts>
-inline void derivative(const TileState& x, const TileRotation& R, const TileInputs& u, const TileParams& P,
-                const Lane& gust_sin, TileDerivative& d) {
-#pragma GCC ivdep
-  for (std::size_t l = 0; l < L; ++l) {
-    const double m = P.mass[l];
-    double fx = P.wind_x[l], fy = P.wind_y[l], fz = P.wind_z[l];
-    if constexpr (Gusts) {
-      fx = P.wind_x[l] + P.gust_x[l] * gust_sin[l];
-      fy = P.wind_y[l] + P.gust_y[l] * gust_sin[l];
-      fz = P.wind_z[l] + P.gust_z[l] * gust_sin[l];
-    }
-    const double fm = u.f[l] / m;
-    d.px[l] = x.vx[l];
-    d.py[l] = x.vy[l];
-    d.pz[l] = x.vz[l];
-    d.vx[l] = (R.r02[l] * fm - 0.0) + fx / m;
-    d.vy[l] = (R.r12[l] * fm - 0.0) + fy / m;
-    d.vz[l] = (R.r22[l] * fm - P.gravity[l]) + fz / m;
-    // q' = q (x) (0, Omega) / 2, with the stage's quaternion as it is (not normalised), summed
-    // in the order of Eigen's two-wide quaternion product (Geometry_SIMD.h) with its zero terms.
-    const double w = x.qw[l], a = x.qx[l], b = x.qy[l], c = x.qz[l];
-    const double o1 = x.wx[l], o2 = x.wy[l], o3 = x.wz[l];
-    d.qw[l] = 0.5 * (-(b * o2) - (c * o3 + a * o1));
-    d.qx[l] = 0.5 * ((w * o1 + b * o3) - c * o2);
-    d.qy[l] = 0.5 * (w * o2 + (c * o1 - a * o3));
-    d.qz[l] = 0.5 * ((w * o3 - b * o1) + a * o2);
-    // J Omega' = tau - Omega x J Omega
-    const double J1 = P.j1[l], J2 = P.j2[l], J3 = P.j3[l];
-    const double h1 = J1 * o1, h2 = J2 * o2, h3 = J3 * o3;
-    d.wx[l] = (u.t1[l] - (o2 * h3 - o3 * h2)) / J1;
-    d.wy[l] = (u.t2[l] - (o3 * h1 - o1 * h3)) / J2;
-    d.wz[l] = (u.t3[l] - (o1 * h2 - o2 * h1)) / J3;
+inline void derivative(const One& x, const Rot& R, const Wrench& u, const TileParams& P, const Lane& gust_sin,
+                       std::size_t l, TileDerivative& d) {
+  const double m = P.mass[l];
+  double fx = P.wind_x[l], fy = P.wind_y[l], fz = P.wind_z[l];
+  if constexpr (Gusts) {
+    fx = P.wind_x[l] + P.gust_x[l] * gust_sin[l];
+    fy = P.wind_y[l] + P.gust_y[l] * gust_sin[l];
+    fz = P.wind_z[l] + P.gust_z[l] * gust_sin[l];
   }
-}
-
-// y = x + h d, component by component.
-inline void advance(const TileState& x, const TileDerivative& d, double h, TileState& y) {
-  const auto one = [h](const Lane& a, const Lane& da, Lane& out) {
-    for (std::size_t l = 0; l < L; ++l) out[l] = a[l] + h * da[l];
-  };
-  one(x.px, d.px, y.px), one(x.py, d.py, y.py), one(x.pz, d.pz, y.pz);
-  one(x.vx, d.vx, y.vx), one(x.vy, d.vy, y.vy), one(x.vz, d.vz, y.vz);
-  one(x.qw, d.qw, y.qw), one(x.qx, d.qx, y.qx), one(x.qy, d.qy, y.qy), one(x.qz, d.qz, y.qz);
-  one(x.wx, d.wx, y.wx), one(x.wy, d.wy, y.wy), one(x.wz, d.wz, y.wz);
-}
-
-// k1 + 2 k2 + 2 k3 + k4, into k1.
-inline void rk4_sum(TileDerivative& k1, const TileDerivative& k2, const TileDerivative& k3, const TileDerivative& k4) {
-  const auto one = [](Lane& a, const Lane& b, const Lane& c, const Lane& d) {
-    for (std::size_t l = 0; l < L; ++l) a[l] = a[l] + 2 * b[l] + 2 * c[l] + d[l];
-  };
-  one(k1.px, k2.px, k3.px, k4.px), one(k1.py, k2.py, k3.py, k4.py), one(k1.pz, k2.pz, k3.pz, k4.pz);
-  one(k1.vx, k2.vx, k3.vx, k4.vx), one(k1.vy, k2.vy, k3.vy, k4.vy), one(k1.vz, k2.vz, k3.vz, k4.vz);
-  one(k1.qw, k2.qw, k3.qw, k4.qw), one(k1.qx, k2.qx, k3.qx, k4.qx), one(k1.qy, k2.qy, k3.qy, k4.qy);
-  one(k1.qz, k2.qz, k3.qz, k4.qz);
-  one(k1.wx, k2.wx, k3.wx, k4.wx), one(k1.wy, k2.wy, k3.wy, k4.wy), one(k1.wz, k2.wz, k3.wz, k4.wz);
+  const double fm = u.f / m;
+  d.px[l] = x.vx, d.py[l] = x.vy, d.pz[l] = x.vz;
+  d.vx[l] = (R.r02 * fm - 0.0) + fx / m;
+  d.vy[l] = (R.r12 * fm - 0.0) + fy / m;
+  d.vz[l] = (R.r22 * fm - P.gravity[l]) + fz / m;
+  // q' = q (x) (0, Omega) / 2, with the stage's quaternion as it is (not normalised), summed in
+  // the order of Eigen's two-wide quaternion product (Geometry_SIMD.h) with its zero terms.
+  const double w = x.qw, a = x.qx, b = x.qy, c = x.qz;
+  const double o1 = x.wx, o2 = x.wy, o3 = x.wz;
+  d.qw[l] = 0.5 * (-(b * o2) - (c * o3 + a * o1));
+  d.qx[l] = 0.5 * ((w * o1 + b * o3) - c * o2);
+  d.qy[l] = 0.5 * (w * o2 + (c * o1 - a * o3));
+  d.qz[l] = 0.5 * ((w * o3 - b * o1) + a * o2);
+  // J Omega' = tau - Omega x J Omega
+  const double J1 = P.j1[l], J2 = P.j2[l], J3 = P.j3[l];
+  const double h1 = J1 * o1, h2 = J2 * o2, h3 = J3 * o3;
+  d.wx[l] = (u.t1 - (o2 * h3 - o3 * h2)) / J1;
+  d.wy[l] = (u.t2 - (o3 * h1 - o1 * h3)) / J2;
+  d.wz[l] = (u.t3 - (o1 * h2 - o2 * h1)) / J3;
 }
 
 inline bool finite(double v) { return std::abs(v) <= DBL_MAX; }  // false for inf and NaN; vectorises
 
-// evaluate_metrics and regularity_flags (with Simulation's non-finite input check) at every lane.
-inline void metrics(const TileState& x, const TileRotation& R, const TileInputs& u, const TileParams& P,
-                    const RegularityLimits& lim, TileMetrics& m, std::array<std::uint32_t, L>& flags) {
+// The working set of one tile (heap: too large for a thread's stack to hold comfortably).
+struct Tile {
+  TileParams P;
+  TileState x, y;
+  TileInputs u_now;  // the inputs at the current state (the sample's; RK4's stage 1)
+  TileDerivative k1, k2, k3, k4;
+  TileMetrics m;
+  Lane gust_sin{};
+  Lane commit{};  // 1: the lane takes y as its new state
+  std::array<std::uint32_t, L> flags{};
+};
+
+// The kernels. Each is cloned for AVX2 (four lanes a vector, picked at load time) and for the
+// baseline; neither uses FMA, so a lane rounds as the scalar path does on either.
+#define SIGHTLINE_FLEET_KERNEL [[gnu::target_clones("avx2", "default")]]
+
+// The sample at the current state: the law's inputs (stage 1 of the next step) and the metrics.
+template <bool Level>
+SIGHTLINE_FLEET_KERNEL void sample_kernel(Tile& T) {
 #pragma GCC ivdep
   for (std::size_t l = 0; l < L; ++l) {
-    const double dx = x.px[l] - P.tx[l], dy = x.py[l] - P.ty[l], dz = x.pz[l] - P.tz[l];
+    const One x = lane(T.x, l);
+    const Rot R = rotation(x);
+    const Wrench u = law<Level>(x, R, T.P, l);
+    T.u_now.f[l] = u.f, T.u_now.t1[l] = u.t1, T.u_now.t2[l] = u.t2, T.u_now.t3[l] = u.t3;
+    // evaluate_metrics
+    const double dx = x.px - T.P.tx[l], dy = x.py - T.P.ty[l], dz = x.pz - T.P.tz[l];
     const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double v2 = R.r01[l] * x.vx[l] + R.r11[l] * x.vy[l] + R.r21[l] * x.vz[l];
-    const double v3 = R.r02[l] * x.vx[l] + R.r12[l] * x.vy[l] + R.r22[l] * x.vz[l];
-    const double mu_z = x.vz[l], mu_yaw = x.wz[l] + v2 / rho, mu_pitch = x.wy[l] - v3 / rho;
-    const double ex = R.r00[l] + dx / rho, ey = R.r10[l] + dy / rho, ez = R.r20[l] + dz / rho;
-    const double e_pt = std::sqrt(ex * ex + ey * ey + ez * ez);
-    const double e_z = std::abs(x.pz[l] - P.altitude[l]);
-    const double s3 = R.r22[l];
-    const double inv_rho = 1.0 / rho, inv_s3 = 1.0 / s3;
+    const double v2 = R.r01 * x.vx + R.r11 * x.vy + R.r21 * x.vz;
+    const double v3 = R.r02 * x.vx + R.r12 * x.vy + R.r22 * x.vz;
+    const double ex = R.r00 + dx / rho, ey = R.r10 + dy / rho, ez = R.r20 + dz / rho;
+    TileMetrics& m = T.m;
+    m.mu_z[l] = x.vz, m.mu_yaw[l] = x.wz + v2 / rho, m.mu_pitch[l] = x.wy - v3 / rho;
+    m.e_pt[l] = std::sqrt(ex * ex + ey * ey + ez * ez);
+    m.e_z[l] = std::abs(x.pz - T.P.altitude[l]);
+    m.rho[l] = rho, m.s3[l] = R.r22;
+    const double inv_rho = 1.0 / rho, inv_s3 = 1.0 / R.r22;
     // std::max(a, 1.0) is (a < 1.0 ? 1.0 : a), NaN kept. GCC 12 vectorises such a select when
     // it is stored, not when it is multiplied: the product has a loop of its own.
-    const double a = std::abs(s3) + inv_rho, b = std::abs(inv_s3) * (1.0 + inv_rho);
+    const double a = std::abs(R.r22) + inv_rho, b = std::abs(inv_s3) * (1.0 + inv_rho);
     m.norm_a[l] = a < 1.0 ? 1.0 : a;
     m.norm_inv[l] = b < 1.0 ? 1.0 : b;
-    m.e_pt[l] = e_pt, m.e_z[l] = e_z, m.mu_z[l] = mu_z, m.mu_yaw[l] = mu_yaw, m.mu_pitch[l] = mu_pitch;
-    m.rho[l] = rho, m.s3[l] = s3;
   }
-  for (std::size_t l = 0; l < L; ++l) m.cond[l] = m.norm_a[l] * m.norm_inv[l];
-  // The monitors in a loop of their own: integer flags from double lanes do not vectorise.
+  for (std::size_t l = 0; l < L; ++l) T.m.cond[l] = T.m.norm_a[l] * T.m.norm_inv[l];
+}
+
+// One RK4 stage: its state x + h k_prev (or x itself, First), its inputs (the sample's, First,
+// or the law's) and the derivative into k.
+template <bool Level, bool Gusts, bool First>
+SIGHTLINE_FLEET_KERNEL void stage_kernel(Tile& T, const TileDerivative& k_prev, double h, TileDerivative& k) {
+#pragma GCC ivdep
+  for (std::size_t l = 0; l < L; ++l) {
+    const One y = First ? lane(T.x, l) : advanced(T.x, k_prev, h, l);
+    const Rot R = rotation(y);
+    const Wrench u = First ? Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]}
+                           : law<Level>(y, R, T.P, l);
+    derivative<Gusts>(y, R, u, T.P, T.gust_sin, l, k);
+  }
+}
+
+// The step's end: y = x + dt/6 (k1 + 2 k2 + 2 k3 + k4), normalised; commit[l] = 0 where it is
+// not finite (the scalar path then refuses the step).
+SIGHTLINE_FLEET_KERNEL void end_kernel(Tile& T, double dt) {
+  const double h = dt / 6.0;
+#pragma GCC ivdep
+  for (std::size_t l = 0; l < L; ++l) {
+    const auto sum = [&](const Lane& a, const Lane& b, const Lane& c, const Lane& d) {
+      return a[l] + 2 * b[l] + 2 * c[l] + d[l];
+    };
+    One y;  // x + (dt / 6) sum, as rk4_step adds it
+    y.px = T.x.px[l] + h * sum(T.k1.px, T.k2.px, T.k3.px, T.k4.px);
+    y.py = T.x.py[l] + h * sum(T.k1.py, T.k2.py, T.k3.py, T.k4.py);
+    y.pz = T.x.pz[l] + h * sum(T.k1.pz, T.k2.pz, T.k3.pz, T.k4.pz);
+    y.vx = T.x.vx[l] + h * sum(T.k1.vx, T.k2.vx, T.k3.vx, T.k4.vx);
+    y.vy = T.x.vy[l] + h * sum(T.k1.vy, T.k2.vy, T.k3.vy, T.k4.vy);
+    y.vz = T.x.vz[l] + h * sum(T.k1.vz, T.k2.vz, T.k3.vz, T.k4.vz);
+    y.qw = T.x.qw[l] + h * sum(T.k1.qw, T.k2.qw, T.k3.qw, T.k4.qw);
+    y.qx = T.x.qx[l] + h * sum(T.k1.qx, T.k2.qx, T.k3.qx, T.k4.qx);
+    y.qy = T.x.qy[l] + h * sum(T.k1.qy, T.k2.qy, T.k3.qy, T.k4.qy);
+    y.qz = T.x.qz[l] + h * sum(T.k1.qz, T.k2.qz, T.k3.qz, T.k4.qz);
+    y.wx = T.x.wx[l] + h * sum(T.k1.wx, T.k2.wx, T.k3.wx, T.k4.wx);
+    y.wy = T.x.wy[l] + h * sum(T.k1.wy, T.k2.wy, T.k3.wy, T.k4.wy);
+    y.wz = T.x.wz[l] + h * sum(T.k1.wz, T.k2.wz, T.k3.wz, T.k4.wz);
+    const double q2 = quat_squared_norm(y);
+    const bool ok = finite(y.px) & finite(y.py) & finite(y.pz) & finite(y.vx) & finite(y.vy) & finite(y.vz) &
+                    finite(y.qw) & finite(y.qx) & finite(y.qy) & finite(y.qz) & finite(y.wx) & finite(y.wy) &
+                    finite(y.wz) & (q2 != 0.0);
+    const double n = std::sqrt(q2);  // Quaternion::normalize()
+    y.qw = y.qw / n, y.qx = y.qx / n, y.qy = y.qy / n, y.qz = y.qz / n;
+    put(T.y, l, y);
+    T.commit[l] = ok ? 1.0 : 0.0;
+  }
+}
+
+// x = y on the lanes that commit.
+SIGHTLINE_FLEET_KERNEL void commit_kernel(Tile& T) {
+  const auto one = [&](Lane& x, const Lane& y) {
+    for (std::size_t l = 0; l < L; ++l) x[l] = T.commit[l] != 0.0 ? y[l] : x[l];
+  };
+  one(T.x.px, T.y.px), one(T.x.py, T.y.py), one(T.x.pz, T.y.pz), one(T.x.vx, T.y.vx), one(T.x.vy, T.y.vy);
+  one(T.x.vz, T.y.vz), one(T.x.qw, T.y.qw), one(T.x.qx, T.y.qx), one(T.x.qy, T.y.qy), one(T.x.qz, T.y.qz);
+  one(T.x.wx, T.y.wx), one(T.x.wy, T.y.wy), one(T.x.wz, T.y.wz);
+}
+
+// regularity_flags, with Simulation's non-finite input check (integer flags: a loop of their own).
+void regularity(Tile& T, const RegularityLimits& lim) {
+  const TileMetrics& m = T.m;
+  const TileInputs& u = T.u_now;
   for (std::size_t l = 0; l < L; ++l) {
     const bool all_finite = finite(m.e_pt[l]) && finite(m.e_z[l]) && finite(m.mu_z[l]) && finite(m.mu_yaw[l]) &&
                             finite(m.mu_pitch[l]) && finite(m.rho[l]) && finite(m.s3[l]) && finite(u.f[l]) &&
@@ -219,7 +285,7 @@ inline void metrics(const TileState& x, const TileRotation& R, const TileInputs&
     if (!(std::abs(m.s3[l]) >= lim.min_abs_s3)) f |= kS3Low;
     if (!(m.rho[l] >= lim.min_rho)) f |= kRhoLow;
     if (!(m.cond[l] <= lim.max_cond)) f |= kCondHigh;
-    flags[l] = f;
+    T.flags[l] = f;
   }
 }
 
@@ -258,18 +324,6 @@ void set_params(TileParams& P, std::size_t l, const Scenario& s) {
   P.gust_period[l] = d.gust_period;
 }
 
-// The working set of one tile (heap: it is too large for a thread's stack to hold comfortably).
-struct Tile {
-  TileParams P;
-  TileState x, y;
-  TileRotation R;
-  TileInputs u, u_now;  // a stage's inputs; the inputs at the current state (stage 1)
-  TileDerivative k1, k2, k3, k4;
-  TileMetrics m;
-  Lane gust_sin{};
-  std::array<std::uint32_t, L> flags{};
-};
-
 // Flies the vehicles `lanes` (indices into runs, at most L, sharing law, dt, duration, limits).
 void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
               std::vector<FleetResult>& out) {
@@ -293,38 +347,30 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
   std::array<bool, L> alive{};
   std::array<std::uint64_t, L> steps{};
   std::array<std::uint32_t, L> exit_flags{};
-  std::array<Metrics, L> last{};
   std::fill(alive.begin(), alive.begin() + std::ptrdiff_t(n), true);
 
-  // The sample at the current state: its metrics and inputs, added to the summaries.
-  const auto law_at = [&](const TileState& y, TileInputs& u) {
-    T.P.level ? law<true>(y, T.R, T.P, u) : law<false>(y, T.R, T.P, u);
-  };
-  const auto derivative_at = [&](const TileState& y, const TileInputs& u, TileDerivative& k) {
-    T.P.gusts ? derivative<true>(y, T.R, u, T.P, T.gust_sin, k) : derivative<false>(y, T.R, u, T.P, T.gust_sin, k);
-  };
+  const bool level = T.P.level, gusts = T.P.gusts;
+  // The sample at the current state: its inputs and metrics, added to the summaries.
   const auto sample = [&](std::uint64_t k) {
-    rotation(T.x, T.R);
-    law_at(T.x, T.u_now);
-    metrics(T.x, T.R, T.u_now, T.P, lim, T.m, T.flags);
+    level ? sample_kernel<true>(T) : sample_kernel<false>(T);
+    regularity(T, lim);
     for (std::size_t l = 0; l < n; ++l) {
       if (!alive[l]) continue;
-      last[l] = lane_metrics(T.m, l);
-      acc[l].add(double(k) * dt, last[l], Vec3(T.x.px[l], T.x.py[l], T.x.pz[l]), runs[lanes[l]].task.target,
+      acc[l].add(double(k) * dt, lane_metrics(T.m, l), Vec3(T.x.px[l], T.x.py[l], T.x.pz[l]), runs[lanes[l]].task.target,
                  Inputs{T.u_now.f[l], Vec3(T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l])}, false);
     }
   };
   const auto gusts_at = [&](double ts) {
-    if (!T.P.gusts) return;
-    for (std::size_t l = 0; l < L; ++l)
-      T.gust_sin[l] = std::sin(2.0 * std::numbers::pi * ts / T.P.gust_period[l]);
+    if (!gusts) return;
+    for (std::size_t l = 0; l < L; ++l) T.gust_sin[l] = std::sin(2.0 * std::numbers::pi * ts / T.P.gust_period[l]);
   };
-  // One RK4 stage at state y and time ts: its derivative into k.
-  const auto stage = [&](const TileState& y, double ts, TileDerivative& k) {
-    rotation(y, T.R);
-    law_at(y, T.u);
+  // One RK4 stage at x + h k_prev and time ts: its derivative into k.
+  const auto stage = [&]<bool First>(const TileDerivative& k_prev, double h, double ts, TileDerivative& k) {
     gusts_at(ts);
-    derivative_at(y, T.u, k);
+    if (level)
+      gusts ? stage_kernel<true, true, First>(T, k_prev, h, k) : stage_kernel<true, false, First>(T, k_prev, h, k);
+    else
+      gusts ? stage_kernel<false, true, First>(T, k_prev, h, k) : stage_kernel<false, false, First>(T, k_prev, h, k);
   };
 
   sample(0);
@@ -338,34 +384,22 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
       }
     if (running == 0) break;
     const double t0 = double(k) * dt, h = 0.5 * dt;
-    rotation(T.x, T.R);  // stage 1 at the current state, with the sample's inputs
-    gusts_at(t0);
-    derivative_at(T.x, T.u_now, T.k1);
-    advance(T.x, T.k1, h, T.y);
-    stage(T.y, t0 + h, T.k2);
-    advance(T.x, T.k2, h, T.y);
-    stage(T.y, t0 + h, T.k3);
-    advance(T.x, T.k3, dt, T.y);
-    stage(T.y, t0 + dt, T.k4);
-    rk4_sum(T.k1, T.k2, T.k3, T.k4);
-    advance(T.x, T.k1, dt / 6.0, T.y);
-    // Commit the vehicles still flying whose step stayed finite; the rest keep their state.
+    stage.template operator()<true>(T.k1, 0.0, t0, T.k1);  // at x, with the sample's inputs
+    stage.template operator()<false>(T.k1, h, t0 + h, T.k2);
+    stage.template operator()<false>(T.k2, h, t0 + h, T.k3);
+    stage.template operator()<false>(T.k3, dt, t0 + dt, T.k4);
+    end_kernel(T, dt);
+    // The vehicles still flying whose step stayed finite take it; the rest keep their state.
     for (std::size_t l = 0; l < n; ++l) {
-      if (!alive[l]) continue;
-      const double q2 = T.y.qw[l] * T.y.qw[l] + T.y.qx[l] * T.y.qx[l] + T.y.qy[l] * T.y.qy[l] + T.y.qz[l] * T.y.qz[l];
-      const bool ok = finite(T.y.px[l]) && finite(T.y.py[l]) && finite(T.y.pz[l]) && finite(T.y.vx[l]) &&
-                      finite(T.y.vy[l]) && finite(T.y.vz[l]) && finite(T.y.qw[l]) && finite(T.y.qx[l]) &&
-                      finite(T.y.qy[l]) && finite(T.y.qz[l]) && finite(T.y.wx[l]) && finite(T.y.wy[l]) &&
-                      finite(T.y.wz[l]) && q2 != 0.0;
-      if (!ok) {
+      if (!alive[l]) {
+        T.commit[l] = 0.0;
+      } else if (T.commit[l] == 0.0) {
         alive[l] = false, exit_flags[l] = kNonFinite, --running;
-        continue;
+      } else {
+        steps[l] = k + 1;
       }
-      State s = load(T.y, l);
-      s.q.normalize();
-      store(T.x, l, s);
-      steps[l] = k + 1;
     }
+    commit_kernel(T);
     sample(k + 1);
     if (o.cancel && (k + 1) % 1024 == 0 && o.cancel->load(std::memory_order_relaxed)) {
       cancelled = true;
@@ -376,9 +410,10 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
     FleetResult& r = out[lanes[l]];
     const Scenario& s = runs[lanes[l]];
     const bool stopped = cancelled && alive[l] && steps[l] < total;
-    r.summary = acc[l].finish(double(steps[l]) * dt, exit_flags[l],
-                              exit_flags[l] ? describe_regularity(exit_flags[l], last[l], s.limits) : std::string(),
-                              stopped);
+    // A frozen vehicle's metrics are recomputed at its unchanged state: those of its last sample.
+    r.summary = acc[l].finish(
+        double(steps[l]) * dt, exit_flags[l],
+        exit_flags[l] ? describe_regularity(exit_flags[l], lane_metrics(T.m, l), s.limits) : std::string(), stopped);
     r.final_state = load(T.x, l);
     r.steps = steps[l];
     r.tiled = true;

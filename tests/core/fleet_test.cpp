@@ -79,7 +79,7 @@ Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
     EXPECT_EQ(got.steps, steps);
     EXPECT_EQ(g.stayed_regular, want.stayed_regular);
     EXPECT_EQ(g.exit_flags, want.exit_flags);
-    EXPECT_EQ(g.left_because.empty(), want.left_because.empty());
+    EXPECT_EQ(g.left_because, want.left_because);
     tally.worst = std::max(tally.worst, state_distance(got.final_state, end));
     EXPECT_LE(state_distance(got.final_state, end), 1e-12);
     for (const auto& [a, b] : {std::pair{g.duration, want.duration}, {g.max_e_pt, want.max_e_pt},
