@@ -181,14 +181,26 @@ struct Tile {
   std::array<std::uint32_t, L> flags{};
 };
 
-// The kernels. Each is cloned for AVX2 (four lanes a vector, picked at load time) and for the
-// baseline; neither uses FMA, so a lane rounds as the scalar path does on either.
+// The kernels. With GCC each is cloned for AVX2 (four lanes a vector, picked at load time) and
+// for the baseline; neither uses FMA, so a lane rounds as the scalar path does on either. Not
+// under the sanitizers (their runtimes start after ifunc resolvers run) nor with clang (the
+// fuzz build), which compile the baseline alone.
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define SIGHTLINE_FLEET_KERNEL [[gnu::target_clones("avx2", "default")]]
+#else
+#define SIGHTLINE_FLEET_KERNEL
+#endif
+// The lanes of a tile never alias: let GCC vectorise without runtime alias checks.
+#if defined(__GNUC__) && !defined(__clang__)
+#define SIGHTLINE_IVDEP _Pragma("GCC ivdep")
+#else
+#define SIGHTLINE_IVDEP
+#endif
 
 // The sample at the current state: the law's inputs (stage 1 of the next step) and the metrics.
 template <bool Level>
 SIGHTLINE_FLEET_KERNEL void sample_kernel(Tile& T) {
-#pragma GCC ivdep
+SIGHTLINE_IVDEP
   for (std::size_t l = 0; l < L; ++l) {
     const One x = lane(T.x, l);
     const Rot R = rotation(x);
@@ -219,7 +231,7 @@ SIGHTLINE_FLEET_KERNEL void sample_kernel(Tile& T) {
 // or the law's) and the derivative into k.
 template <bool Level, bool Gusts, bool First>
 SIGHTLINE_FLEET_KERNEL void stage_kernel(Tile& T, const TileDerivative& k_prev, double h, TileDerivative& k) {
-#pragma GCC ivdep
+SIGHTLINE_IVDEP
   for (std::size_t l = 0; l < L; ++l) {
     const One y = First ? lane(T.x, l) : advanced(T.x, k_prev, h, l);
     const Rot R = rotation(y);
@@ -233,7 +245,7 @@ SIGHTLINE_FLEET_KERNEL void stage_kernel(Tile& T, const TileDerivative& k_prev, 
 // not finite (the scalar path then refuses the step).
 SIGHTLINE_FLEET_KERNEL void end_kernel(Tile& T, double dt) {
   const double h = dt / 6.0;
-#pragma GCC ivdep
+SIGHTLINE_IVDEP
   for (std::size_t l = 0; l < L; ++l) {
     const auto sum = [&](const Lane& a, const Lane& b, const Lane& c, const Lane& d) {
       return a[l] + 2 * b[l] + 2 * c[l] + d[l];
@@ -253,9 +265,10 @@ SIGHTLINE_FLEET_KERNEL void end_kernel(Tile& T, double dt) {
     y.wy = T.x.wy[l] + h * sum(T.k1.wy, T.k2.wy, T.k3.wy, T.k4.wy);
     y.wz = T.x.wz[l] + h * sum(T.k1.wz, T.k2.wz, T.k3.wz, T.k4.wz);
     const double q2 = quat_squared_norm(y);
-    const bool ok = finite(y.px) & finite(y.py) & finite(y.pz) & finite(y.vx) & finite(y.vy) & finite(y.vz) &
-                    finite(y.qw) & finite(y.qx) & finite(y.qy) & finite(y.qz) & finite(y.wx) & finite(y.wy) &
-                    finite(y.wz) & (q2 != 0.0);
+    // Finite iff every component times zero is zero (inf and NaN give NaN): no branch.
+    const double zero = (y.px * 0.0 + y.py * 0.0 + y.pz * 0.0) + (y.vx * 0.0 + y.vy * 0.0 + y.vz * 0.0) +
+                        (y.qw * 0.0 + y.qx * 0.0 + y.qy * 0.0 + y.qz * 0.0) + (y.wx * 0.0 + y.wy * 0.0 + y.wz * 0.0);
+    const bool ok = zero == 0.0 && q2 != 0.0;
     const double n = std::sqrt(q2);  // Quaternion::normalize()
     y.qw = y.qw / n, y.qx = y.qx / n, y.qy = y.qy / n, y.qz = y.qz / n;
     put(T.y, l, y);
