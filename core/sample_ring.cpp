@@ -27,39 +27,35 @@ SampleRing::SampleRing(std::size_t capacity, std::size_t staging)
       valid_(slots_.size(), 0),
       staging_(std::max<std::size_t>(staging, 1)) {}
 
-void SampleRing::push(const Sample& s) {
+Sample& SampleRing::next_staged() {
   if (staged_ == staging_.size()) {  // readers held the lock for a whole staging area
     staged_first_ = (staged_first_ + 1) % staging_.size();
     --staged_;
     ++gap_;  // it still takes a ring position (a hole), so every reader counts it as lost
     staging_dropped_.fetch_add(1, std::memory_order_relaxed);
   }
-  staging_[(staged_first_ + staged_) % staging_.size()] = s;
-  ++staged_;
-  bool moved = false;
-  {
-    std::unique_lock lock(mutex_, std::try_to_lock);
-    if (lock) {
-      move_staged_in();
-      moved = true;
-    }
-    writer_locked_out_.store(!lock, std::memory_order_relaxed);
-  }
-  if (moved) wake_readers();  // after unlocking: the woken reader's first step is to lock
+  return staging_[(staged_first_ + staged_) % staging_.size()];
 }
 
-void SampleRing::push_waiting(const Sample& s, const std::atomic<bool>& abandon) {
+Sample& SampleRing::next_slot() { return slots_[head_ % slots_.size()]; }
+
+void SampleRing::slot_written() {
+  valid_[head_ % slots_.size()] = 1;
+  ++head_;
+  written_.store(head_, std::memory_order_release);
+}
+
+void SampleRing::wait_for_lossless_readers(const std::atomic<bool>& abandon) {
   for (;;) {
     // Staged samples go in first (waiting for the lock: a batch run has no deadline), so the
     // lossless readers can reach everything before it and the wait below ends.
     if (staged_ > 0 || gap_ > 0) flush();
-    const std::uint64_t pos = written_.load(std::memory_order_acquire);  // where this sample goes
+    const std::uint64_t pos = written_.load(std::memory_order_acquire);  // where the next sample goes
     std::uint64_t slowest = kFree;
     for (const auto& next : lossless_next_) slowest = std::min(slowest, next.load(std::memory_order_acquire));
-    if (slowest == kFree || pos < slowest + slots_.size() || abandon.load(std::memory_order_relaxed)) break;
+    if (slowest == kFree || pos < slowest + slots_.size() || abandon.load(std::memory_order_relaxed)) return;
     std::this_thread::sleep_for(std::chrono::microseconds(50));
   }
-  push(s);
 }
 
 SampleRing::Cursor SampleRing::lossless_cursor() {

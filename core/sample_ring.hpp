@@ -25,10 +25,23 @@ class SampleRing {
 
   // Writer (the sim thread only). Never blocks; if the staging area overflows while
   // readers hold the lock, the oldest staged sample is dropped (every reader sees the gap).
-  void push(const Sample& s);
+  void push(const Sample& s) {
+    push(s, [](Sample&) {});
+  }
+  // The same, with finish(copy) applied to the ring's copy (a session's status fields): the
+  // sample is copied once, into its slot when the lock is free, into staging when not.
+  template <class Finish>
+  void push(const Sample& s, Finish&& finish);
   // Writer: waits (polling) while a lossless cursor is a whole capacity behind, then pushes.
   // Gives up waiting once `abandon` is set (the run is being stopped).
-  void push_waiting(const Sample& s, const std::atomic<bool>& abandon);
+  void push_waiting(const Sample& s, const std::atomic<bool>& abandon) {
+    push_waiting(s, abandon, [](Sample&) {});
+  }
+  template <class Finish>
+  void push_waiting(const Sample& s, const std::atomic<bool>& abandon, Finish&& finish) {
+    wait_for_lossless_readers(abandon);
+    push(s, finish);
+  }
   // Writer: moves staged samples in, waiting for the lock (call once the sim has stopped).
   void flush();
   // Writer: moves staged samples in if the lock is free; true when nothing is left staged. A
@@ -72,6 +85,10 @@ class SampleRing {
 
  private:
   void move_staged_in();  // lock held
+  Sample& next_slot();     // lock held, nothing staged: the slot of the next position
+  void slot_written();     // lock held: that slot now holds the next position's sample
+  Sample& next_staged();   // lock not held: the staging slot for the next sample (drops the oldest if full)
+  void wait_for_lossless_readers(const std::atomic<bool>& abandon);
 
   mutable std::mutex mutex_;
   std::vector<Sample> slots_;        // guarded by mutex_
@@ -90,5 +107,30 @@ class SampleRing {
   // Next position of each lossless cursor (kFree: slot unused); written by its reader.
   mutable std::atomic<std::uint64_t> lossless_next_[kMaxLossless] = {kFree, kFree, kFree, kFree};
 };
+
+template <class Finish>
+void SampleRing::push(const Sample& s, Finish&& finish) {
+  bool moved = false;
+  {
+    std::unique_lock lock(mutex_, std::try_to_lock);
+    if (lock) {
+      move_staged_in();  // the older staged samples first
+      Sample& slot = next_slot();
+      slot = s;
+      finish(slot);
+      slot_written();
+      moved = true;
+    }
+    writer_locked_out_.store(!lock, std::memory_order_relaxed);
+  }
+  if (moved) {
+    wake_readers();  // after unlocking: the woken reader's first step is to lock
+    return;
+  }
+  Sample& staged = next_staged();
+  staged = s;
+  finish(staged);
+  ++staged_;
+}
 
 }  // namespace sightline

@@ -331,18 +331,34 @@ void Session::update_rtf(double now) {
 }
 
 void Session::emit(SampleKind kind) {
-  out_ = sim_.sample();
-  out_.kind = kind;
-  out_.paused = paused_;
-  out_.speed = speed_;
-  out_.last_command_id = last_command_id_;
-  out_.stamp_ns = realtime_ns();
-  out_.real_time_factor = rtf_;
-  out_.lateness_p99 = lateness_p99_;
+  last_kind_ = kind;
+  // The clock costs about 20 ns, a twentieth of a step: batch steps read it every 16th sample
+  // (stamps then lag by at most 16 steps' compute, ~7 us); live samples and status changes always.
+  if (options_.realtime || kind != SampleKind::Step || ++unstamped_ >= 16) {
+    stamp_ns_ = realtime_ns();
+    unstamped_ = 0;
+  }
+  const auto status = [this](Sample& out) { set_status(out); };
   if (options_.realtime)
-    ring_.push(out_);
+    ring_.push(sim_.sample(), status);
   else
-    ring_.push_waiting(out_, stop_);  // batch: lossless readers get every sample
+    ring_.push_waiting(sim_.sample(), stop_, status);  // batch: lossless readers get every sample
+}
+
+void Session::set_status(Sample& out) const {
+  out.kind = last_kind_;
+  out.paused = paused_;
+  out.speed = speed_;
+  out.last_command_id = last_command_id_;
+  out.stamp_ns = stamp_ns_;
+  out.real_time_factor = rtf_;
+  out.lateness_p99 = lateness_p99_;
+}
+
+Sample Session::sample() const {
+  Sample s = sim_.sample();
+  set_status(s);
+  return s;
 }
 
 }  // namespace sightline

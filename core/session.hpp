@@ -76,7 +76,7 @@ class Session {
   void wait_for_work(std::chrono::steady_clock::time_point deadline);
   // End of the run: flushes the ring and refuses whatever is still queued.
   void finish();
-  const Sample& sample() const { return out_; }  // the newest sample written
+  Sample sample() const;  // the newest sample written
   const Simulation& simulation() const { return sim_; }
 
  private:
@@ -93,6 +93,7 @@ class Session {
   bool refuse(const Queued& q, std::string reason);
   void pause(bool paused);
   void emit(SampleKind kind);
+  void set_status(Sample& out) const;  // the status fields of the newest sample
   void reanchor() { anchor_pending_ = true; }
   void record_lateness(double lateness);
   void update_rtf(double now);
@@ -119,7 +120,11 @@ class Session {
 
   // Owner's side.
   std::vector<Answer> outbox_;  // acks not yet handed over (the ack lock was busy)
-  Sample out_;
+  // The status of the newest sample written (emit() copies the simulation's sample straight into
+  // the ring with these fields set; sample() rebuilds it).
+  SampleKind last_kind_ = SampleKind::Start;
+  std::int64_t stamp_ns_ = 0;     // the clock as last read
+  std::uint32_t unstamped_ = 0;   // batch steps since the clock was read
   bool paused_ = false;
   bool paused_at_once_ = false;  // this run has reached options_.pause_at
   double speed_ = 1.0;
