@@ -19,7 +19,10 @@ add_library(sightline_core STATIC
   sweep.cpp
 )
 # The fleet's tile loops call sqrt; without errno to set it is one instruction and they vectorise.
-set_source_files_properties(fleet.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# lee-se3's loop body holds its jets (9 doubles each) in registers only if GCC may scalarise
+# aggregates that large.
+set_source_files_properties(fleet.cpp PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;$<$<CXX_COMPILER_ID:GNU>:--param=sra-max-scalarization-size-Ospeed=512>")
 target_include_directories(sightline_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_core
   PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads

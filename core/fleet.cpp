@@ -10,12 +10,13 @@
 #include <thread>
 #include <tuple>
 
+#include "core/lee_se3.hpp"
 #include "core/simulation.hpp"
 
 namespace sightline {
 
 std::string fleet_scalar_reason(const Scenario& s) {
-  if (s.sim.law != LawKind::Vnhc && s.sim.law != LawKind::VnhcLevel)
+  if (s.sim.law != LawKind::Vnhc && s.sim.law != LawKind::VnhcLevel && s.sim.law != LawKind::LeeSe3)
     return std::string(law_name(s.sim.law)) + " has no closed form written over a tile";
   if (s.actuators.model != ActuatorModel::Ideal) return "the rotors are not ideal";
   if (s.estimate.active()) return "the law sees an estimate, not the true state";
@@ -52,9 +53,19 @@ struct TileParams {
   Lane law_mass, law_j1, law_j2, law_j3;   // law_vehicle(): what the law believes
   Lane tx, ty, tz, altitude;               // the task
   Lane k_z, k_yaw, k_pitch, k_roll, lambda_roll;
+  Lane k_position, k_velocity, k_attitude, k_rate;  // lee-se3
+  Lane ref_radius, ref_phase, ref_rate;              // lee-se3's orbit (orbit_reference_through)
   Lane wind_x, wind_y, wind_z, gust_x, gust_y, gust_z, gust_period;
   bool gusts = false;  // any lane's gust amplitude non-zero
-  bool level = false;  // vnhc-level: tau1 from the roll residual
+};
+
+// The law a tile flies (one per tile).
+enum class TileLaw { Vnhc, VnhcLevel, LeeSe3 };
+
+// lee-se3's reference angle at a stage: cos and sin of phase + rate t, per lane (libm, outside
+// the vector loops, as the scalar path calls it).
+struct TileTrig {
+  Lane c, s;
 };
 
 // One vehicle's values inside a loop body (scalar replacement keeps them in registers).
@@ -68,12 +79,12 @@ struct Wrench {
   double f, t1, t2, t3;
 };
 
-inline One lane(const TileState& x, std::size_t l) {
+[[gnu::always_inline]] inline One lane(const TileState& x, std::size_t l) {
   return {x.px[l], x.py[l], x.pz[l], x.vx[l], x.vy[l], x.vz[l], x.qw[l], x.qx[l], x.qy[l], x.qz[l],
           x.wx[l], x.wy[l], x.wz[l]};
 }
 // advance(): x + h k, component by component.
-inline One advanced(const TileState& x, const TileDerivative& k, double h, std::size_t l) {
+[[gnu::always_inline]] inline One advanced(const TileState& x, const TileDerivative& k, double h, std::size_t l) {
   return {x.px[l] + h * k.px[l], x.py[l] + h * k.py[l], x.pz[l] + h * k.pz[l], x.vx[l] + h * k.vx[l],
           x.vy[l] + h * k.vy[l], x.vz[l] + h * k.vz[l], x.qw[l] + h * k.qw[l], x.qx[l] + h * k.qx[l],
           x.qy[l] + h * k.qy[l], x.qz[l] + h * k.qz[l], x.wx[l] + h * k.wx[l], x.wy[l] + h * k.wy[l],
@@ -90,7 +101,7 @@ inline double quat_squared_norm(const One& s) {
 }
 
 // R of the normalised quaternion (Quaternion::normalized().toRotationMatrix()).
-inline Rot rotation(const One& s) {
+[[gnu::always_inline]] inline Rot rotation(const One& s) {
   const double n = std::sqrt(quat_squared_norm(s));
   const double qw = s.qw / n, qx = s.qx / n, qy = s.qy / n, qz = s.qz / n;
   const double tx = 2.0 * qx, ty = 2.0 * qy, tz = 2.0 * qz;
@@ -103,7 +114,7 @@ inline Rot rotation(const One& s) {
 
 // vnhc_closed_form, and with Level vnhc_level_closed_form's tau1.
 template <bool Level>
-inline Wrench law(const One& x, const Rot& R, const TileParams& P, std::size_t l) {
+[[gnu::always_inline]] inline Wrench vnhc(const One& x, const Rot& R, const TileParams& P, std::size_t l) {
   const double m = P.law_mass[l], g = P.gravity[l];
   const double J1 = P.law_j1[l], J2 = P.law_j2[l], J3 = P.law_j3[l];
   const double dx = x.px - P.tx[l], dy = x.py - P.ty[l], dz = x.pz - P.tz[l];
@@ -135,9 +146,110 @@ inline Wrench law(const One& x, const Rot& R, const TileParams& P, std::size_t l
   return u;
 }
 
+// A 3-vector in a loop body: plain doubles, so the loop vectorises across vehicles.
+struct V3 {
+  double x, y, z;
+};
+inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline V3 operator-(const V3& a) { return {-a.x, -a.y, -a.z}; }
+inline V3 operator*(double k, const V3& a) { return {k * a.x, k * a.y, k * a.z}; }
+inline V3 operator/(const V3& a, double k) { return {a.x / k, a.y / k, a.z / k}; }
+inline double dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline V3 cross(const V3& a, const V3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline V3 times(const V3& a, const V3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }  // cwiseProduct
+
+// A vector and its first two time derivatives (core/lee_se3.cpp's Jet).
+struct Jet3 {
+  V3 x, d1, d2;
+};
+[[gnu::always_inline]] inline Jet3 normalized(const Jet3& j) {
+  const double n = std::sqrt(dot(j.x, j.x));
+  const V3 u = j.x / n;
+  const double n_dot = dot(u, j.d1);
+  const V3 u_dot = (j.d1 - n_dot * u) / n;
+  const double n_ddot = dot(u_dot, j.d1) + dot(u, j.d2);
+  const V3 u_ddot = (j.d2 - (2.0 * n_dot) * u_dot - n_ddot * u) / n;
+  Jet3 out;  // member by member: GCC keeps scalars of it in registers, not an aggregate copy
+  out.x.x = u.x, out.x.y = u.y, out.x.z = u.z;
+  out.d1.x = u_dot.x, out.d1.y = u_dot.y, out.d1.z = u_dot.z;
+  out.d2.x = u_ddot.x, out.d2.y = u_ddot.y, out.d2.z = u_ddot.z;
+  return out;
+}
+[[gnu::always_inline]] inline Jet3 cross(const Jet3& a, const Jet3& b) {
+  return {cross(a.x, b.x), cross(a.d1, b.x) + cross(a.x, b.d1),
+          cross(a.d2, b.x) + 2.0 * cross(a.d1, b.d1) + cross(a.x, b.d2)};
+}
+
+// lee_se3 (core/lee_se3.cpp) at stage time t, whose reference angle's cos and sin are c, s.
+// Always inlined: the kernels vectorise only a loop with no call in it.
+[[gnu::always_inline]] inline Wrench lee(const One& x, const Rot& R, const TileParams& P, std::size_t l, double c, double s) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double kp = P.k_position[l], kv = P.k_velocity[l], ka = P.k_attitude[l], kr = P.k_rate[l];
+  const V3 p{x.px, x.py, x.pz}, v{x.vx, x.vy, x.vz}, w{x.wx, x.wy, x.wz};
+  const V3 e3{0.0, 0.0, 1.0};
+  const V3 b3{R.r02, R.r12, R.r22};
+  // orbit_reference_at
+  const double radius = P.ref_radius[l], rate = P.ref_rate[l];
+  const V3 e{c, s, 0.0}, n{-s, c, 0.0};
+  const V3 centre{P.tx[l], P.ty[l], P.altitude[l]};
+  const V3 rp = centre + radius * e, rv = (radius * rate) * n, ra = (-radius * rate * rate) * e;
+  const V3 rjerk = (-radius * rate * rate * rate) * n, rsnap = (radius * rate * rate * rate * rate) * e;
+
+  const V3 e_x = p - rp, e_v = v - rv;
+  Jet3 A;
+  A.x = ((-kp) * e_x - kv * e_v + g * e3) + ra;
+  Wrench u;
+  u.f = m * dot(A.x, b3);
+  const V3 wxe3 = cross(w, e3);
+  const V3 b3_dot{R.r00 * wxe3.x + R.r01 * wxe3.y + R.r02 * wxe3.z, R.r10 * wxe3.x + R.r11 * wxe3.y + R.r12 * wxe3.z,
+                  R.r20 * wxe3.x + R.r21 * wxe3.y + R.r22 * wxe3.z};
+  const V3 acc = (u.f / m) * b3 - g * e3;
+  A.d1 = ((-kp) * e_v - kv * (acc - ra)) + rjerk;
+  const double f_dot_over_m = dot(A.d1, b3) + dot(A.x, b3_dot);
+  const V3 jerk = f_dot_over_m * b3 + (u.f / m) * b3_dot;
+  A.d2 = ((-kp) * (acc - ra) - kv * (jerk - rjerk)) + rsnap;
+
+  const V3 target{P.tx[l], P.ty[l], P.tz[l]};
+  const Jet3 b3d = normalized(A);
+  const Jet3 los = normalized(Jet3{target - p, -v, -acc});
+  const Jet3 b2d = normalized(cross(b3d, los));
+  const Jet3 b1d = cross(b2d, b3d);
+  // wd = vee(Rd' Rd'), wd' = vee(Rd' (Rd'' - Rd' hat(wd))), Rd = [b1d b2d b3d]
+  const V3 wd{dot(b3d.x, b2d.d1), dot(b1d.x, b3d.d1), dot(b2d.x, b1d.d1)};
+  const V3 m0 = b1d.d2 - (wd.z * b2d.d1 - wd.y * b3d.d1);  // columns of Rd'' - Rd' hat(wd)
+  const V3 m1 = b2d.d2 - (wd.x * b3d.d1 - wd.z * b1d.d1);
+  const V3 m2 = b3d.d2 - (wd.y * b1d.d1 - wd.x * b2d.d1);
+  const V3 wd_dot{dot(b3d.x, m1), dot(b1d.x, m2), dot(b2d.x, m0)};
+  // R'Rd, column by column: (R'Rd)(i, j) = b_i . bd_j
+  const V3 r0{R.r00, R.r10, R.r20}, r1{R.r01, R.r11, R.r21}, r2{R.r02, R.r12, R.r22};
+  const V3 q1 = wd.x * b1d.x + wd.y * b2d.x + wd.z * b3d.x;  // Rd wd, then R' of it
+  const V3 q2 = wd_dot.x * b1d.x + wd_dot.y * b2d.x + wd_dot.z * b3d.x;
+  const V3 e_R = 0.5 * V3{dot(r1, b3d.x) - dot(r2, b2d.x), dot(r2, b1d.x) - dot(r0, b3d.x),
+                          dot(r0, b2d.x) - dot(r1, b1d.x)};
+  const V3 RtRd_wd{dot(r0, q1), dot(r1, q1), dot(r2, q1)};
+  const V3 e_w = w - RtRd_wd;
+  const V3 feedforward = cross(w, RtRd_wd) - V3{dot(r0, q2), dot(r1, q2), dot(r2, q2)};
+  const V3 J{P.law_j1[l], P.law_j2[l], P.law_j3[l]};
+  const V3 tau = times(J, (-ka) * e_R - kr * e_w - feedforward) + cross(w, times(J, w));
+  u.t1 = tau.x, u.t2 = tau.y, u.t3 = tau.z;
+  return u;
+}
+
+template <TileLaw Law>
+[[gnu::always_inline]] inline Wrench law(const One& x, const Rot& R, const TileParams& P, const TileTrig& trig,
+                                         std::size_t l) {
+  if constexpr (Law == TileLaw::LeeSe3)
+    return lee(x, R, P, l, trig.c[l], trig.s[l]);
+  else
+    return vnhc<Law == TileLaw::VnhcLevel>(x, R, P, l);
+}
+
 // plant_derivative with Disturbance::at(t) (gust_sin[l]: its sine at this stage, with Gusts).
 template <bool Gusts>
-inline void derivative(const One& x, const Rot& R, const Wrench& u, const TileParams& P, const Lane& gust_sin,
+[[gnu::always_inline]] inline void derivative(const One& x, const Rot& R, const Wrench& u, const TileParams& P, const Lane& gust_sin,
                        std::size_t l, TileDerivative& d) {
   const double m = P.mass[l];
   double fx = P.wind_x[l], fy = P.wind_y[l], fz = P.wind_z[l];
@@ -177,6 +289,7 @@ struct Tile {
   TileDerivative k1, k2, k3, k4;
   TileMetrics m;
   Lane gust_sin{};
+  TileTrig trig{};  // lee-se3's reference angle at the stage (or sample) being computed
   Lane commit{};  // 1: the lane takes y as its new state
   std::array<std::uint32_t, L> flags{};
 };
@@ -198,13 +311,13 @@ struct Tile {
 #endif
 
 // The sample at the current state: the law's inputs (stage 1 of the next step) and the metrics.
-template <bool Level>
+template <TileLaw Law>
 SIGHTLINE_FLEET_KERNEL void sample_kernel(Tile& T) {
 SIGHTLINE_IVDEP
   for (std::size_t l = 0; l < L; ++l) {
     const One x = lane(T.x, l);
     const Rot R = rotation(x);
-    const Wrench u = law<Level>(x, R, T.P, l);
+    const Wrench u = law<Law>(x, R, T.P, T.trig, l);
     T.u_now.f[l] = u.f, T.u_now.t1[l] = u.t1, T.u_now.t2[l] = u.t2, T.u_now.t3[l] = u.t3;
     // evaluate_metrics
     const double dx = x.px - T.P.tx[l], dy = x.py - T.P.ty[l], dz = x.pz - T.P.tz[l];
@@ -229,14 +342,14 @@ SIGHTLINE_IVDEP
 
 // One RK4 stage: its state x + h k_prev (or x itself, First), its inputs (the sample's, First,
 // or the law's) and the derivative into k.
-template <bool Level, bool Gusts, bool First>
+template <TileLaw Law, bool Gusts, bool First>
 SIGHTLINE_FLEET_KERNEL void stage_kernel(Tile& T, const TileDerivative& k_prev, double h, TileDerivative& k) {
 SIGHTLINE_IVDEP
   for (std::size_t l = 0; l < L; ++l) {
     const One y = First ? lane(T.x, l) : advanced(T.x, k_prev, h, l);
     const Rot R = rotation(y);
     const Wrench u = First ? Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]}
-                           : law<Level>(y, R, T.P, l);
+                           : law<Law>(y, R, T.P, T.trig, l);
     derivative<Gusts>(y, R, u, T.P, T.gust_sin, l, k);
   }
 }
@@ -331,6 +444,10 @@ void set_params(TileParams& P, std::size_t l, const Scenario& s) {
   P.altitude[l] = s.task.altitude;
   P.k_z[l] = s.gains.k_z, P.k_yaw[l] = s.gains.k_yaw, P.k_pitch[l] = s.gains.k_pitch;
   P.k_roll[l] = s.gains.k_roll, P.lambda_roll[l] = s.gains.lambda_roll;
+  P.k_position[l] = s.gains.k_position, P.k_velocity[l] = s.gains.k_velocity;
+  P.k_attitude[l] = s.gains.k_attitude, P.k_rate[l] = s.gains.k_rate;
+  const OrbitReference ref = orbit_reference_through(initial_state(s), s.task);  // as Simulation::reset
+  P.ref_radius[l] = ref.radius, P.ref_phase[l] = ref.phase, P.ref_rate[l] = ref.rate;
   const Disturbance& d = s.disturbance;
   P.wind_x[l] = d.wind.x(), P.wind_y[l] = d.wind.y(), P.wind_z[l] = d.wind.z();
   P.gust_x[l] = d.gust_amplitude.x(), P.gust_y[l] = d.gust_amplitude.y(), P.gust_z[l] = d.gust_amplitude.z();
@@ -338,13 +455,13 @@ void set_params(TileParams& P, std::size_t l, const Scenario& s) {
 }
 
 // Flies the vehicles `lanes` (indices into runs, at most L, sharing law, dt, duration, limits).
+template <TileLaw Law>
 void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
               std::vector<FleetResult>& out) {
   auto t = std::make_unique<Tile>();
   Tile& T = *t;
   const Scenario& first = runs[lanes[0]];
   const std::size_t n = lanes.size();
-  T.P.level = first.sim.law == LawKind::VnhcLevel;
   for (std::size_t l = 0; l < L; ++l) {
     const Scenario& s = runs[lanes[std::min(l, n - 1)]];  // padding repeats the last vehicle
     set_params(T.P, l, s);
@@ -362,10 +479,18 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
   std::array<std::uint32_t, L> exit_flags{};
   std::fill(alive.begin(), alive.begin() + std::ptrdiff_t(n), true);
 
-  const bool level = T.P.level, gusts = T.P.gusts;
+  const bool gusts = T.P.gusts;
+  const auto trig_at = [&](double ts) {  // Simulation's lee-se3 calls cos and sin per stage
+    if constexpr (Law == TileLaw::LeeSe3)
+      for (std::size_t l = 0; l < L; ++l) {
+        const double th = T.P.ref_phase[l] + T.P.ref_rate[l] * ts;
+        T.trig.c[l] = std::cos(th), T.trig.s[l] = std::sin(th);
+      }
+  };
   // The sample at the current state: its inputs and metrics, added to the summaries.
   const auto sample = [&](std::uint64_t k) {
-    level ? sample_kernel<true>(T) : sample_kernel<false>(T);
+    trig_at(double(k) * dt);
+    sample_kernel<Law>(T);
     regularity(T, lim);
     for (std::size_t l = 0; l < n; ++l) {
       if (!alive[l]) continue;
@@ -380,10 +505,8 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
   // One RK4 stage at x + h k_prev and time ts: its derivative into k.
   const auto stage = [&]<bool First>(const TileDerivative& k_prev, double h, double ts, TileDerivative& k) {
     gusts_at(ts);
-    if (level)
-      gusts ? stage_kernel<true, true, First>(T, k_prev, h, k) : stage_kernel<true, false, First>(T, k_prev, h, k);
-    else
-      gusts ? stage_kernel<false, true, First>(T, k_prev, h, k) : stage_kernel<false, false, First>(T, k_prev, h, k);
+    if (!First) trig_at(ts);
+    gusts ? stage_kernel<Law, true, First>(T, k_prev, h, k) : stage_kernel<Law, false, First>(T, k_prev, h, k);
   };
 
   sample(0);
@@ -467,7 +590,11 @@ std::vector<FleetResult> fly_fleet(std::span<const Scenario> runs, const FleetOp
       if (items[k].size() == 1 && !fleet_scalar_reason(runs[lanes[0]]).empty())
         out[lanes[0]] = fly_scalar(runs[lanes[0]], options);
       else
-        fly_tile(runs, lanes, options, out);
+        switch (runs[lanes[0]].sim.law) {
+          case LawKind::VnhcLevel: fly_tile<TileLaw::VnhcLevel>(runs, lanes, options, out); break;
+          case LawKind::LeeSe3: fly_tile<TileLaw::LeeSe3>(runs, lanes, options, out); break;
+          default: fly_tile<TileLaw::Vnhc>(runs, lanes, options, out); break;
+        }
       if (options.on_done) options.on_done(lanes);
     }
   };

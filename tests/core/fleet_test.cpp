@@ -39,12 +39,20 @@ Scenario random_vehicle(LawKind law, std::mt19937_64& rng) {
   o.vertical_speed = 3 * u(rng) * u(rng);
   o.yaw_offset_deg = 120 * (u(rng) - 0.5) * u(rng);
   o.altitude_offset = 0.4 * (u(rng) - 0.5);
+  if (law == LawKind::LeeSe3 && u(rng) < 0.3) {  // lee-se3 recovers from the kicks above: harder ones
+    o.vertical_speed = 4 + 8 * u(rng);
+    o.yaw_offset_deg = 120 + 60 * u(rng);
+  }
   s.initial = o;
   s.gains.k_z = 8 * u(rng);
   s.gains.k_yaw = 8 * u(rng);
   s.gains.k_pitch = 8 * u(rng);
   s.gains.k_roll = 1 + 8 * u(rng);
   s.gains.lambda_roll = 1 + 8 * u(rng);
+  s.gains.k_position = 1 + 7 * u(rng);
+  s.gains.k_velocity = 2 + 6 * u(rng);
+  s.gains.k_attitude = 16 + 84 * u(rng);
+  s.gains.k_rate = 8 + 12 * u(rng);
   s.disturbance.wind = Vec3(0.4 * (u(rng) - 0.5), 0.4 * (u(rng) - 0.5), 0.2 * (u(rng) - 0.5));
   if (u(rng) < 0.3) s.disturbance.gust_amplitude = Vec3(0.2 * u(rng), 0, 0.1 * u(rng));
   if (u(rng) < 0.3) s.law_model.mass = s.vehicle.mass * (0.9 + 0.2 * u(rng));
@@ -103,10 +111,19 @@ TEST(Fleet, TiledLawsMatchTheScalarPathIncludingVehiclesThatExit) {
   std::mt19937_64 rng(20261221);
   std::vector<Scenario> runs;
   // 70 of each: a full tile, and one of 6 (the rest of its lanes padding).
-  for (LawKind law : {LawKind::Vnhc, LawKind::VnhcLevel})
+  for (LawKind law : {LawKind::Vnhc, LawKind::VnhcLevel, LawKind::LeeSe3})
     for (int i = 0; i < 70; ++i) runs.push_back(random_vehicle(law, rng));
   const Tally t = expect_fleet_matches_scalar(runs);
-  EXPECT_EQ(t.tiled, 140);
+  EXPECT_EQ(t.tiled, 210);
+  for (LawKind law : {LawKind::Vnhc, LawKind::VnhcLevel, LawKind::LeeSe3}) {
+    std::vector<Scenario> one;
+    for (const Scenario& s : runs)
+      if (s.sim.law == law) one.push_back(s);
+    int exited = 0;
+    for (const FleetResult& r : fly_fleet(one)) exited += !r.summary.stayed_regular;
+    EXPECT_GE(exited, 3) << law_name(law) << ": too few exits to test freezing";
+    std::printf("%s: %d of %zu exited\n", std::string(law_name(law)).c_str(), exited, one.size());
+  }
   // The test means something only if both kinds of vehicle are in it.
   EXPECT_GE(t.exited, 5);
   EXPECT_GE(t.stayed, 5);
@@ -117,7 +134,7 @@ TEST(Fleet, EveryOtherLawFliesTheScalarPathAndSaysWhy) {
   std::mt19937_64 rng(7);
   std::vector<Scenario> runs;
   for (LawKind law : kAllLaws) {
-    if (law == LawKind::Vnhc || law == LawKind::VnhcLevel) continue;
+    if (law == LawKind::Vnhc || law == LawKind::VnhcLevel || law == LawKind::LeeSe3) continue;
     for (int i = 0; i < 3; ++i) {
       Scenario s = random_vehicle(law, rng);
       s.sim.duration = 2.0;
