@@ -275,8 +275,30 @@ TEST(Runner, StopsAtTheRegularSetBoundaryAndResetRecovers) {
   const Sample s = newest(r);
   EXPECT_TRUE(s.regularity & kRhoLow);
   EXPECT_TRUE(std::isfinite(s.u.f));
+  // Read in order from here: in batch the sim flies far ahead of this thread, and the paper's law
+  // leaves the regular set again some seconds into the orbit, so the newest sample is the wrong
+  // one to look at (under load it was already irregular again). A lossless cursor loses nothing.
+  SampleRing::Cursor c = r.samples().lossless_cursor();
   ASSERT_TRUE(submit_and_wait(r, {1, ResetScenario{builtin_scenario("orbit")}}).accepted);
-  EXPECT_TRUE(eventually([&] { return newest(r).regular() && r.steps() > 100; }));
+  int starts = 0;  // the ring still holds the first run, from its Start at construction
+  bool recovered = false;
+  std::vector<Sample> out;
+  for (const auto end = std::chrono::steady_clock::now() + 5s; !recovered && std::chrono::steady_clock::now() < end;) {
+    out.clear();
+    r.samples().read(c, out);
+    for (const Sample& x : out) {
+      if (x.kind == SampleKind::Start) ++starts;
+      if (starts == 2 && x.seq > 100) {  // after the reset's Start
+        EXPECT_TRUE(x.regular()) << "step " << x.seq << " after the reset: " << int(x.regularity);
+        recovered = true;
+        break;
+      }
+    }
+    std::this_thread::sleep_for(1ms);
+  }
+  r.samples().release(c);
+  EXPECT_EQ(starts, 2);
+  EXPECT_TRUE(recovered);
 }
 
 // Bug: the real-time factor went negative after a reset and counted paused time.
