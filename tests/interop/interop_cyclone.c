@@ -73,7 +73,12 @@ static int take_states(dds_entity_t reader, const char* vehicle, unsigned long l
     const sightline_VehicleState* s = samples[i];
     if (strcmp(s->vehicle_id, vehicle) != 0) continue;
     if (check) {
-      if (*last_seq != (unsigned long long)-1) CHECK(s->seq > *last_seq, "seq %llu after %llu", (unsigned long long)s->seq, *last_seq);
+      /* An Update repeats the state (and seq) before it: the bridge sends one to a reader whose
+       * match it hears while the stream is quiet, as under load. Steps strictly increase. */
+      const int update = s->kind == sightline_SAMPLE_UPDATE;
+      if (*last_seq != (unsigned long long)-1)
+        CHECK(update ? s->seq >= *last_seq : s->seq > *last_seq, "seq %llu after %llu%s",
+              (unsigned long long)s->seq, *last_seq, update ? " (an update)" : "");
       check_state(s);
     }
     *last_seq = s->seq;
