@@ -28,10 +28,12 @@ namespace {
 
 // --- the tiled path ---------------------------------------------------------------------------
 // A tile is a structure of arrays. Each kernel below is one loop over its lanes whose body is the
-// scalar path's arithmetic for one vehicle, operation for operation and in Eigen's order
+// scalar path's arithmetic for one vehicle: straight-line code that GCC vectorises across
+// vehicles. For vnhc and vnhc-level it is operation for operation and in Eigen's order
 // (Simulation, rk4_step, vnhc_closed_form, vnhc_level_closed_form, evaluate_metrics,
-// Disturbance::at): straight-line code that GCC vectorises across vehicles, so each lane rounds
-// exactly as the scalar path does. Lanes past a tile's vehicles repeat its last one, ignored.
+// Disturbance::at), so each lane rounds exactly as the scalar path does; lee-se3's products are
+// summed in an order of their own (within 1e-14 of lee_se3()). Lanes past a tile's vehicles
+// repeat its last one and are ignored.
 
 constexpr std::size_t L = kFleetTile;
 using Lane = std::array<double, L>;

@@ -1,8 +1,8 @@
 // Many independent vehicles flown together: what sightline-sweep runs. Each vehicle has its own
-// scenario. Those whose law has a closed form (vnhc, vnhc-level) on ideal rotors, seeing the true
-// state, fly in tiles of kFleetTile lanes that share the law, dt, duration and regularity limits:
+// scenario. Those whose law has a closed form (vnhc, vnhc-level, lee-se3) on ideal rotors, seeing
+// the true state, fly in tiles of kFleetTile lanes that share the law, dt, duration and limits:
 // structure of arrays, the closed-loop RK4 step written once over a tile so the compiler
-// vectorises it across vehicles, a tile small enough to stay in L1. Every other vehicle flies the
+// vectorises it across vehicles, a stage over a tile small enough for L1. Every other vehicle flies the
 // scalar Simulation. Either way a vehicle's summary is SummaryAccumulator's, as sightline-compare
 // computes it, and its trajectory is the scalar path's to round-off (tests/core/fleet_test.cpp).
 #pragma once
@@ -18,8 +18,8 @@
 
 namespace sightline {
 
-// Lanes per tile: ~90 arrays of doubles (state, four stages, parameters) x 64 lanes ~ 46 KB, the
-// working set of one step, which a core's L1 and L2 hold.
+// Lanes per tile: ~120 arrays of doubles (state, four stages, parameters, metrics) x 64 lanes
+// ~ 60 KB, the working set of one step; a stage's part of it stays in L1.
 inline constexpr std::size_t kFleetTile = 64;
 
 // "" if `s` flies on the tiled path, else why not (the law, the rotors, the estimate, a hold).
