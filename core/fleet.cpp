@@ -15,9 +15,12 @@
 
 namespace sightline {
 
+bool tiled_law(LawKind law) {
+  return law == LawKind::Vnhc || law == LawKind::VnhcLevel || law == LawKind::VnhcAttract || law == LawKind::LeeSe3;
+}
+
 std::string fleet_scalar_reason(const Scenario& s) {
-  if (s.sim.law != LawKind::Vnhc && s.sim.law != LawKind::VnhcLevel && s.sim.law != LawKind::LeeSe3)
-    return std::string(law_name(s.sim.law)) + " has no closed form written over a tile";
+  if (!tiled_law(s.sim.law)) return std::string(law_name(s.sim.law)) + " has no closed form written over a tile";
   if (s.actuators.model != ActuatorModel::Ideal) return "the rotors are not ideal";
   if (s.estimate.active()) return "the law sees an estimate, not the true state";
   if (s.sim.control_period > 0) return "the input is held (sim.control_period)";
@@ -55,6 +58,7 @@ struct TileParams {
   Lane law_mass, law_j1, law_j2, law_j3;   // law_vehicle(): what the law believes
   Lane tx, ty, tz, altitude;               // the task
   Lane k_z, k_yaw, k_pitch, k_roll, lambda_roll;
+  Lane lambda_z, lambda_yaw, lambda_pitch;          // vnhc-attract (with lambda_roll)
   Lane k_position, k_velocity, k_attitude, k_rate;  // lee-se3
   Lane ref_radius, ref_phase, ref_rate;              // lee-se3's orbit (orbit_reference_through)
   Lane wind_x, wind_y, wind_z, gust_x, gust_y, gust_z, gust_period;
@@ -62,7 +66,7 @@ struct TileParams {
 };
 
 // The law a tile flies (one per tile).
-enum class TileLaw { Vnhc, VnhcLevel, LeeSe3 };
+enum class TileLaw { Vnhc, VnhcLevel, VnhcAttract, LeeSe3 };
 
 // lee-se3's reference angle at a stage: cos and sin of phase + rate t, per lane (libm, outside
 // the vector loops, as the scalar path calls it).
@@ -240,11 +244,98 @@ struct Jet3 {
   return u;
 }
 
+// A value and its derivative along the drift (the vector field with zero inputs): forward-mode
+// differentiation with one tangent, in plain doubles so a loop of them vectorises.
+struct Dual {
+  double v, d;
+};
+inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
+inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
+inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
+inline Dual operator*(double k, Dual a) { return {k * a.v, k * a.d}; }
+inline Dual inverse(Dual a) {
+  const double i = 1.0 / a.v;
+  return {i, -a.d * i * i};
+}
+inline Dual sqrt(Dual a) {
+  const double r = std::sqrt(a.v);
+  return {r, a.d / (2.0 * r)};
+}
+inline Dual dot3(Dual a0, Dual a1, Dual a2, Dual b0, Dual b1, Dual b2) { return a0 * b0 + a1 * b1 + a2 * b2; }
+
+// vnhc_attract (AttractivePointingTask with the generic solver), solved in closed form. Its
+// residuals mu = y' + lambda y are linear in v and Omega, so A's columns are their gradients
+// along the input directions (b3/m for thrust, e_i/J_i for tau_i); in natural units (f/m,
+// tau_i/J_i), with c_i = b_i . p_hat and s_i = e3 . b_i, rows (z, yaw, pitch, roll):
+//   S = [[s3, 0, 0, 0], [-c2 c3/rho, c3, 0, -c1], [-(1 - c3^2)/rho, c2, -c1, 0], [0, s3, 0, -s1]]
+// G = mu' along the drift comes from forward-mode differentiation of mu. S z = -G - k mu is
+// solved by substitution (z0 from row z; z1, z3 from rows yaw and roll; z2 from pitch), and the
+// solver's own regularity test (cond_1(S) finite and at most 1/epsilon, else NaN inputs) is kept.
+[[gnu::always_inline]] inline Wrench attract(const One& x, const Rot& R, const TileParams& P, std::size_t l) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double J1 = P.law_j1[l], J2 = P.law_j2[l], J3 = P.law_j3[l];
+  const double w1 = x.wx, w2 = x.wy, w3 = x.wz;
+  // The state with its drift: p' = v, v' = -g e3, R' = R hat(Omega), J Omega' = -Omega x J Omega.
+  const Dual px{x.px, x.vx}, py{x.py, x.vy}, pz{x.pz, x.vz};
+  const Dual vx{x.vx, 0.0}, vy{x.vy, 0.0}, vz{x.vz, -g};
+  // Columns b_i of R and b_i' = R (Omega x e_i): b1' = w3 b2 - w2 b3, b2' = w1 b3 - w3 b1, b3' = w2 b1 - w1 b2.
+  const Dual b1x{R.r00, w3 * R.r01 - w2 * R.r02}, b1y{R.r10, w3 * R.r11 - w2 * R.r12}, b1z{R.r20, w3 * R.r21 - w2 * R.r22};
+  const Dual b2x{R.r01, w1 * R.r02 - w3 * R.r00}, b2y{R.r11, w1 * R.r12 - w3 * R.r10}, b2z{R.r21, w1 * R.r22 - w3 * R.r20};
+  const Dual b3x{R.r02, w2 * R.r00 - w1 * R.r01}, b3y{R.r12, w2 * R.r10 - w1 * R.r11}, b3z{R.r22, w2 * R.r20 - w1 * R.r21};
+  const Dual o1{w1, -(w2 * (J3 * w3) - w3 * (J2 * w2)) / J1};
+  const Dual o2{w2, -(w3 * (J1 * w1) - w1 * (J3 * w3)) / J2};
+  const Dual o3{w3, -(w1 * (J2 * w2) - w2 * (J1 * w1)) / J3};
+
+  const Dual dx = px - Dual{P.tx[l], 0.0}, dy = py - Dual{P.ty[l], 0.0}, dz = pz - Dual{P.tz[l], 0.0};
+  const Dual inv_rho = inverse(sqrt(dot3(dx, dy, dz, dx, dy, dz)));
+  const Dual hx = dx * inv_rho, hy = dy * inv_rho, hz = dz * inv_rho;  // p_hat
+  const Dual hv = dot3(hx, hy, hz, vx, vy, vz);
+  const Dual hdx = (vx - hx * hv) * inv_rho, hdy = (vy - hy * hv) * inv_rho, hdz = (vz - hz * hv) * inv_rho;
+  const Dual c1 = dot3(b1x, b1y, b1z, hx, hy, hz), c2 = dot3(b2x, b2y, b2z, hx, hy, hz);
+  const Dual c3 = dot3(b3x, b3y, b3z, hx, hy, hz);
+  const Dual mu_z = vz + P.lambda_z[l] * (pz - Dual{P.altitude[l], 0.0});
+  const Dual mu_yaw = (o1 * c3 - o3 * c1) + dot3(b2x, b2y, b2z, hdx, hdy, hdz) + P.lambda_yaw[l] * c2;
+  const Dual mu_pitch = (o1 * c2 - o2 * c1) - dot3(b3x, b3y, b3z, hdx, hdy, hdz) - P.lambda_pitch[l] * c3;
+  const Dual mu_roll = (o1 * b3z - o3 * b1z) + P.lambda_roll[l] * b2z;
+
+  // S in natural units and its inverse by the same substitution, for cond_1(S).
+  const double C1 = c1.v, C2 = c2.v, C3 = c3.v, s1 = R.r20, s3 = R.r22, ir = inv_rho.v;
+  const double alpha = C2 * C3 * ir, beta = (1.0 - C3 * C3) * ir;  // -S(1,0), -S(2,0)
+  const double i3 = 1.0 / s3, iD = 1.0 / (C1 * s3 - C3 * s1), i1 = 1.0 / C1;
+  // max(a, b) in arithmetic: a select feeding a product stops GCC 12 vectorising the loop. It
+  // rounds, but only decides cond against 1/epsilon; NaN and inf propagate to an unsolvable S.
+  const auto max2 = [](double a, double b) { return 0.5 * ((a + b) + std::abs(a - b)); };
+  const auto max4 = [&](double a, double b, double c, double d) { return max2(max2(a, b), max2(c, d)); };
+  const double norm_s = max4(std::abs(s3) + std::abs(alpha) + std::abs(beta), std::abs(C3) + std::abs(C2) + std::abs(s3),
+                             std::abs(C1), std::abs(C1) + std::abs(s1));
+  // Columns of S^-1: S^-1 e_j.
+  const double e0z1 = -s1 * alpha * i3 * iD, e0z3 = -s3 * alpha * i3 * iD, e0z2 = (C2 * e0z1 - beta * i3) * i1;
+  const double e1z1 = -s1 * iD, e1z3 = -s3 * iD, e1z2 = C2 * e1z1 * i1;
+  const double e3z1 = C1 * iD, e3z3 = C3 * iD, e3z2 = C2 * e3z1 * i1;
+  const double norm_inv = max4(std::abs(i3) + std::abs(e0z1) + std::abs(e0z2) + std::abs(e0z3),
+                               std::abs(e1z1) + std::abs(e1z2) + std::abs(e1z3), std::abs(i1),
+                               std::abs(e3z1) + std::abs(e3z2) + std::abs(e3z3));
+  // 0 if cond <= 1/epsilon, else NaN (cond NaN or inf too): added to each input, as a branch-free
+  // form of the solver's NaN inputs on an unsolvable S.
+  const double unsolvable = 0.0 * std::sqrt(1.0 / DBL_EPSILON - norm_s * norm_inv);
+
+  // S z = r, r = -G - k mu
+  const double r0 = -mu_z.d - P.k_z[l] * mu_z.v, r1 = -mu_yaw.d - P.k_yaw[l] * mu_yaw.v;
+  const double r2 = -mu_pitch.d - P.k_pitch[l] * mu_pitch.v, r3 = -mu_roll.d - P.k_roll[l] * mu_roll.v;
+  const double z0 = r0 * i3;
+  const double a = r1 + alpha * z0, c = r2 + beta * z0;
+  const double z1 = (C1 * r3 - s1 * a) * iD, z3 = (C3 * r3 - s3 * a) * iD;
+  const double z2 = (C2 * z1 - c) * i1;
+  return {m * z0 + unsolvable, J1 * z1 + unsolvable, J2 * z2 + unsolvable, J3 * z3 + unsolvable};
+}
+
 template <TileLaw Law>
 [[gnu::always_inline]] inline Wrench law(const One& x, const Rot& R, const TileParams& P, const TileTrig& trig,
                                          std::size_t l) {
   if constexpr (Law == TileLaw::LeeSe3)
     return lee(x, R, P, l, trig.c[l], trig.s[l]);
+  else if constexpr (Law == TileLaw::VnhcAttract)
+    return attract(x, R, P, l);
   else
     return vnhc<Law == TileLaw::VnhcLevel>(x, R, P, l);
 }
@@ -446,6 +537,7 @@ void set_params(TileParams& P, std::size_t l, const Scenario& s) {
   P.altitude[l] = s.task.altitude;
   P.k_z[l] = s.gains.k_z, P.k_yaw[l] = s.gains.k_yaw, P.k_pitch[l] = s.gains.k_pitch;
   P.k_roll[l] = s.gains.k_roll, P.lambda_roll[l] = s.gains.lambda_roll;
+  P.lambda_z[l] = s.gains.lambda_z, P.lambda_yaw[l] = s.gains.lambda_yaw, P.lambda_pitch[l] = s.gains.lambda_pitch;
   P.k_position[l] = s.gains.k_position, P.k_velocity[l] = s.gains.k_velocity;
   P.k_attitude[l] = s.gains.k_attitude, P.k_rate[l] = s.gains.k_rate;
   const OrbitReference ref = orbit_reference_through(initial_state(s), s.task);  // as Simulation::reset
@@ -595,6 +687,7 @@ std::vector<FleetResult> fly_fleet(std::span<const Scenario> runs, const FleetOp
         switch (runs[lanes[0]].sim.law) {
           case LawKind::VnhcLevel: fly_tile<TileLaw::VnhcLevel>(runs, lanes, options, out); break;
           case LawKind::LeeSe3: fly_tile<TileLaw::LeeSe3>(runs, lanes, options, out); break;
+          case LawKind::VnhcAttract: fly_tile<TileLaw::VnhcAttract>(runs, lanes, options, out); break;
           default: fly_tile<TileLaw::Vnhc>(runs, lanes, options, out); break;
         }
       if (options.on_done) options.on_done(lanes);

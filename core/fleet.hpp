@@ -1,5 +1,5 @@
 // Many independent vehicles flown together: what sightline-sweep runs. Each vehicle has its own
-// scenario. Those whose law has a closed form (vnhc, vnhc-level, lee-se3) on ideal rotors, seeing
+// scenario. Those whose law has a closed form (vnhc, vnhc-level, vnhc-attract, lee-se3) on ideal rotors, seeing
 // the true state, fly in tiles of kFleetTile lanes that share the law, dt, duration and limits:
 // structure of arrays, the closed-loop RK4 step written once over a tile so the compiler
 // vectorises it across vehicles, a stage over a tile small enough for L1. Every other vehicle flies the
@@ -21,6 +21,9 @@ namespace sightline {
 // Lanes per tile: ~120 arrays of doubles (state, four stages, parameters, metrics) x 64 lanes
 // ~ 60 KB, the working set of one step; a stage's part of it stays in L1.
 inline constexpr std::size_t kFleetTile = 64;
+
+// The laws written over a tile: vnhc, vnhc-level, vnhc-attract, lee-se3.
+bool tiled_law(LawKind law);
 
 // "" if `s` flies on the tiled path, else why not (the law, the rotors, the estimate, a hold).
 std::string fleet_scalar_reason(const Scenario& s);

@@ -2,8 +2,10 @@
 // summarize_scenario's Simulation ends, with the same figures, to 1e-12 relative over 10 s.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <random>
 #include <vector>
 
@@ -49,6 +51,9 @@ Scenario random_vehicle(LawKind law, std::mt19937_64& rng) {
   s.gains.k_pitch = 8 * u(rng);
   s.gains.k_roll = 1 + 8 * u(rng);
   s.gains.lambda_roll = 1 + 8 * u(rng);
+  s.gains.lambda_z = 0.2 + 4 * u(rng);
+  s.gains.lambda_yaw = 0.2 + 4 * u(rng);
+  s.gains.lambda_pitch = 0.2 + 4 * u(rng);
   s.gains.k_position = 1 + 7 * u(rng);
   s.gains.k_velocity = 2 + 6 * u(rng);
   s.gains.k_attitude = 16 + 84 * u(rng);
@@ -61,6 +66,8 @@ Scenario random_vehicle(LawKind law, std::mt19937_64& rng) {
   return s;
 }
 
+constexpr std::array kTiledLaws{LawKind::Vnhc, LawKind::VnhcLevel, LawKind::VnhcAttract, LawKind::LeeSe3};
+
 FleetOptions two_threads() {
   FleetOptions o;
   o.threads = 2;
@@ -69,8 +76,47 @@ FleetOptions two_threads() {
 
 struct Tally {
   int tiled = 0, exited = 0, stayed = 0;
-  double worst = 0;  // the largest relative state difference seen
+  int ill_conditioned = 0;  // vehicles held to their own round-off sensitivity, not 1e-12
+  double worst = 0;         // the largest relative state difference seen
 };
+
+constexpr double kMatch = 1e-12;
+
+// The summary figures compared (the settle time is a sample's time: compared apart).
+std::vector<std::pair<double, double>> figures(const RunSummary& g, const RunSummary& w) {
+  return {{g.duration, w.duration},       {g.max_e_pt, w.max_e_pt},     {g.rms_e_pt, w.rms_e_pt},
+          {g.max_e_z, w.max_e_z},         {g.rms_e_z, w.rms_e_z},       {g.min_abs_s3, w.min_abs_s3},
+          {g.min_radius, w.min_radius},   {g.max_radius, w.max_radius}, {g.peak_thrust, w.peak_thrust},
+          {g.peak_torque, w.peak_torque}, {g.saturated_time, w.saturated_time}};
+}
+double figures_distance(const RunSummary& g, const RunSummary& w) {
+  double d = 0;
+  for (const auto& [a, b] : figures(g, w)) d = std::max(d, relative(a, b));
+  return d;
+}
+
+// How far the scalar path moves from its own end when a setting changes by one ulp: the radius
+// of the start (one rounding of the state) or dt (a rounding in every step). A trajectory that
+// grazes the edge of the regular set amplifies round-off by 1e4 and more over 10 s, so a fleet
+// whose arithmetic differs from the scalar path's in order (vnhc-attract: a closed-form solve
+// where the scalar path differentiates with AutoDiff and inverts A) can be 1e-12 apart from it
+// only by the same chance as the scalar path from itself.
+double round_off_sensitivity(const Scenario& s, const RunSummary& summary, const State& end) {
+  double worst = 0;
+  for (int k = 0; k < 2; ++k) {
+    Scenario p = s;
+    if (k == 0) {
+      OrbitPlacement& o = std::get<OrbitPlacement>(p.initial);
+      o.radius = std::nextafter(o.radius, 2 * o.radius);
+    } else {
+      p.sim.dt = std::nextafter(p.sim.dt, 1.0);
+    }
+    State other;
+    const RunSummary moved = summarize_scenario(p, RunOptions{}, &other);
+    worst = std::max({worst, state_distance(end, other), figures_distance(summary, moved)});
+  }
+  return worst;
+}
 
 Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
   const std::vector<FleetResult> fleet = fly_fleet(runs, two_threads());
@@ -88,14 +134,16 @@ Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
     EXPECT_EQ(g.stayed_regular, want.stayed_regular);
     EXPECT_EQ(g.exit_flags, want.exit_flags);
     EXPECT_EQ(g.left_because, want.left_because);
-    tally.worst = std::max(tally.worst, state_distance(got.final_state, end));
-    EXPECT_LE(state_distance(got.final_state, end), 1e-12);
-    for (const auto& [a, b] : {std::pair{g.duration, want.duration}, {g.max_e_pt, want.max_e_pt},
-                               {g.rms_e_pt, want.rms_e_pt}, {g.max_e_z, want.max_e_z}, {g.rms_e_z, want.rms_e_z},
-                               {g.min_abs_s3, want.min_abs_s3}, {g.min_radius, want.min_radius},
-                               {g.max_radius, want.max_radius}, {g.peak_thrust, want.peak_thrust},
-                               {g.peak_torque, want.peak_torque}, {g.saturated_time, want.saturated_time}})
-      EXPECT_LE(relative(a, b), 1e-12) << a << " vs " << b;
+    const double distance = state_distance(got.final_state, end);
+    tally.worst = std::max(tally.worst, distance);
+    // 1e-12; or, where round-off alone moves the scalar path further, within 10x of that.
+    double tol = kMatch;
+    if (std::max(distance, figures_distance(g, want)) > kMatch) {
+      tol = std::max(kMatch, 10 * round_off_sensitivity(runs[i], want, end));
+      ++tally.ill_conditioned;
+    }
+    EXPECT_LE(distance, tol);
+    for (const auto& [a, b] : figures(g, want)) EXPECT_LE(relative(a, b), tol) << a << " vs " << b;
     // The settle time is a sample's time: equal, or both never.
     EXPECT_EQ(std::isinf(g.settle_time), std::isinf(want.settle_time));
     if (!std::isinf(want.settle_time)) {
@@ -111,11 +159,11 @@ TEST(Fleet, TiledLawsMatchTheScalarPathIncludingVehiclesThatExit) {
   std::mt19937_64 rng(20261221);
   std::vector<Scenario> runs;
   // 70 of each: a full tile, and one of 6 (the rest of its lanes padding).
-  for (LawKind law : {LawKind::Vnhc, LawKind::VnhcLevel, LawKind::LeeSe3})
+  for (LawKind law : kTiledLaws)
     for (int i = 0; i < 70; ++i) runs.push_back(random_vehicle(law, rng));
   const Tally t = expect_fleet_matches_scalar(runs);
-  EXPECT_EQ(t.tiled, 210);
-  for (LawKind law : {LawKind::Vnhc, LawKind::VnhcLevel, LawKind::LeeSe3}) {
+  EXPECT_EQ(t.tiled, 70 * int(kTiledLaws.size()));
+  for (LawKind law : kTiledLaws) {
     std::vector<Scenario> one;
     for (const Scenario& s : runs)
       if (s.sim.law == law) one.push_back(s);
@@ -127,14 +175,18 @@ TEST(Fleet, TiledLawsMatchTheScalarPathIncludingVehiclesThatExit) {
   // The test means something only if both kinds of vehicle are in it.
   EXPECT_GE(t.exited, 5);
   EXPECT_GE(t.stayed, 5);
-  std::printf("fleet vs scalar: %d exited, %d stayed, largest relative difference %.3g\n", t.exited, t.stayed, t.worst);
+  // A systematic difference would put most vehicles past 1e-12 (their own sensitivity is ~1e-14).
+  EXPECT_LE(t.ill_conditioned, int(runs.size()) / 10);
+  std::printf("fleet vs scalar: %d exited, %d stayed, largest relative difference %.3g; %d past 1e-12, each within 10x "
+              "of its own round-off sensitivity\n",
+              t.exited, t.stayed, t.worst, t.ill_conditioned);
 }
 
 TEST(Fleet, EveryOtherLawFliesTheScalarPathAndSaysWhy) {
   std::mt19937_64 rng(7);
   std::vector<Scenario> runs;
   for (LawKind law : kAllLaws) {
-    if (law == LawKind::Vnhc || law == LawKind::VnhcLevel || law == LawKind::LeeSe3) continue;
+    if (tiled_law(law)) continue;
     for (int i = 0; i < 3; ++i) {
       Scenario s = random_vehicle(law, rng);
       s.sim.duration = 2.0;

@@ -432,7 +432,7 @@ TEST(SweepCli, TheDocumentedExampleWritesARowPerRun) {
 TEST(SweepCli, ThreeShardsMergeIntoTheBytesOfOneRun) {
   const fs::path spec = write_spec("shard.yaml",
                                    "base: vertical-kick\nduration: 3\nruns: {random: 20, seed: 3}\naxes:\n"
-                                   "  law: [vnhc, vnhc-level, lee-se3]\n  gains.k_z: {linear: [0, 5, 2]}\n");
+                                   "  law: [vnhc, vnhc-level, vnhc-attract, lee-se3]\n  gains.k_z: {linear: [0, 5, 2]}\n");
   const fs::path one = temp_dir() / "sweep_one", parts = temp_dir() / "sweep_parts";
   ASSERT_EQ(run_sweep(spec.string() + " -q --out " + one.string()).code, 0);
   std::string shards;
