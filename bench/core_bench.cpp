@@ -17,20 +17,30 @@ namespace {
 // vehicle_steps: steps flown per second of wall time. Budgets (issue 18) at N = 1024: vnhc and vnhc-level >= 5e7,
 // vnhc-attract and lee-se3 >= 1e7. The scalar Simulation::step of the same law is
 // BM_SimulationStep_Plain below, in the same run.
-void BM_Fleet(benchmark::State& st) {
-  const LawKind law = kAllLaws[std::size_t(st.range(0))];
-  const std::size_t n = std::size_t(st.range(1));
-  const std::uint64_t steps = (std::uint64_t(1) << 20) / n;
+// What the fleet's vehicles fly on: the paper's ideal vehicle; the Crazyflie's lagging rotors; those
+// and a noisy estimate (BM_RealVehicleStep's four noises and gyro bias, each vehicle its own seed).
+enum class FleetVehicle { Ideal, Rotors, RotorsNoise };
+
+// N vehicles of the vertical kick, each with its own kick and k_z, for `steps` steps.
+std::vector<Scenario> fleet_runs(LawKind law, std::size_t n, std::uint64_t steps, FleetVehicle vehicle) {
   std::vector<Scenario> runs;
   for (std::size_t i = 0; i < n; ++i) {
     Scenario s = builtin_scenario("vertical-kick");
     choose_law(s, law);
+    if (vehicle != FleetVehicle::Ideal) apply_vehicle_preset(s, "crazyflie");
+    if (vehicle == FleetVehicle::RotorsNoise)
+      s.estimate = {.seed = i + 1, .position_noise = 1e-4, .velocity_noise = 1e-4, .attitude_noise = 1e-4,
+                    .rate_noise = 1e-4, .gyro_bias = Vec3(1e-4, 0, 0)};
     s.initial = OrbitPlacement{.vertical_speed = 0.05 + 0.5 * double(i % 97) / 97.0};
     if (law == LawKind::Vnhc || law == LawKind::VnhcGeneric) s.gains.k_z = 1.0 + 5.0 * double(i % 13) / 13.0;
     s.sim.duration = double(steps) * s.sim.dt;
     validate(s);
     runs.push_back(s);
   }
+  return runs;
+}
+
+void fly_fleet_counting(benchmark::State& st, const std::vector<Scenario>& runs) {
   FleetOptions o;
   o.threads = 2;
   double flown = 0;  // steps actually flown: a vehicle that leaves the regular set stops
@@ -39,11 +49,30 @@ void BM_Fleet(benchmark::State& st) {
     for (const FleetResult& x : r) flown += double(x.steps);
   }
   st.counters["vehicle_steps"] = benchmark::Counter(flown, benchmark::Counter::kIsRate);
-  st.SetLabel(std::string(law_name(law)) + (fleet_scalar_reason(runs[0]).empty() ? " tiled" : " scalar"));
+  st.SetLabel(std::string(law_name(runs[0].sim.law)) + (fleet_scalar_reason(runs[0]).empty() ? " tiled" : " scalar"));
+}
+
+void BM_Fleet(benchmark::State& st) {
+  const std::size_t n = std::size_t(st.range(1));
+  fly_fleet_counting(st, fleet_runs(kAllLaws[std::size_t(st.range(0))], n, (std::uint64_t(1) << 20) / n,
+                                    FleetVehicle::Ideal));
 }
 BENCHMARK(BM_Fleet)
     ->ArgsProduct({benchmark::CreateDenseRange(0, 6, 1), {64, 1024, 16384}})
     ->ArgNames({"law", "n"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The same at N = 1024 on the Crazyflie's rotors with motor lag (four speeds more per vehicle,
+// the allocation at every stage), then with the noisy estimate too (noise = 1: a draw per
+// vehicle-step): against BM_Fleet/n:1024, the cost of a real vehicle in a tile.
+void BM_FleetCrazyflie(benchmark::State& st) {
+  fly_fleet_counting(st, fleet_runs(kAllLaws[std::size_t(st.range(0))], 1024, 1024,
+                                    st.range(1) ? FleetVehicle::RotorsNoise : FleetVehicle::Rotors));
+}
+BENCHMARK(BM_FleetCrazyflie)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 6, 1), {0, 1}})
+    ->ArgNames({"law", "noise"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -19,10 +19,12 @@ add_library(sightline_core STATIC
   sweep.cpp
 )
 # The fleet's tile loops call sqrt; without errno to set it is one instruction and they vectorise.
+# The rotor allocation's selects become blends only if GCC may compute both sides, a division
+# among them: -fno-trapping-math (no FP exception is ever enabled; every result rounds as before).
 # lee-se3's loop body holds its jets (9 doubles each) in registers only if GCC may scalarise
 # aggregates that large.
 set_source_files_properties(fleet.cpp PROPERTIES COMPILE_OPTIONS
-  "-fno-math-errno;$<$<CXX_COMPILER_ID:GNU>:--param=sra-max-scalarization-size-Ospeed=512>")
+  "-fno-math-errno;-fno-trapping-math;$<$<CXX_COMPILER_ID:GNU>:--param=sra-max-scalarization-size-Ospeed=512>")
 target_include_directories(sightline_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_core
   PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads

@@ -73,6 +73,8 @@ class RotorSet {
   double speed_of(double thrust) const { return std::sqrt(std::max(thrust, 0.0) / a_.k_thrust); }
   Vec4 speeds_of(const Vec4& thrust) const { return (thrust.cwiseMax(0.0) / a_.k_thrust).cwiseSqrt(); }
   Vec4 thrusts_of(const Vec4& speed) const { return a_.k_thrust * speed.cwiseAbs2(); }
+  const Eigen::Matrix4d& mix() const { return mix_; }      // [f; tau] = mix() T
+  const Eigen::Matrix4d& unmix() const { return unmix_; }  // its inverse
 
  private:
   Actuators a_;

@@ -10,6 +10,8 @@
 #include <thread>
 #include <tuple>
 
+#include "core/actuators.hpp"
+#include "core/estimate.hpp"
 #include "core/lee_se3.hpp"
 #include "core/simulation.hpp"
 
@@ -21,8 +23,8 @@ bool tiled_law(LawKind law) {
 
 std::string fleet_scalar_reason(const Scenario& s) {
   if (!tiled_law(s.sim.law)) return std::string(law_name(s.sim.law)) + " has no closed form written over a tile";
-  if (s.actuators.model != ActuatorModel::Ideal) return "the rotors are not ideal";
-  if (s.estimate.active()) return "the law sees an estimate, not the true state";
+  if (delay_steps(s.estimate, s.sim.dt) > kFleetMaxDelaySteps)
+    return "the estimate's delay is more than " + std::to_string(kFleetMaxDelaySteps) + " steps";
   if (s.sim.control_period > 0) return "the input is held (sim.control_period)";
   return "";
 }
@@ -63,6 +65,33 @@ struct TileParams {
   Lane ref_radius, ref_phase, ref_rate;              // lee-se3's orbit (orbit_reference_through)
   Lane wind_x, wind_y, wind_z, gust_x, gust_y, gust_z, gust_period;
   bool gusts = false;  // any lane's gust amplitude non-zero
+};
+
+// How a tile's rotors deliver the command (one per tile): exactly (Ideal), by RotorSet's
+// allocation at every stage (Rotors), or through motors that lag it (Lagging: four speeds more
+// per vehicle in the RK4 state).
+enum class TileRotors { Ideal, Rotors, Lagging };
+
+// Per vehicle: its RotorSet. mix[r][i]: row r of [f; tau] = mix T; unmix_k[i]: unmix's column k.
+struct TileRotorParams {
+  std::array<std::array<Lane, 4>, 4> mix;
+  std::array<Lane, 4> unmix1, unmix2, unmix3;
+  Lane t_min, t_max, k_thrust, rate;  // rate: 1 / time_constant
+};
+// What a tile's laws see (one per tile): the true state; the state with the step's measurement
+// error (Noisy); or the delayed state, with the error if there is one (Delayed).
+enum class TileSeen { Truth, Noisy, Delayed };
+
+// p, v, Omega and R of every vehicle: the step's measurement error (Noisy: offsets, and the
+// rotation R_seen = R E as E), or what the law sees at a stage (Delayed).
+struct TileKinematic {
+  Lane px, py, pz, vx, vy, vz, wx, wy, wz;
+  Lane r00, r01, r02, r10, r11, r12, r20, r21, r22;
+};
+
+// The four rotor speeds of every vehicle, or their rates.
+struct TileSpeeds {
+  std::array<Lane, 4> w;
 };
 
 // The law a tile flies (one per tile).
@@ -372,6 +401,90 @@ template <bool Gusts>
   d.wz[l] = (u.t3 - (o1 * h2 - o2 * h1)) / J3;
 }
 
+// Four values, one per rotor, in plain doubles (an array indexed in a loop would reach the
+// vectoriser as memory, and its selects as control flow).
+struct Q4 {
+  double a, b, c, d;
+};
+inline Q4 operator+(const Q4& x, const Q4& y) { return {x.a + y.a, x.b + y.b, x.c + y.c, x.d + y.d}; }
+inline Q4 operator*(double k, const Q4& x) { return {x.a * k, x.b * k, x.c * k, x.d * k}; }  // Eigen's vector * scalar
+inline double pick(bool take, double a, double b) { return take ? a : b; }
+inline double max_of(const Q4& x) {  // Eigen's maxCoeff (exact for numbers, whatever the order)
+  const double p = pick(x.a < x.b, x.b, x.a), q = pick(x.c < x.d, x.d, x.c);
+  return pick(p < q, q, p);
+}
+inline double min_of(const Q4& x) {
+  const double p = pick(x.b < x.a, x.b, x.a), q = pick(x.d < x.c, x.d, x.c);
+  return pick(q < p, q, p);
+}
+inline Q4 lane4(const std::array<Lane, 4>& v, std::size_t l) { return {v[0][l], v[1][l], v[2][l], v[3][l]}; }
+
+// RotorSet::allocate, in selects: the tilt torques first (scaled down to fit the thrust range),
+// then the share s of the yaw torque that still fits, then the collective thrust clamped.
+struct Allocation {
+  Q4 thrust;
+  bool saturated;
+};
+[[gnu::always_inline]] inline Allocation allocate(const Wrench& u, const TileRotorParams& P, std::size_t l) {
+  const double range = P.t_max[l] - P.t_min[l];
+  const Q4 u1 = lane4(P.unmix1, l), u2 = lane4(P.unmix2, l), u3 = lane4(P.unmix3, l);
+  Q4 tilt = {u1.a * u.t1 + u2.a * u.t2, u1.b * u.t1 + u2.b * u.t2, u1.c * u.t1 + u2.c * u.t2, u1.d * u.t1 + u2.d * u.t2};
+  const double spread = max_of(tilt) - min_of(tilt);
+  const bool tilt_saturated = spread > range;
+  const Q4 shrunk = (range / spread) * tilt;
+  tilt = {pick(tilt_saturated, shrunk.a, tilt.a), pick(tilt_saturated, shrunk.b, tilt.b),
+          pick(tilt_saturated, shrunk.c, tilt.c), pick(tilt_saturated, shrunk.d, tilt.d)};
+  const Q4 yaw = {u3.a * u.t3, u3.b * u.t3, u3.c * u.t3, u3.d * u.t3};
+  // s = min over the pairs with yaw_i > yaw_j of (range - (tilt_i - tilt_j)) / (yaw_i - yaw_j),
+  // in RotorSet's order of pairs (i, then j).
+  double s = 1.0;
+  const auto fit = [&](double yi, double yj, double ti, double tj) {
+    const double dy = yi - yj, share = (range - (ti - tj)) / dy;
+    s = pick((dy > 0) & (share < s), share, s);
+  };
+  fit(yaw.a, yaw.b, tilt.a, tilt.b), fit(yaw.a, yaw.c, tilt.a, tilt.c), fit(yaw.a, yaw.d, tilt.a, tilt.d);
+  fit(yaw.b, yaw.a, tilt.b, tilt.a), fit(yaw.b, yaw.c, tilt.b, tilt.c), fit(yaw.b, yaw.d, tilt.b, tilt.d);
+  fit(yaw.c, yaw.a, tilt.c, tilt.a), fit(yaw.c, yaw.b, tilt.c, tilt.b), fit(yaw.c, yaw.d, tilt.c, tilt.d);
+  fit(yaw.d, yaw.a, tilt.d, tilt.a), fit(yaw.d, yaw.b, tilt.d, tilt.b), fit(yaw.d, yaw.c, tilt.d, tilt.c);
+  const bool yaw_saturated = s < 1.0;
+  s = pick(s < 0.0, 0.0, s);
+  const Q4 torques = tilt + s * yaw;
+  const double lo = P.t_min[l] - min_of(torques), hi = P.t_max[l] - max_of(torques);
+  const double wanted = 0.25 * u.f;
+  const double collective = pick(wanted < lo, lo, pick(wanted > hi, hi, wanted));
+  const Q4 all{collective, collective, collective, collective};
+  return {torques + all, bool(tilt_saturated | yaw_saturated | (wanted < lo) | (wanted > hi))};
+}
+
+// RotorSet::wrench: [f; tau] = mix T, summed as Eigen's 4 x 4 product does.
+[[gnu::always_inline]] inline Wrench rotor_wrench(const Q4& t, const TileRotorParams& P, std::size_t l) {
+  const auto row = [&](int r) {
+    return ((P.mix[r][0][l] * t.a + P.mix[r][1][l] * t.b) + P.mix[r][2][l] * t.c) + P.mix[r][3][l] * t.d;
+  };
+  return {row(0), row(1), row(2), row(3)};
+}
+
+// What the airframe feels of command u at a stage whose rotor speeds are `speed` (Lagging), and
+// the speeds' rates into w_dot: Simulation::integrate's deliver.
+template <TileRotors Rotors>
+[[gnu::always_inline]] inline Wrench deliver(const Wrench& u, const TileRotorParams& P, const Q4& speed, Q4& w_dot,
+                                             std::size_t l) {
+  if constexpr (Rotors == TileRotors::Ideal) {
+    return u;
+  } else if constexpr (Rotors == TileRotors::Rotors) {
+    return rotor_wrench(allocate(u, P, l).thrust, P, l);
+  } else {
+    const Q4 t = allocate(u, P, l).thrust;
+    const double k = P.k_thrust[l], rate = P.rate[l];
+    const auto rate_of = [&](double thrust, double w) {  // speeds_of, then the lag
+      return rate * (std::sqrt(pick(thrust < 0.0, 0.0, thrust) / k) - w);
+    };
+    w_dot = {rate_of(t.a, speed.a), rate_of(t.b, speed.b), rate_of(t.c, speed.c), rate_of(t.d, speed.d)};
+    const Q4 felt{k * (speed.a * speed.a), k * (speed.b * speed.b), k * (speed.c * speed.c), k * (speed.d * speed.d)};
+    return rotor_wrench(felt, P, l);
+  }
+}
+
 inline bool finite(double v) { return std::abs(v) <= DBL_MAX; }  // false for inf and NaN; vectorises
 
 // The working set of one tile (heap: too large for a thread's stack to hold comfortably).
@@ -384,6 +497,11 @@ struct Tile {
   Lane gust_sin{};
   TileTrig trig{};  // lee-se3's reference angle at the stage (or sample) being computed
   Lane commit{};  // 1: the lane takes y as its new state
+  Lane saturated{};  // 1: the sample's command did not fit the rotors
+  TileRotorParams rotors;
+  TileSpeeds w, w_y, wk1, wk2, wk3, wk4;  // the speeds, as x, y, k1..k4 (Lagging)
+  TileKinematic error;                    // Noisy
+  std::array<TileKinematic, 3> seen;      // Delayed: at the step's start, middle and end
   std::array<std::uint32_t, L> flags{};
 };
 
@@ -403,15 +521,63 @@ struct Tile {
 #define SIGHTLINE_IVDEP
 #endif
 
+// What the law sees of stage state (y, R) at stage point `point` (0, 1, 2: the step's start,
+// middle, end): Simulation::seen_at.
+struct Seen {
+  One x;  // p, v and Omega (q unused)
+  Rot R;
+};
+template <TileSeen S>
+[[gnu::always_inline]] inline Seen seen_by_law(const Tile& T, int point, const One& y, const Rot& R, std::size_t l) {
+  static_assert(S != TileSeen::Truth, "the truth is (y, R) itself: no copy (an aggregate copy stops vectorising)");
+  if constexpr (S == TileSeen::Noisy) {
+    const TileKinematic& e = T.error;
+    // (R E)(i, j) as Eigen's 3 x 3 product sums it: rows 0 and 1 in a packet, left to right; row 2
+    // on its own, the last two terms first.
+    const auto row01 = [&](double a0, double a1, double a2, const Lane& b0, const Lane& b1, const Lane& b2) {
+      return (a0 * b0[l] + a1 * b1[l]) + a2 * b2[l];
+    };
+    const auto row2 = [&](double a0, double a1, double a2, const Lane& b0, const Lane& b1, const Lane& b2) {
+      return a0 * b0[l] + (a1 * b1[l] + a2 * b2[l]);
+    };
+    Seen s;  // member by member: an aggregate copy would keep the loop from vectorising
+    s.x.px = y.px + e.px[l], s.x.py = y.py + e.py[l], s.x.pz = y.pz + e.pz[l];
+    s.x.vx = y.vx + e.vx[l], s.x.vy = y.vy + e.vy[l], s.x.vz = y.vz + e.vz[l];
+    s.x.qw = y.qw, s.x.qx = y.qx, s.x.qy = y.qy, s.x.qz = y.qz;
+    s.x.wx = y.wx + e.wx[l], s.x.wy = y.wy + e.wy[l], s.x.wz = y.wz + e.wz[l];
+    s.R = {row01(R.r00, R.r01, R.r02, e.r00, e.r10, e.r20), row01(R.r00, R.r01, R.r02, e.r01, e.r11, e.r21),
+           row01(R.r00, R.r01, R.r02, e.r02, e.r12, e.r22), row01(R.r10, R.r11, R.r12, e.r00, e.r10, e.r20),
+           row01(R.r10, R.r11, R.r12, e.r01, e.r11, e.r21), row01(R.r10, R.r11, R.r12, e.r02, e.r12, e.r22),
+           row2(R.r20, R.r21, R.r22, e.r00, e.r10, e.r20),  row2(R.r20, R.r21, R.r22, e.r01, e.r11, e.r21),
+           row2(R.r20, R.r21, R.r22, e.r02, e.r12, e.r22)};
+    return s;
+  } else {
+    const TileKinematic& k = T.seen[std::size_t(point)];
+    Seen s;
+    s.x.px = k.px[l], s.x.py = k.py[l], s.x.pz = k.pz[l], s.x.vx = k.vx[l], s.x.vy = k.vy[l], s.x.vz = k.vz[l];
+    s.x.qw = y.qw, s.x.qx = y.qx, s.x.qy = y.qy, s.x.qz = y.qz;
+    s.x.wx = k.wx[l], s.x.wy = k.wy[l], s.x.wz = k.wz[l];
+    s.R = {k.r00[l], k.r01[l], k.r02[l], k.r10[l], k.r11[l], k.r12[l], k.r20[l], k.r21[l], k.r22[l]};
+    return s;
+  }
+}
+
 // The sample at the current state: the law's inputs (stage 1 of the next step) and the metrics.
-template <TileLaw Law>
+template <TileLaw Law, TileRotors Rotors, TileSeen S>
 SIGHTLINE_FLEET_KERNEL void sample_kernel(Tile& T) {
 SIGHTLINE_IVDEP
   for (std::size_t l = 0; l < L; ++l) {
     const One x = lane(T.x, l);
     const Rot R = rotation(x);
-    const Wrench u = law<Law>(x, R, T.P, T.trig, l);
+    Wrench u;
+    if constexpr (S == TileSeen::Truth) {
+      u = law<Law>(x, R, T.P, T.trig, l);
+    } else {
+      const Seen seen = seen_by_law<S>(T, 0, x, R, l);
+      u = law<Law>(seen.x, seen.R, T.P, T.trig, l);
+    }
     T.u_now.f[l] = u.f, T.u_now.t1[l] = u.t1, T.u_now.t2[l] = u.t2, T.u_now.t3[l] = u.t3;
+    if constexpr (Rotors != TileRotors::Ideal) T.saturated[l] = allocate(u, T.rotors, l).saturated ? 1.0 : 0.0;
     // evaluate_metrics
     const double dx = x.px - T.P.tx[l], dy = x.py - T.P.ty[l], dz = x.pz - T.P.tz[l];
     const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -435,15 +601,46 @@ SIGHTLINE_IVDEP
 
 // One RK4 stage: its state x + h k_prev (or x itself, First), its inputs (the sample's, First,
 // or the law's) and the derivative into k.
-template <TileLaw Law, bool Gusts, bool First>
-SIGHTLINE_FLEET_KERNEL void stage_kernel(Tile& T, const TileDerivative& k_prev, double h, TileDerivative& k) {
+template <TileLaw Law, TileRotors Rotors, TileSeen S, bool Gusts, bool First>
+SIGHTLINE_FLEET_KERNEL void stage_kernel(Tile& T, const TileDerivative& k_prev, const TileSpeeds& wk_prev, double h,
+                                         int point, TileDerivative& k, TileSpeeds& wk) {
 SIGHTLINE_IVDEP
   for (std::size_t l = 0; l < L; ++l) {
     const One y = First ? lane(T.x, l) : advanced(T.x, k_prev, h, l);
     const Rot R = rotation(y);
-    const Wrench u = First ? Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]}
-                           : law<Law>(y, R, T.P, T.trig, l);
-    derivative<Gusts>(y, R, u, T.P, T.gust_sin, l, k);
+    Wrench u;
+    if constexpr (First) {
+      u = Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]};
+    } else if constexpr (S == TileSeen::Truth) {
+      u = law<Law>(y, R, T.P, T.trig, l);
+    } else {
+      const Seen seen = seen_by_law<S>(T, point, y, R, l);
+      u = law<Law>(seen.x, seen.R, T.P, T.trig, l);
+    }
+    Q4 speed{}, w_dot{};
+    if constexpr (Rotors == TileRotors::Lagging) {
+      const Q4 w = lane4(T.w.w, l);
+      speed = First ? w : w + h * lane4(wk_prev.w, l);
+    }
+    derivative<Gusts>(y, R, deliver<Rotors>(u, T.rotors, speed, w_dot, l), T.P, T.gust_sin, l, k);
+    if constexpr (Rotors == TileRotors::Lagging)
+      wk.w[0][l] = w_dot.a, wk.w[1][l] = w_dot.b, wk.w[2][l] = w_dot.c, wk.w[3][l] = w_dot.d;
+  }
+}
+
+// The rotor speeds' end of step (Lagging): w + dt/6 (k1 + 2 k2 + 2 k3 + k4); a lane whose speeds
+// are not finite does not commit.
+SIGHTLINE_FLEET_KERNEL void speeds_end_kernel(Tile& T, double dt) {
+  const double h = dt / 6.0;
+SIGHTLINE_IVDEP
+  for (std::size_t l = 0; l < L; ++l) {
+    double zero = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const double w = T.w.w[i][l] + h * (T.wk1.w[i][l] + 2 * T.wk2.w[i][l] + 2 * T.wk3.w[i][l] + T.wk4.w[i][l]);
+      T.w_y.w[i][l] = w;
+      zero += w * 0.0;
+    }
+    T.commit[l] = zero == 0.0 ? T.commit[l] : 0.0;
   }
 }
 
@@ -474,7 +671,7 @@ SIGHTLINE_IVDEP
     // Finite iff every component times zero is zero (inf and NaN give NaN): no branch.
     const double zero = (y.px * 0.0 + y.py * 0.0 + y.pz * 0.0) + (y.vx * 0.0 + y.vy * 0.0 + y.vz * 0.0) +
                         (y.qw * 0.0 + y.qx * 0.0 + y.qy * 0.0 + y.qz * 0.0) + (y.wx * 0.0 + y.wy * 0.0 + y.wz * 0.0);
-    const bool ok = zero == 0.0 && q2 != 0.0;
+    const bool ok = zero == 0.0 && q2 > 0.0 && q2 <= DBL_MAX;  // as rk4_step refuses a zero or overflowing q
     const double n = std::sqrt(q2);  // Quaternion::normalize()
     y.qw = y.qw / n, y.qx = y.qx / n, y.qy = y.qy / n, y.qz = y.qz / n;
     put(T.y, l, y);
@@ -490,6 +687,12 @@ SIGHTLINE_FLEET_KERNEL void commit_kernel(Tile& T) {
   one(T.x.px, T.y.px), one(T.x.py, T.y.py), one(T.x.pz, T.y.pz), one(T.x.vx, T.y.vx), one(T.x.vy, T.y.vy);
   one(T.x.vz, T.y.vz), one(T.x.qw, T.y.qw), one(T.x.qx, T.y.qx), one(T.x.qy, T.y.qy), one(T.x.qz, T.y.qz);
   one(T.x.wx, T.y.wx), one(T.x.wy, T.y.wy), one(T.x.wz, T.y.wz);
+}
+
+// The speeds too (Lagging).
+SIGHTLINE_FLEET_KERNEL void commit_speeds_kernel(Tile& T) {
+  for (int i = 0; i < 4; ++i)
+    for (std::size_t l = 0; l < L; ++l) T.w.w[i][l] = T.commit[l] != 0.0 ? T.w_y.w[i][l] : T.w.w[i][l];
 }
 
 // regularity_flags, with Simulation's non-finite input check (integer flags: a loop of their own).
@@ -548,17 +751,73 @@ void set_params(TileParams& P, std::size_t l, const Scenario& s) {
   P.gust_period[l] = d.gust_period;
 }
 
-// Flies the vehicles `lanes` (indices into runs, at most L, sharing law, dt, duration, limits).
-template <TileLaw Law>
+void set_rotors(TileRotorParams& P, std::size_t l, const Scenario& s) {
+  const RotorSet r(s.actuators);
+  for (int row = 0; row < 4; ++row)
+    for (int i = 0; i < 4; ++i) P.mix[row][i][l] = r.mix()(row, i);
+  for (int i = 0; i < 4; ++i)
+    P.unmix1[i][l] = r.unmix()(i, 1), P.unmix2[i][l] = r.unmix()(i, 2), P.unmix3[i][l] = r.unmix()(i, 3);
+  P.t_min[l] = min_rotor_thrust(s.actuators), P.t_max[l] = max_rotor_thrust(s.actuators);
+  P.k_thrust[l] = s.actuators.k_thrust;
+  P.rate[l] = r.lagging() ? 1.0 / s.actuators.time_constant : 0.0;
+}
+
+TileSeen tile_seen(const Scenario& s) {
+  return delay_steps(s.estimate, s.sim.dt) > 0 ? TileSeen::Delayed
+         : s.estimate.noisy()                  ? TileSeen::Noisy
+                                               : TileSeen::Truth;
+}
+
+void store_kinematic(TileKinematic& k, std::size_t l, const Vec3& p, const Vec3& v, const Mat3& R, const Vec3& w) {
+  k.px[l] = p.x(), k.py[l] = p.y(), k.pz[l] = p.z(), k.vx[l] = v.x(), k.vy[l] = v.y(), k.vz[l] = v.z();
+  k.wx[l] = w.x(), k.wy[l] = w.y(), k.wz[l] = w.z();
+  k.r00[l] = R(0, 0), k.r01[l] = R(0, 1), k.r02[l] = R(0, 2), k.r10[l] = R(1, 0), k.r11[l] = R(1, 1);
+  k.r12[l] = R(1, 2), k.r20[l] = R(2, 0), k.r21[l] = R(2, 1), k.r22[l] = R(2, 2);
+}
+
+// What each vehicle's law sees over the step from sample `step`, as Simulation::draw_estimate and
+// seen_at compute it: the step's error, and (Delayed) the delayed states at the step's start,
+// middle and end with the error applied. Scalar: libm and the delay lines, once a step.
+template <TileSeen S>
+void draw_seen(Tile& T, std::span<const EstimateModel> est, std::span<const DelayLine> delay, std::uint64_t step) {
+  if constexpr (S != TileSeen::Truth)
+    for (std::size_t l = 0; l < L; ++l) {
+      const MeasurementError e = est[l].noisy() ? draw_error(est[l], step) : MeasurementError{};
+      const Mat3 E = e.q.toRotationMatrix();
+      if constexpr (S == TileSeen::Noisy) {
+        store_kinematic(T.error, l, e.p, e.v, E, e.omega);
+      } else {
+        for (int i = 0; i < 3; ++i) {
+          KinematicState<double> k = to_kinematic(delay[l].at(0.5 * i));
+          if (est[l].noisy()) k = {k.p + e.p, k.v + e.v, k.R * E, k.omega + e.omega};
+          store_kinematic(T.seen[std::size_t(i)], l, k.p, k.v, k.R, k.omega);
+        }
+      }
+    }
+}
+
+TileRotors tile_rotors(const Scenario& s) {
+  const RotorSet r(s.actuators);
+  return r.ideal() ? TileRotors::Ideal : r.lagging() ? TileRotors::Lagging : TileRotors::Rotors;
+}
+
+// Flies the vehicles `lanes` (indices into runs, at most L, sharing law, rotor kind, dt, duration,
+// limits).
+template <TileLaw Law, TileRotors Rotors, TileSeen S>
 void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
               std::vector<FleetResult>& out) {
   auto t = std::make_unique<Tile>();
   Tile& T = *t;
   const Scenario& first = runs[lanes[0]];
   const std::size_t n = lanes.size();
+  std::vector<EstimateModel> est(S == TileSeen::Truth ? 0 : L);
+  std::vector<DelayLine> delay(S == TileSeen::Delayed ? L : 0);
   for (std::size_t l = 0; l < L; ++l) {
     const Scenario& s = runs[lanes[std::min(l, n - 1)]];  // padding repeats the last vehicle
+    if constexpr (S != TileSeen::Truth) est[l] = s.estimate;
+    if constexpr (S == TileSeen::Delayed) delay[l].reset(initial_state(s), delay_steps(s.estimate, s.sim.dt));
     set_params(T.P, l, s);
+    if constexpr (Rotors != TileRotors::Ideal) set_rotors(T.rotors, l, s);
     store(T.x, l, initial_state(s));
     T.P.gusts = T.P.gusts || !s.disturbance.gust_amplitude.isZero(0);
   }
@@ -584,26 +843,36 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
   // The sample at the current state: its inputs and metrics, added to the summaries.
   const auto sample = [&](std::uint64_t k) {
     trig_at(double(k) * dt);
-    sample_kernel<Law>(T);
+    draw_seen<S>(T, est, delay, k);
+    sample_kernel<Law, Rotors, S>(T);
     regularity(T, lim);
     for (std::size_t l = 0; l < n; ++l) {
       if (!alive[l]) continue;
       acc[l].add(double(k) * dt, lane_metrics(T.m, l), Vec3(T.x.px[l], T.x.py[l], T.x.pz[l]), runs[lanes[l]].task.target,
-                 Inputs{T.u_now.f[l], Vec3(T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l])}, false);
+                 Inputs{T.u_now.f[l], Vec3(T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l])}, T.saturated[l] != 0.0);
     }
   };
   const auto gusts_at = [&](double ts) {
     if (!gusts) return;
     for (std::size_t l = 0; l < L; ++l) T.gust_sin[l] = std::sin(2.0 * std::numbers::pi * ts / T.P.gust_period[l]);
   };
-  // One RK4 stage at x + h k_prev and time ts: its derivative into k.
-  const auto stage = [&]<bool First>(const TileDerivative& k_prev, double h, double ts, TileDerivative& k) {
+  // One RK4 stage at x + h k_prev (speeds w + h wk_prev) and time ts: its derivatives into k, wk.
+  const auto stage = [&]<bool First>(const TileDerivative& k_prev, const TileSpeeds& wk_prev, double h, double ts,
+                                     int point, TileDerivative& k, TileSpeeds& wk) {
     gusts_at(ts);
     if (!First) trig_at(ts);
-    gusts ? stage_kernel<Law, true, First>(T, k_prev, h, k) : stage_kernel<Law, false, First>(T, k_prev, h, k);
+    gusts ? stage_kernel<Law, Rotors, S, true, First>(T, k_prev, wk_prev, h, point, k, wk)
+          : stage_kernel<Law, Rotors, S, false, First>(T, k_prev, wk_prev, h, point, k, wk);
   };
 
   sample(0);
+  if constexpr (Rotors == TileRotors::Lagging)  // Simulation::configure_plant: the first command's speeds
+    for (std::size_t l = 0; l < L; ++l) {
+      const RotorSet r(runs[lanes[std::min(l, n - 1)]].actuators);
+      const Vec4 speed =
+          r.speeds_of(r.allocate(Inputs{T.u_now.f[l], Vec3(T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l])}).thrust);
+      for (int i = 0; i < 4; ++i) T.w.w[i][l] = speed(i);
+    }
   std::size_t running = n;
   bool cancelled = false;
   for (std::uint64_t k = 0; k < total && running > 0; ++k) {
@@ -614,11 +883,12 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
       }
     if (running == 0) break;
     const double t0 = double(k) * dt, h = 0.5 * dt;
-    stage.template operator()<true>(T.k1, 0.0, t0, T.k1);  // at x, with the sample's inputs
-    stage.template operator()<false>(T.k1, h, t0 + h, T.k2);
-    stage.template operator()<false>(T.k2, h, t0 + h, T.k3);
-    stage.template operator()<false>(T.k3, dt, t0 + dt, T.k4);
+    stage.template operator()<true>(T.k1, T.wk1, 0.0, t0, 0, T.k1, T.wk1);  // at x, with the sample's inputs
+    stage.template operator()<false>(T.k1, T.wk1, h, t0 + h, 1, T.k2, T.wk2);
+    stage.template operator()<false>(T.k2, T.wk2, h, t0 + h, 1, T.k3, T.wk3);
+    stage.template operator()<false>(T.k3, T.wk3, dt, t0 + dt, 2, T.k4, T.wk4);
     end_kernel(T, dt);
+    if constexpr (Rotors == TileRotors::Lagging) speeds_end_kernel(T, dt);
     // The vehicles still flying whose step stayed finite take it; the rest keep their state.
     for (std::size_t l = 0; l < n; ++l) {
       if (!alive[l]) {
@@ -630,6 +900,10 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
       }
     }
     commit_kernel(T);
+    if constexpr (Rotors == TileRotors::Lagging) commit_speeds_kernel(T);
+    if constexpr (S == TileSeen::Delayed)  // Simulation::step: the state after a step
+      for (std::size_t l = 0; l < L; ++l)
+        if (T.commit[l] != 0.0) delay[l].push(load(T.x, l));
     sample(k + 1);
     if (o.cancel && (k + 1) % 1024 == 0 && o.cancel->load(std::memory_order_relaxed)) {
       cancelled = true;
@@ -650,6 +924,37 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
   }
 }
 
+template <TileRotors Rotors, TileSeen S>
+void fly_tile_with(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
+                   std::vector<FleetResult>& out) {
+  switch (runs[lanes[0]].sim.law) {
+    case LawKind::VnhcLevel: return fly_tile<TileLaw::VnhcLevel, Rotors, S>(runs, lanes, o, out);
+    case LawKind::LeeSe3: return fly_tile<TileLaw::LeeSe3, Rotors, S>(runs, lanes, o, out);
+    case LawKind::VnhcAttract: return fly_tile<TileLaw::VnhcAttract, Rotors, S>(runs, lanes, o, out);
+    default: return fly_tile<TileLaw::Vnhc, Rotors, S>(runs, lanes, o, out);
+  }
+}
+
+template <TileSeen S>
+void fly_tile_seeing(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
+                     std::vector<FleetResult>& out) {
+  switch (tile_rotors(runs[lanes[0]])) {
+    case TileRotors::Ideal: return fly_tile_with<TileRotors::Ideal, S>(runs, lanes, o, out);
+    case TileRotors::Rotors: return fly_tile_with<TileRotors::Rotors, S>(runs, lanes, o, out);
+    case TileRotors::Lagging: return fly_tile_with<TileRotors::Lagging, S>(runs, lanes, o, out);
+  }
+}
+
+// The tile's law, rotors and estimate as template arguments.
+void fly_tile_of(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
+                 std::vector<FleetResult>& out) {
+  switch (tile_seen(runs[lanes[0]])) {
+    case TileSeen::Truth: return fly_tile_seeing<TileSeen::Truth>(runs, lanes, o, out);
+    case TileSeen::Noisy: return fly_tile_seeing<TileSeen::Noisy>(runs, lanes, o, out);
+    case TileSeen::Delayed: return fly_tile_seeing<TileSeen::Delayed>(runs, lanes, o, out);
+  }
+}
+
 FleetResult fly_scalar(const Scenario& s, const FleetOptions& o) {
   FleetResult r;
   r.summary = summarize_scenario(s, RunOptions{o.settle_threshold, o.cancel}, &r.final_state, &r.steps);
@@ -662,12 +967,13 @@ std::vector<FleetResult> fly_fleet(std::span<const Scenario> runs, const FleetOp
   std::vector<FleetResult> out(runs.size());
   // Work items: tiles of vehicles that share what a tile shares, then every other vehicle alone.
   std::vector<std::vector<std::size_t>> items;
-  using Key = std::tuple<int, double, double, double, double, double>;
+  using Key = std::tuple<int, int, int, double, double, double, double, double>;
   std::map<Key, std::vector<std::size_t>> groups;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Scenario& s = runs[i];
     if (!fleet_scalar_reason(s).empty()) continue;
-    groups[Key{int(s.sim.law), s.sim.dt, s.sim.duration, s.limits.min_abs_s3, s.limits.min_rho, s.limits.max_cond}]
+    groups[Key{int(s.sim.law), int(tile_rotors(s)), int(tile_seen(s)), s.sim.dt, s.sim.duration, s.limits.min_abs_s3, s.limits.min_rho,
+               s.limits.max_cond}]
         .push_back(i);
   }
   for (const auto& [key, members] : groups)
@@ -684,12 +990,7 @@ std::vector<FleetResult> fly_fleet(std::span<const Scenario> runs, const FleetOp
       if (items[k].size() == 1 && !fleet_scalar_reason(runs[lanes[0]]).empty())
         out[lanes[0]] = fly_scalar(runs[lanes[0]], options);
       else
-        switch (runs[lanes[0]].sim.law) {
-          case LawKind::VnhcLevel: fly_tile<TileLaw::VnhcLevel>(runs, lanes, options, out); break;
-          case LawKind::LeeSe3: fly_tile<TileLaw::LeeSe3>(runs, lanes, options, out); break;
-          case LawKind::VnhcAttract: fly_tile<TileLaw::VnhcAttract>(runs, lanes, options, out); break;
-          default: fly_tile<TileLaw::Vnhc>(runs, lanes, options, out); break;
-        }
+        fly_tile_of(runs, lanes, options, out);
       if (options.on_done) options.on_done(lanes);
     }
   };

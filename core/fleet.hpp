@@ -25,6 +25,9 @@ inline constexpr std::size_t kFleetTile = 64;
 // The laws written over a tile: vnhc, vnhc-level, vnhc-attract, lee-se3.
 bool tiled_law(LawKind law);
 
+// A tile keeps each vehicle's delay line (its last states); a longer delay flies the scalar path.
+inline constexpr long kFleetMaxDelaySteps = 1000;
+
 // "" if `s` flies on the tiled path, else why not (the law, the rotors, the estimate, a hold).
 std::string fleet_scalar_reason(const Scenario& s);
 

@@ -5,6 +5,8 @@
 // re-normalised after every step, which keeps R on SO(3) to round-off.
 #pragma once
 
+#include <limits>
+
 #include <cmath>
 
 #include "core/model.hpp"
@@ -73,7 +75,12 @@ bool rk4_step(State& x, Eigen::Matrix<double, N, 1>& z, Eigen::Matrix<double, M,
   State y = advance(x, sum, dt / 6.0);
   const Z zy = z + (dt / 6.0) * (z1 + 2 * z2 + 2 * z3 + z4);
   const W wy = w + (dt / 6.0) * (w1 + 2 * w2 + 2 * w3 + w4);
-  if (!detail::finite(y) || y.q.squaredNorm() == 0.0 || !zy.allFinite() || !wy.allFinite()) return false;
+  // A quaternion whose squared norm is 0 or overflows (components past 1e154) has no direction
+  // left to normalise: normalize() would leave it zero, and R the identity. Refused, like a NaN.
+  const double q2 = y.q.squaredNorm();
+  if (!detail::finite(y) || !(q2 > 0.0 && q2 <= std::numeric_limits<double>::max()) || !zy.allFinite() ||
+      !wy.allFinite())
+    return false;
   y.q.normalize();  // projection back onto the unit sphere, i.e. R back onto SO(3)
   x = y;
   z = zy;

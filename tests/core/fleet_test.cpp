@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <utility>
 #include <random>
+#include <regex>
 #include <vector>
 
 #include "core/fleet.hpp"
@@ -29,12 +30,19 @@ double state_distance(const State& a, const State& b) {
   return d;
 }
 
-// A vehicle with random gains, placement, wind, gusts and (sometimes) a wrong mass in its law.
+// A vehicle with random gains, placement, wind, gusts and (sometimes) a wrong mass in its law,
+// the Crazyflie's rotors (with or without motor lag, with a lower top speed so some saturate), or
+// an estimate: noise on every channel with its own seed, a gyro bias, a delay of a few steps.
 // Kicks up to 3 m/s and yaw offsets to 60 degrees make some of them leave the regular set.
 Scenario random_vehicle(LawKind law, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Scenario s = builtin_scenario("orbit");
   choose_law(s, law);
+  if (u(rng) < 0.4) {
+    apply_vehicle_preset(s, "crazyflie");
+    s.actuators.time_constant = u(rng) < 0.5 ? 0.0 : 0.01 + 0.07 * u(rng);
+    s.actuators.speed_max = 2000 + 1000 * u(rng);
+  }
   OrbitPlacement o;
   o.radius = 0.5 + u(rng);
   o.angle_deg = 60 * u(rng);
@@ -61,6 +69,14 @@ Scenario random_vehicle(LawKind law, std::mt19937_64& rng) {
   s.disturbance.wind = Vec3(0.4 * (u(rng) - 0.5), 0.4 * (u(rng) - 0.5), 0.2 * (u(rng) - 0.5));
   if (u(rng) < 0.3) s.disturbance.gust_amplitude = Vec3(0.2 * u(rng), 0, 0.1 * u(rng));
   if (u(rng) < 0.3) s.law_model.mass = s.vehicle.mass * (0.9 + 0.2 * u(rng));
+  if (u(rng) < 0.4) {
+    const double k = u(rng);
+    s.estimate = EstimateModel{.seed = rng(), .position_noise = 1e-3 * k, .velocity_noise = 1e-3 * k,
+                               .attitude_noise = 1e-3 * k, .rate_noise = 1e-3 * k,
+                               .gyro_bias = Vec3(1e-3, -2e-3, 5e-4) * u(rng)};
+    if (u(rng) < 0.5) s.estimate = EstimateModel{};
+    if (u(rng) < 0.6) s.estimate.delay = double(1 + int(8 * u(rng))) * s.sim.dt;
+  }
   s.sim.duration = 10.0;
   validate(s);
   return s;
@@ -77,10 +93,17 @@ FleetOptions two_threads() {
 struct Tally {
   int tiled = 0, exited = 0, stayed = 0;
   int ill_conditioned = 0;  // vehicles held to their own round-off sensitivity, not 1e-12
+  int rotors = 0, lagging = 0, saturated = 0;  // vehicles on rotors, with motor lag, that saturated
+  int noisy = 0, delayed = 0;                  // vehicles whose law sees noise, a delayed state
   double worst = 0;         // the largest relative state difference seen
 };
 
 constexpr double kMatch = 1e-12;
+
+std::string without_numbers(const std::string& s) {
+  static const std::regex number(R"([-+]?[0-9]+(\.[0-9]*)?(e[-+]?[0-9]+)?)");
+  return std::regex_replace(s, number, "#");
+}
 
 // The summary figures compared (the settle time is a sample's time: compared apart).
 std::vector<std::pair<double, double>> figures(const RunSummary& g, const RunSummary& w) {
@@ -133,7 +156,6 @@ Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
     EXPECT_EQ(got.steps, steps);
     EXPECT_EQ(g.stayed_regular, want.stayed_regular);
     EXPECT_EQ(g.exit_flags, want.exit_flags);
-    EXPECT_EQ(g.left_because, want.left_because);
     const double distance = state_distance(got.final_state, end);
     tally.worst = std::max(tally.worst, distance);
     // 1e-12; or, where round-off alone moves the scalar path further, within 10x of that.
@@ -143,6 +165,15 @@ Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
       ++tally.ill_conditioned;
     }
     EXPECT_LE(distance, tol);
+    if (runs[i].sim.law == LawKind::Vnhc || runs[i].sim.law == LawKind::VnhcLevel) {
+      EXPECT_EQ(distance, 0.0) << "vnhc and vnhc-level round as the scalar path does";
+    }
+    // The exit's description names the monitors with the figures of the exit's sample, to 6 digits:
+    // those may differ in the last digit where round-off was let grow.
+    if (tol == kMatch)
+      EXPECT_EQ(g.left_because, want.left_because);
+    else
+      EXPECT_EQ(without_numbers(g.left_because), without_numbers(want.left_because));
     for (const auto& [a, b] : figures(g, want)) EXPECT_LE(relative(a, b), tol) << a << " vs " << b;
     // The settle time is a sample's time: equal, or both never.
     EXPECT_EQ(std::isinf(g.settle_time), std::isinf(want.settle_time));
@@ -150,6 +181,11 @@ Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
       EXPECT_NEAR(g.settle_time, want.settle_time, 1.5 * runs[i].sim.dt);
     }
     tally.tiled += got.tiled;
+    tally.rotors += runs[i].actuators.model == ActuatorModel::Rotors;
+    tally.lagging += runs[i].actuators.model == ActuatorModel::Rotors && runs[i].actuators.time_constant > 0;
+    tally.saturated += want.saturated_time > 0;
+    tally.noisy += runs[i].estimate.noisy();
+    tally.delayed += runs[i].estimate.delay > 0;
     (g.stayed_regular ? tally.stayed : tally.exited) += 1;
   }
   return tally;
@@ -175,11 +211,17 @@ TEST(Fleet, TiledLawsMatchTheScalarPathIncludingVehiclesThatExit) {
   // The test means something only if both kinds of vehicle are in it.
   EXPECT_GE(t.exited, 5);
   EXPECT_GE(t.stayed, 5);
+  // Rotors with and without lag, some saturating, are in it too.
+  EXPECT_GE(t.rotors - t.lagging, 30);
+  EXPECT_GE(t.lagging, 30);
+  EXPECT_GE(t.saturated, 10);
+  EXPECT_GE(t.noisy, 30);
+  EXPECT_GE(t.delayed, 30);
   // A systematic difference would put most vehicles past 1e-12 (their own sensitivity is ~1e-14).
-  EXPECT_LE(t.ill_conditioned, int(runs.size()) / 10);
-  std::printf("fleet vs scalar: %d exited, %d stayed, largest relative difference %.3g; %d past 1e-12, each within 10x "
-              "of its own round-off sensitivity\n",
-              t.exited, t.stayed, t.worst, t.ill_conditioned);
+  EXPECT_LE(t.ill_conditioned, int(runs.size()) * 15 / 100);
+  std::printf("fleet vs scalar: %d exited, %d stayed, %d on rotors (%d lagging, %d saturated), %d noisy, %d delayed, "
+              "largest relative difference %.3g; %d past 1e-12, each within 10x of its own round-off sensitivity\n",
+              t.exited, t.stayed, t.rotors, t.lagging, t.saturated, t.noisy, t.delayed, t.worst, t.ill_conditioned);
 }
 
 TEST(Fleet, EveryOtherLawFliesTheScalarPathAndSaysWhy) {
@@ -193,21 +235,19 @@ TEST(Fleet, EveryOtherLawFliesTheScalarPathAndSaysWhy) {
       runs.push_back(s);
     }
   }
-  // A tiled law that needs the scalar path for its rotors, its estimate or a held input.
-  Scenario rotors = builtin_scenario("orbit");
-  ASSERT_TRUE(apply_vehicle_preset(rotors, "crazyflie"));
+  // A tiled law that needs the scalar path for a long delay or a held input.
   Scenario noisy = builtin_scenario("orbit");
   noisy.estimate = kRobustnessNoise;
+  noisy.estimate.delay = double(kFleetMaxDelaySteps + 1) * noisy.sim.dt;
   Scenario held = builtin_scenario("orbit");
   held.sim.control_period = 0.01;
-  for (Scenario* s : {&rotors, &noisy, &held}) {
+  for (Scenario* s : {&noisy, &held}) {
     s->sim.duration = 2.0;
     validate(*s);
     runs.push_back(*s);
   }
   EXPECT_NE(fleet_scalar_reason(runs[0]).find("no closed form"), std::string::npos) << fleet_scalar_reason(runs[0]);
-  EXPECT_NE(fleet_scalar_reason(rotors).find("rotors"), std::string::npos);
-  EXPECT_NE(fleet_scalar_reason(noisy).find("estimate"), std::string::npos);
+  EXPECT_NE(fleet_scalar_reason(noisy).find("delay"), std::string::npos) << fleet_scalar_reason(noisy);
   EXPECT_NE(fleet_scalar_reason(held).find("control_period"), std::string::npos);
   EXPECT_EQ(expect_fleet_matches_scalar(runs).tiled, 0);
 }

@@ -84,5 +84,18 @@ TEST(Integrator, NonFiniteStageLeavesTheStateUntouched) {
   EXPECT_TRUE(x.q.coeffs().allFinite());
 }
 
+// A body rate of 1e48 rad/s makes q's components overflow their squared norm (finite, but past
+// 1e154): normalising would leave q zero and R the identity. The step is refused instead.
+TEST(Integrator, AnOverflowingQuaternionIsRefusedNotNormalisedToZero) {
+  const VehicleParams vp;
+  State x;
+  x.omega = Vec3(1e48, 0, 0);
+  const State before = x;
+  const bool ok = rk4_step(x, 1e-3, vp, [](const KinematicState<double>&) { return Inputs{0.0, Vec3::Zero()}; });
+  EXPECT_FALSE(ok);
+  EXPECT_EQ(x.q.coeffs(), before.q.coeffs());
+  EXPECT_EQ(x.omega, before.omega);
+}
+
 }  // namespace
 }  // namespace sightline
