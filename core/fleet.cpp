@@ -14,11 +14,13 @@
 #include "core/estimate.hpp"
 #include "core/lee_se3.hpp"
 #include "core/simulation.hpp"
+#include "core/vnhc_station.hpp"
 
 namespace sightline {
 
 bool tiled_law(LawKind law) {
-  return law == LawKind::Vnhc || law == LawKind::VnhcLevel || law == LawKind::VnhcAttract || law == LawKind::LeeSe3;
+  return law == LawKind::Vnhc || law == LawKind::VnhcLevel || law == LawKind::VnhcAttract || law == LawKind::LeeSe3 ||
+         law == LawKind::VnhcStation;
 }
 
 std::string fleet_scalar_reason(const Scenario& s) {
@@ -61,6 +63,8 @@ struct TileParams {
   Lane tx, ty, tz, altitude;               // the task
   Lane k_z, k_yaw, k_pitch, k_roll, lambda_roll;
   Lane lambda_z, lambda_yaw, lambda_pitch;          // vnhc-attract (with lambda_roll)
+  std::array<Lane, 5> observer;                     // vnhc-station: its observer's gains l0..l4
+  Lane kp_z, kd_z, k_radius1, k_radius0, k_radius_i, k_momentum, direction;  // and its radius loop
   Lane k_position, k_velocity, k_attitude, k_rate;  // lee-se3
   Lane ref_radius, ref_phase, ref_rate;              // lee-se3's orbit (orbit_reference_through)
   Lane wind_x, wind_y, wind_z, gust_x, gust_y, gust_z, gust_period;
@@ -89,13 +93,18 @@ struct TileKinematic {
   Lane r00, r01, r02, r10, r11, r12, r20, r21, r22;
 };
 
+// vnhc-station's 16 states of every vehicle (core/vnhc_station.hpp's layout), or their rates.
+struct TileLawState {
+  Lane vhx, vhy, vhz, w0x, w0y, w0z, w1x, w1y, w1z, w2x, w2y, w2z, w3x, w3y, w3z, xi;
+};
+
 // The four rotor speeds of every vehicle, or their rates.
 struct TileSpeeds {
   std::array<Lane, 4> w;
 };
 
 // The law a tile flies (one per tile).
-enum class TileLaw { Vnhc, VnhcLevel, VnhcAttract, LeeSe3 };
+enum class TileLaw { Vnhc, VnhcLevel, VnhcAttract, LeeSe3, VnhcStation };
 
 // lee-se3's reference angle at a stage: cos and sin of phase + rate t, per lane (libm, outside
 // the vector loops, as the scalar path calls it).
@@ -300,13 +309,22 @@ inline Dual dot3(Dual a0, Dual a1, Dual a2, Dual b0, Dual b1, Dual b2) { return 
 // G = mu' along the drift comes from forward-mode differentiation of mu. S z = -G - k mu is
 // solved by substitution (z0 from row z; z1, z3 from rows yaw and roll; z2 from pitch), and the
 // solver's own regularity test (cond_1(S) finite and at most 1/epsilon, else NaN inputs) is kept.
-[[gnu::always_inline]] inline Wrench attract(const One& x, const Rot& R, const TileParams& P, std::size_t l) {
+//
+// vnhc-station adds (Station) the estimated force per unit mass a_est to the drift's v', and
+// subtracts its roll command's terms from the roll residual (d_mu) and its rate (d_rate).
+struct StationTerms {
+  double ax, ay, az, d_mu, d_rate;
+};
+template <bool Station>
+[[gnu::always_inline]] inline Wrench attract_law(const One& x, const Rot& R, const TileParams& P, std::size_t l,
+                                                 const StationTerms& st) {
   const double m = P.law_mass[l], g = P.gravity[l];
   const double J1 = P.law_j1[l], J2 = P.law_j2[l], J3 = P.law_j3[l];
   const double w1 = x.wx, w2 = x.wy, w3 = x.wz;
   // The state with its drift: p' = v, v' = -g e3, R' = R hat(Omega), J Omega' = -Omega x J Omega.
   const Dual px{x.px, x.vx}, py{x.py, x.vy}, pz{x.pz, x.vz};
-  const Dual vx{x.vx, 0.0}, vy{x.vy, 0.0}, vz{x.vz, -g};
+  const Dual vx{x.vx, Station ? 0.0 + st.ax : 0.0}, vy{x.vy, Station ? 0.0 + st.ay : 0.0};
+  const Dual vz{x.vz, Station ? -g + st.az : -g};
   // Columns b_i of R and b_i' = R (Omega x e_i): b1' = w3 b2 - w2 b3, b2' = w1 b3 - w3 b1, b3' = w2 b1 - w1 b2.
   const Dual b1x{R.r00, w3 * R.r01 - w2 * R.r02}, b1y{R.r10, w3 * R.r11 - w2 * R.r12}, b1z{R.r20, w3 * R.r21 - w2 * R.r22};
   const Dual b2x{R.r01, w1 * R.r02 - w3 * R.r00}, b2y{R.r11, w1 * R.r12 - w3 * R.r10}, b2z{R.r21, w1 * R.r22 - w3 * R.r20};
@@ -325,7 +343,8 @@ inline Dual dot3(Dual a0, Dual a1, Dual a2, Dual b0, Dual b1, Dual b2) { return 
   const Dual mu_z = vz + P.lambda_z[l] * (pz - Dual{P.altitude[l], 0.0});
   const Dual mu_yaw = (o1 * c3 - o3 * c1) + dot3(b2x, b2y, b2z, hdx, hdy, hdz) + P.lambda_yaw[l] * c2;
   const Dual mu_pitch = (o1 * c2 - o2 * c1) - dot3(b3x, b3y, b3z, hdx, hdy, hdz) - P.lambda_pitch[l] * c3;
-  const Dual mu_roll = (o1 * b3z - o3 * b1z) + P.lambda_roll[l] * b2z;
+  Dual mu_roll = (o1 * b3z - o3 * b1z) + P.lambda_roll[l] * b2z;
+  if constexpr (Station) mu_roll = {mu_roll.v - st.d_mu, mu_roll.d - st.d_rate};
 
   // S in natural units and its inverse by the same substitution, for cond_1(S).
   const double C1 = c1.v, C2 = c2.v, C3 = c3.v, s1 = R.r20, s3 = R.r22, ir = inv_rho.v;
@@ -356,6 +375,170 @@ inline Dual dot3(Dual a0, Dual a1, Dual a2, Dual b0, Dual b1, Dual b2) { return 
   const double z1 = (C1 * r3 - s1 * a) * iD, z3 = (C3 * r3 - s3 * a) * iD;
   const double z2 = (C2 * z1 - c) * i1;
   return {m * z0 + unsolvable, J1 * z1 + unsolvable, J2 * z2 + unsolvable, J3 * z3 + unsolvable};
+}
+
+[[gnu::always_inline]] inline Wrench attract(const One& x, const Rot& R, const TileParams& P, std::size_t l) {
+  return attract_law<false>(x, R, P, l, StationTerms{});
+}
+
+// --- vnhc-station (core/vnhc_station.cpp) over a tile ---
+const double kTanRollLimit = std::tan(kRollLimit), kSinRollLimit = std::sin(kRollLimit);
+// Its 16 states for one vehicle: the observer's v_hat and w0..w3, the radius integral xi.
+struct Z {
+  double vhx, vhy, vhz, w0x, w0y, w0z, w1x, w1y, w1z, w2x, w2y, w2z, w3x, w3y, w3z, xi;
+};
+
+[[gnu::always_inline]] inline Z lane_z(const TileLawState& z, std::size_t l) { return {z.vhx[l], z.vhy[l], z.vhz[l], z.w0x[l], z.w0y[l], z.w0z[l], z.w1x[l], z.w1y[l], z.w1z[l], z.w2x[l], z.w2y[l], z.w2z[l], z.w3x[l], z.w3y[l], z.w3z[l], z.xi[l]}; }
+[[gnu::always_inline]] inline Z advanced_z(const TileLawState& z, const TileLawState& k, double h, std::size_t l) {
+  return {z.vhx[l] + h * k.vhx[l], z.vhy[l] + h * k.vhy[l], z.vhz[l] + h * k.vhz[l], z.w0x[l] + h * k.w0x[l], z.w0y[l] + h * k.w0y[l], z.w0z[l] + h * k.w0z[l], z.w1x[l] + h * k.w1x[l], z.w1y[l] + h * k.w1y[l], z.w1z[l] + h * k.w1z[l], z.w2x[l] + h * k.w2x[l], z.w2y[l] + h * k.w2y[l], z.w2z[l] + h * k.w2z[l], z.w3x[l] + h * k.w3x[l], z.w3y[l] + h * k.w3y[l], z.w3z[l] + h * k.w3z[l], z.xi[l] + h * k.xi[l]};
+}
+[[gnu::always_inline]] inline void put_z(TileLawState& z, std::size_t l, const Z& v) {
+  z.vhx[l] = v.vhx;
+  z.vhy[l] = v.vhy;
+  z.vhz[l] = v.vhz;
+  z.w0x[l] = v.w0x;
+  z.w0y[l] = v.w0y;
+  z.w0z[l] = v.w0z;
+  z.w1x[l] = v.w1x;
+  z.w1y[l] = v.w1y;
+  z.w1z[l] = v.w1z;
+  z.w2x[l] = v.w2x;
+  z.w2y[l] = v.w2y;
+  z.w2z[l] = v.w2z;
+  z.w3x[l] = v.w3x;
+  z.w3y[l] = v.w3y;
+  z.w3z[l] = v.w3z;
+  z.xi[l] = v.xi;
+}
+
+// A value and its first two time derivatives (the station's AD2), in plain doubles.
+struct Jet2 {
+  double v, d, dd;
+};
+inline Jet2 operator+(Jet2 a, Jet2 b) { return {a.v + b.v, a.d + b.d, a.dd + b.dd}; }
+inline Jet2 operator-(Jet2 a, Jet2 b) { return {a.v - b.v, a.d - b.d, a.dd - b.dd}; }
+inline Jet2 operator+(double k, Jet2 a) { return {k + a.v, a.d, a.dd}; }
+inline Jet2 operator-(Jet2 a, double k) { return {a.v - k, a.d, a.dd}; }
+inline Jet2 operator*(double k, Jet2 a) { return {k * a.v, k * a.d, k * a.dd}; }
+inline Jet2 operator*(Jet2 a, Jet2 b) {
+  return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * (a.d * b.d) + a.v * b.dd};
+}
+inline Jet2 inverse(Jet2 a) {
+  const double i = 1.0 / a.v, d = -a.d * i * i;
+  return {i, d, -(a.dd * i + 2.0 * a.d * d) * i};  // (1/a)'' from a (1/a) = 1
+}
+inline Jet2 operator/(Jet2 a, Jet2 b) { return a * inverse(b); }
+inline Jet2 sqrt(Jet2 a) {
+  const double r = std::sqrt(a.v), d = a.d / (2.0 * r);
+  return {r, d, (a.dd - 2.0 * d * d) / (2.0 * r)};
+}
+inline Jet2 pick(bool take, Jet2 a, Jet2 b) { return {take ? a.v : b.v, take ? a.d : b.d, take ? a.dd : b.dd}; }
+
+inline double clip(double v, double bound) {  // cwiseMax(-bound).cwiseMin(bound)
+  const double lo = v < -bound ? -bound : v;
+  return bound < lo ? bound : lo;
+}
+
+// station_roll_command's sigma_c and its two derivatives, then vnhc_station's solve: the inputs.
+[[gnu::always_inline]] inline Wrench station(const One& x, const Rot& R, const TileParams& P, const Z& z, std::size_t l) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double l0 = P.observer[0][l], l1 = P.observer[1][l], l2 = P.observer[2][l], l3 = P.observer[3][l];
+  // force_jet: the estimate and its derivatives along the observer's flow, clipped.
+  const double ex = m * (x.vx - z.vhx), ey = m * (x.vy - z.vhy), ez = m * (x.vz - z.vhz);
+  const double c2 = l2 - l1 * l0, c3 = l3 - l2 * l0 + l1 * l0 * l0;
+  const double j0x = clip(z.w0x, kForceBound[0]), j0y = clip(z.w0y, kForceBound[0]), j0z = clip(z.w0z, kForceBound[0]);
+  const double j1x = clip(z.w1x + l1 * ex, kForceBound[1]), j1y = clip(z.w1y + l1 * ey, kForceBound[1]);
+  const double j1z = clip(z.w1z + l1 * ez, kForceBound[1]);
+  const double j2x = clip(z.w2x + c2 * ex, kForceBound[2]), j2y = clip(z.w2y + c2 * ey, kForceBound[2]);
+  const double j2z = clip(z.w2z + c2 * ez, kForceBound[2]);
+  const double j3x = clip(z.w3x + c3 * ex, kForceBound[3]), j3y = clip(z.w3y + c3 * ey, kForceBound[3]);
+  const double j3z = clip(z.w3z + c3 * ez, kForceBound[3]);
+
+  // roll_command_jet: the estimated flow (thrust from the altitude row, the estimate as the force).
+  const double kp = P.kp_z[l], kd = P.kd_z[l], z0 = P.altitude[l];
+  const double b3x = R.r02, b3y = R.r12, b3z = R.r22;
+  const double b3dx = (R.r00 * x.wy + R.r01 * -x.wx) + R.r02 * 0.0;  // R (Omega x e3)
+  const double b3dy = (R.r10 * x.wy + R.r11 * -x.wx) + R.r12 * 0.0;
+  const double b3dz = R.r20 * x.wy + (R.r21 * -x.wx + R.r22 * 0.0);
+  const double nu_z = -kd * x.vz - kp * (x.pz - z0);
+  const double nu_z_dot = -kd * nu_z - kp * x.vz;
+  const double f = (m * (g + nu_z) - j0z) / b3z;
+  const double f_dot = (m * nu_z_dot - j1z - f * b3dz) / b3z;
+  const double ax = (f * b3x + j0x) / m, ay = (f * b3y + j0y) / m, az = (f * b3z + j0z) / m - g;
+  const double adx = (f_dot * b3x + f * b3dx + j1x) / m, ady = (f_dot * b3y + f * b3dy + j1y) / m;
+  const double adz = (f_dot * b3z + f * b3dz + j1z) / m;
+  const double hx = x.px - P.tx[l], hy = x.py - P.ty[l];
+  const double r_now = std::sqrt(hx * hx + hy * hy);
+  const double r_dot_now = (hx * x.vx + hy * x.vy) / r_now;
+  const double r0 = P.ref_radius[l];
+  const Jet2 p0{x.px, x.vx, ax}, p1{x.py, x.vy, ay}, p2{x.pz, x.vz, az};
+  const Jet2 v0{x.vx, ax, adx}, v1{x.vy, ay, ady}, v2{x.vz, az, adz};
+  const Jet2 w0{j0x, j1x, j2x}, w1{j0y, j1y, j2y}, w2{j0z, j1z, j2z};
+  const Jet2 wd0{j1x, j2x, j3x}, wd1{j1y, j2y, j3y}, wd2{j1z, j2z, j3z};
+  const Jet2 xi{z.xi, r_now - r0, r_dot_now};
+
+  // roll_command over the jets.
+  const Jet2 dx = p0 - P.tx[l], dy = p1 - P.ty[l], zr = p2 - P.tz[l];
+  const Jet2 r2 = dx * dx + dy * dy;
+  const Jet2 r = sqrt(r2), r3 = r2 * r;
+  const Jet2 inv_r = inverse(r);
+  const Jet2 rx = dx * inv_r, ry = dy * inv_r;
+  const Jet2 r_dot = rx * v0 + ry * v1;
+  const Jet2 v_theta = rx * v1 - ry * v0;
+  const Jet2 L = r * v_theta;
+  const Jet2 nz = (-kd) * v2 - kp * (p2 - z0);
+  const Jet2 nz_dot = (-kd) * nz - kp * v2;
+  const double inv_m = 1.0 / m;
+  const Jet2 g_eff = (g + nz) - inv_m * w2;
+  const Jet2 g_eff_dot = nz_dot - inv_m * wd2;
+  const Jet2 w_r = w0 * rx + w1 * ry, w_theta = w1 * rx - w0 * ry;
+  const Jet2 w_r_dot = wd0 * rx + wd1 * ry + w_theta * v_theta * inv_r;
+  const Jet2 r_ddot = (v_theta * v_theta - g_eff * zr) * inv_r + inv_m * w_r;
+  const double k1 = P.k_radius1[l], k0 = P.k_radius0[l], ki = P.k_radius_i[l];
+  const Jet2 r_ddot_cmd = (-k1) * r_dot - k0 * (r - r0) - ki * xi;
+  const Jet2 r_ddot_cmd_dot = (-k1) * r_ddot - k0 * r_dot - ki * (r - r0);
+  const Jet2 excess = r_ddot_cmd - inv_m * w_r;
+  Jet2 q = r3 * excess + r2 * zr * g_eff;
+  Jet2 q_dot = r2 * ((3.0 * r_dot) * excess + zr * g_eff_dot + v2 * g_eff) + r3 * (r_ddot_cmd_dot - inv_m * w_r_dot) +
+               (2.0 * r) * r_dot * zr * g_eff;
+  const bool floor = q.v < kMinMomentumSquared;
+  q = pick(floor, Jet2{kMinMomentumSquared, 0.0, 0.0}, q);
+  q_dot = pick(floor, Jet2{0.0, 0.0, 0.0}, q_dot);
+  const Jet2 sqrt_q = sqrt(q);
+  const double dir = P.direction[l];
+  const Jet2 L_d = dir * sqrt_q;
+  const Jet2 L_d_dot = (0.5 * dir) * q_dot / sqrt_q;
+  const Jet2 u_roll = (L_d_dot - P.k_momentum[l] * (L - L_d)) * inv_r - inv_m * w_theta;
+  const Jet2 cos_el = r / sqrt(r2 + zr * zr);
+  const Jet2 tan_phi = u_roll * cos_el / g_eff;
+  const bool saturated = std::abs(tan_phi.v) > kTanRollLimit;
+  const double edge = tan_phi.v < 0 ? -kSinRollLimit : kSinRollLimit;
+  const Jet2 sigma = pick(saturated, edge * cos_el, tan_phi * cos_el / sqrt(1.0 + tan_phi * tan_phi));
+
+  const double lr = P.lambda_roll[l];
+  const StationTerms st{j0x / m, j0y / m, j0z / m, sigma.d + lr * sigma.v, sigma.dd + lr * sigma.d};
+  return attract_law<true>(x, R, P, l, st);
+}
+
+// station_state_rate: the observer and the radius integral along the command u.
+[[gnu::always_inline]] inline Z station_rate(const One& x, const Rot& R, const Wrench& u, const TileParams& P,
+                                             const Z& z, std::size_t l) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double l0 = P.observer[0][l], l1 = P.observer[1][l], l2 = P.observer[2][l], l3 = P.observer[3][l];
+  const double l4 = P.observer[4][l];
+  const double dvx = x.vx - z.vhx, dvy = x.vy - z.vhy, dvz = x.vz - z.vhz;
+  const double ex = m * dvx, ey = m * dvy, ez = m * dvz;
+  const double hx = x.px - P.tx[l], hy = x.py - P.ty[l];
+  Z d;
+  d.vhx = ((u.f * R.r02 + z.w0x) / m - 0.0) + l0 * dvx;
+  d.vhy = ((u.f * R.r12 + z.w0y) / m - 0.0) + l0 * dvy;
+  d.vhz = ((u.f * R.r22 + z.w0z) / m - g) + l0 * dvz;
+  d.w0x = z.w1x + l1 * ex, d.w0y = z.w1y + l1 * ey, d.w0z = z.w1z + l1 * ez;
+  d.w1x = z.w2x + l2 * ex, d.w1y = z.w2y + l2 * ey, d.w1z = z.w2z + l2 * ez;
+  d.w2x = z.w3x + l3 * ex, d.w2y = z.w3y + l3 * ey, d.w2z = z.w3z + l3 * ez;
+  d.w3x = l4 * ex, d.w3y = l4 * ey, d.w3z = l4 * ez;
+  d.xi = std::sqrt(hx * hx + hy * hy) - P.ref_radius[l];
+  return d;
 }
 
 template <TileLaw Law>
@@ -496,10 +679,14 @@ struct Tile {
   TileMetrics m;
   Lane gust_sin{};
   TileTrig trig{};  // lee-se3's reference angle at the stage (or sample) being computed
+  // The lanes the loops run over: the tile's vehicles rounded up to 8 (two AVX2 vectors), so a
+  // group of a few vehicles does not pay for 64.
+  std::size_t lanes = L;
   Lane commit{};  // 1: the lane takes y as its new state
   Lane saturated{};  // 1: the sample's command did not fit the rotors
   TileRotorParams rotors;
   TileSpeeds w, w_y, wk1, wk2, wk3, wk4;  // the speeds, as x, y, k1..k4 (Lagging)
+  TileLawState z, z_y, zk1, zk2, zk3, zk4;  // vnhc-station's states, as x, y, k1..k4
   TileKinematic error;                    // Noisy
   std::array<TileKinematic, 3> seen;      // Delayed: at the step's start, middle and end
   std::array<std::uint32_t, L> flags{};
@@ -566,11 +753,18 @@ template <TileSeen S>
 template <TileLaw Law, TileRotors Rotors, TileSeen S>
 SIGHTLINE_FLEET_KERNEL void sample_kernel(Tile& T) {
 SIGHTLINE_IVDEP
-  for (std::size_t l = 0; l < L; ++l) {
+  for (std::size_t l = 0; l < T.lanes; ++l) {
     const One x = lane(T.x, l);
     const Rot R = rotation(x);
     Wrench u;
-    if constexpr (S == TileSeen::Truth) {
+    if constexpr (Law == TileLaw::VnhcStation) {
+      if constexpr (S == TileSeen::Truth) {
+        u = station(x, R, T.P, lane_z(T.z, l), l);
+      } else {
+        const Seen seen = seen_by_law<S>(T, 0, x, R, l);
+        u = station(seen.x, seen.R, T.P, lane_z(T.z, l), l);
+      }
+    } else if constexpr (S == TileSeen::Truth) {
       u = law<Law>(x, R, T.P, T.trig, l);
     } else {
       const Seen seen = seen_by_law<S>(T, 0, x, R, l);
@@ -596,20 +790,32 @@ SIGHTLINE_IVDEP
     m.norm_a[l] = a < 1.0 ? 1.0 : a;
     m.norm_inv[l] = b < 1.0 ? 1.0 : b;
   }
-  for (std::size_t l = 0; l < L; ++l) T.m.cond[l] = T.m.norm_a[l] * T.m.norm_inv[l];
+  for (std::size_t l = 0; l < T.lanes; ++l) T.m.cond[l] = T.m.norm_a[l] * T.m.norm_inv[l];
 }
 
 // One RK4 stage: its state x + h k_prev (or x itself, First), its inputs (the sample's, First,
 // or the law's) and the derivative into k.
 template <TileLaw Law, TileRotors Rotors, TileSeen S, bool Gusts, bool First>
-SIGHTLINE_FLEET_KERNEL void stage_kernel(Tile& T, const TileDerivative& k_prev, const TileSpeeds& wk_prev, double h,
-                                         int point, TileDerivative& k, TileSpeeds& wk) {
+SIGHTLINE_FLEET_KERNEL void stage_kernel(Tile& T, const TileDerivative& k_prev, const TileSpeeds& wk_prev,
+                                         const TileLawState& zk_prev, double h, int point, TileDerivative& k,
+                                         TileSpeeds& wk, TileLawState& zk) {
 SIGHTLINE_IVDEP
-  for (std::size_t l = 0; l < L; ++l) {
+  for (std::size_t l = 0; l < T.lanes; ++l) {
     const One y = First ? lane(T.x, l) : advanced(T.x, k_prev, h, l);
     const Rot R = rotation(y);
     Wrench u;
-    if constexpr (First) {
+    if constexpr (Law == TileLaw::VnhcStation) {  // the law and its state's rate, at what it sees
+      const Z zs = First ? lane_z(T.z, l) : advanced_z(T.z, zk_prev, h, l);
+      if constexpr (S == TileSeen::Truth) {
+        u = First ? Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]} : station(y, R, T.P, zs, l);
+        put_z(zk, l, station_rate(y, R, u, T.P, zs, l));
+      } else {
+        const Seen seen = seen_by_law<S>(T, point, y, R, l);
+        u = First ? Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]}
+                  : station(seen.x, seen.R, T.P, zs, l);
+        put_z(zk, l, station_rate(seen.x, seen.R, u, T.P, zs, l));
+      }
+    } else if constexpr (First) {
       u = Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]};
     } else if constexpr (S == TileSeen::Truth) {
       u = law<Law>(y, R, T.P, T.trig, l);
@@ -633,7 +839,7 @@ SIGHTLINE_IVDEP
 SIGHTLINE_FLEET_KERNEL void speeds_end_kernel(Tile& T, double dt) {
   const double h = dt / 6.0;
 SIGHTLINE_IVDEP
-  for (std::size_t l = 0; l < L; ++l) {
+  for (std::size_t l = 0; l < T.lanes; ++l) {
     double zero = 0.0;
     for (int i = 0; i < 4; ++i) {
       const double w = T.w.w[i][l] + h * (T.wk1.w[i][l] + 2 * T.wk2.w[i][l] + 2 * T.wk3.w[i][l] + T.wk4.w[i][l]);
@@ -649,7 +855,7 @@ SIGHTLINE_IVDEP
 SIGHTLINE_FLEET_KERNEL void end_kernel(Tile& T, double dt) {
   const double h = dt / 6.0;
 SIGHTLINE_IVDEP
-  for (std::size_t l = 0; l < L; ++l) {
+  for (std::size_t l = 0; l < T.lanes; ++l) {
     const auto sum = [&](const Lane& a, const Lane& b, const Lane& c, const Lane& d) {
       return a[l] + 2 * b[l] + 2 * c[l] + d[l];
     };
@@ -679,27 +885,78 @@ SIGHTLINE_IVDEP
   }
 }
 
+// vnhc-station's states at the step's end: z + dt/6 (k1 + 2 k2 + 2 k3 + k4); a lane whose states are
+// not finite does not commit.
+SIGHTLINE_FLEET_KERNEL void law_state_end_kernel(Tile& T, double dt) {
+  const double h = dt / 6.0;
+SIGHTLINE_IVDEP
+  for (std::size_t l = 0; l < T.lanes; ++l) {
+    const double vhx = T.z.vhx[l] + h * (T.zk1.vhx[l] + 2 * T.zk2.vhx[l] + 2 * T.zk3.vhx[l] + T.zk4.vhx[l]);
+    const double vhy = T.z.vhy[l] + h * (T.zk1.vhy[l] + 2 * T.zk2.vhy[l] + 2 * T.zk3.vhy[l] + T.zk4.vhy[l]);
+    const double vhz = T.z.vhz[l] + h * (T.zk1.vhz[l] + 2 * T.zk2.vhz[l] + 2 * T.zk3.vhz[l] + T.zk4.vhz[l]);
+    const double w0x = T.z.w0x[l] + h * (T.zk1.w0x[l] + 2 * T.zk2.w0x[l] + 2 * T.zk3.w0x[l] + T.zk4.w0x[l]);
+    const double w0y = T.z.w0y[l] + h * (T.zk1.w0y[l] + 2 * T.zk2.w0y[l] + 2 * T.zk3.w0y[l] + T.zk4.w0y[l]);
+    const double w0z = T.z.w0z[l] + h * (T.zk1.w0z[l] + 2 * T.zk2.w0z[l] + 2 * T.zk3.w0z[l] + T.zk4.w0z[l]);
+    const double w1x = T.z.w1x[l] + h * (T.zk1.w1x[l] + 2 * T.zk2.w1x[l] + 2 * T.zk3.w1x[l] + T.zk4.w1x[l]);
+    const double w1y = T.z.w1y[l] + h * (T.zk1.w1y[l] + 2 * T.zk2.w1y[l] + 2 * T.zk3.w1y[l] + T.zk4.w1y[l]);
+    const double w1z = T.z.w1z[l] + h * (T.zk1.w1z[l] + 2 * T.zk2.w1z[l] + 2 * T.zk3.w1z[l] + T.zk4.w1z[l]);
+    const double w2x = T.z.w2x[l] + h * (T.zk1.w2x[l] + 2 * T.zk2.w2x[l] + 2 * T.zk3.w2x[l] + T.zk4.w2x[l]);
+    const double w2y = T.z.w2y[l] + h * (T.zk1.w2y[l] + 2 * T.zk2.w2y[l] + 2 * T.zk3.w2y[l] + T.zk4.w2y[l]);
+    const double w2z = T.z.w2z[l] + h * (T.zk1.w2z[l] + 2 * T.zk2.w2z[l] + 2 * T.zk3.w2z[l] + T.zk4.w2z[l]);
+    const double w3x = T.z.w3x[l] + h * (T.zk1.w3x[l] + 2 * T.zk2.w3x[l] + 2 * T.zk3.w3x[l] + T.zk4.w3x[l]);
+    const double w3y = T.z.w3y[l] + h * (T.zk1.w3y[l] + 2 * T.zk2.w3y[l] + 2 * T.zk3.w3y[l] + T.zk4.w3y[l]);
+    const double w3z = T.z.w3z[l] + h * (T.zk1.w3z[l] + 2 * T.zk2.w3z[l] + 2 * T.zk3.w3z[l] + T.zk4.w3z[l]);
+    const double xi = T.z.xi[l] + h * (T.zk1.xi[l] + 2 * T.zk2.xi[l] + 2 * T.zk3.xi[l] + T.zk4.xi[l]);
+    T.z_y.vhx[l] = vhx; T.z_y.vhy[l] = vhy; T.z_y.vhz[l] = vhz; T.z_y.w0x[l] = w0x; T.z_y.w0y[l] = w0y; T.z_y.w0z[l] = w0z; T.z_y.w1x[l] = w1x; T.z_y.w1y[l] = w1y; T.z_y.w1z[l] = w1z; T.z_y.w2x[l] = w2x; T.z_y.w2y[l] = w2y; T.z_y.w2z[l] = w2z; T.z_y.w3x[l] = w3x; T.z_y.w3y[l] = w3y; T.z_y.w3z[l] = w3z; T.z_y.xi[l] = xi;
+    const double zero = vhx * 0.0 + vhy * 0.0 + vhz * 0.0 + w0x * 0.0 + w0y * 0.0 + w0z * 0.0 + w1x * 0.0 + w1y * 0.0 + w1z * 0.0 + w2x * 0.0 + w2y * 0.0 + w2z * 0.0 + w3x * 0.0 + w3y * 0.0 + w3z * 0.0 + xi * 0.0;
+    T.commit[l] = zero == 0.0 ? T.commit[l] : 0.0;
+  }
+}
+
 // x = y on the lanes that commit.
 SIGHTLINE_FLEET_KERNEL void commit_kernel(Tile& T) {
   const auto one = [&](Lane& x, const Lane& y) {
-    for (std::size_t l = 0; l < L; ++l) x[l] = T.commit[l] != 0.0 ? y[l] : x[l];
+    for (std::size_t l = 0; l < T.lanes; ++l) x[l] = T.commit[l] != 0.0 ? y[l] : x[l];
   };
   one(T.x.px, T.y.px), one(T.x.py, T.y.py), one(T.x.pz, T.y.pz), one(T.x.vx, T.y.vx), one(T.x.vy, T.y.vy);
   one(T.x.vz, T.y.vz), one(T.x.qw, T.y.qw), one(T.x.qx, T.y.qx), one(T.x.qy, T.y.qy), one(T.x.qz, T.y.qz);
   one(T.x.wx, T.y.wx), one(T.x.wy, T.y.wy), one(T.x.wz, T.y.wz);
 }
 
+// vnhc-station's states too.
+SIGHTLINE_FLEET_KERNEL void commit_law_state_kernel(Tile& T) {
+  const auto one = [&](Lane& x, const Lane& y) {
+    for (std::size_t l = 0; l < T.lanes; ++l) x[l] = T.commit[l] != 0.0 ? y[l] : x[l];
+  };
+  one(T.z.vhx, T.z_y.vhx);
+  one(T.z.vhy, T.z_y.vhy);
+  one(T.z.vhz, T.z_y.vhz);
+  one(T.z.w0x, T.z_y.w0x);
+  one(T.z.w0y, T.z_y.w0y);
+  one(T.z.w0z, T.z_y.w0z);
+  one(T.z.w1x, T.z_y.w1x);
+  one(T.z.w1y, T.z_y.w1y);
+  one(T.z.w1z, T.z_y.w1z);
+  one(T.z.w2x, T.z_y.w2x);
+  one(T.z.w2y, T.z_y.w2y);
+  one(T.z.w2z, T.z_y.w2z);
+  one(T.z.w3x, T.z_y.w3x);
+  one(T.z.w3y, T.z_y.w3y);
+  one(T.z.w3z, T.z_y.w3z);
+  one(T.z.xi, T.z_y.xi);
+}
+
 // The speeds too (Lagging).
 SIGHTLINE_FLEET_KERNEL void commit_speeds_kernel(Tile& T) {
   for (int i = 0; i < 4; ++i)
-    for (std::size_t l = 0; l < L; ++l) T.w.w[i][l] = T.commit[l] != 0.0 ? T.w_y.w[i][l] : T.w.w[i][l];
+    for (std::size_t l = 0; l < T.lanes; ++l) T.w.w[i][l] = T.commit[l] != 0.0 ? T.w_y.w[i][l] : T.w.w[i][l];
 }
 
 // regularity_flags, with Simulation's non-finite input check (integer flags: a loop of their own).
 void regularity(Tile& T, const RegularityLimits& lim) {
   const TileMetrics& m = T.m;
   const TileInputs& u = T.u_now;
-  for (std::size_t l = 0; l < L; ++l) {
+  for (std::size_t l = 0; l < T.lanes; ++l) {
     const bool all_finite = finite(m.e_pt[l]) && finite(m.e_z[l]) && finite(m.mu_z[l]) && finite(m.mu_yaw[l]) &&
                             finite(m.mu_pitch[l]) && finite(m.rho[l]) && finite(m.s3[l]) && finite(u.f[l]) &&
                             finite(u.t1[l]) && finite(u.t2[l]) && finite(u.t3[l]);
@@ -741,10 +998,19 @@ void set_params(TileParams& P, std::size_t l, const Scenario& s) {
   P.k_z[l] = s.gains.k_z, P.k_yaw[l] = s.gains.k_yaw, P.k_pitch[l] = s.gains.k_pitch;
   P.k_roll[l] = s.gains.k_roll, P.lambda_roll[l] = s.gains.lambda_roll;
   P.lambda_z[l] = s.gains.lambda_z, P.lambda_yaw[l] = s.gains.lambda_yaw, P.lambda_pitch[l] = s.gains.lambda_pitch;
+  // vnhc-station's ObserverGains and RadiusLoop, computed as they compute them.
+  const double binom[5] = {5, 10, 10, 5, 1};
+  double power = 1;
+  for (int k = 0; k < 5; ++k) P.observer[std::size_t(k)][l] = binom[k] * (power *= s.gains.observer_bandwidth);
+  const double w = s.gains.radius_bandwidth;
+  P.kp_z[l] = s.gains.k_z * s.gains.lambda_z, P.kd_z[l] = s.gains.k_z + s.gains.lambda_z;
+  P.k_radius1[l] = 3 * w, P.k_radius0[l] = 3 * w * w, P.k_radius_i[l] = w * w * w;
+  P.k_momentum[l] = s.gains.momentum_rate;
   P.k_position[l] = s.gains.k_position, P.k_velocity[l] = s.gains.k_velocity;
   P.k_attitude[l] = s.gains.k_attitude, P.k_rate[l] = s.gains.k_rate;
   const OrbitReference ref = orbit_reference_through(initial_state(s), s.task);  // as Simulation::reset
   P.ref_radius[l] = ref.radius, P.ref_phase[l] = ref.phase, P.ref_rate[l] = ref.rate;
+  P.direction[l] = ref.rate < 0 ? -1.0 : 1.0;
   const Disturbance& d = s.disturbance;
   P.wind_x[l] = d.wind.x(), P.wind_y[l] = d.wind.y(), P.wind_z[l] = d.wind.z();
   P.gust_x[l] = d.gust_amplitude.x(), P.gust_y[l] = d.gust_amplitude.y(), P.gust_z[l] = d.gust_amplitude.z();
@@ -781,7 +1047,7 @@ void store_kinematic(TileKinematic& k, std::size_t l, const Vec3& p, const Vec3&
 template <TileSeen S>
 void draw_seen(Tile& T, std::span<const EstimateModel> est, std::span<const DelayLine> delay, std::uint64_t step) {
   if constexpr (S != TileSeen::Truth)
-    for (std::size_t l = 0; l < L; ++l) {
+    for (std::size_t l = 0; l < T.lanes; ++l) {
       const MeasurementError e = est[l].noisy() ? draw_error(est[l], step) : MeasurementError{};
       const Mat3 E = e.q.toRotationMatrix();
       if constexpr (S == TileSeen::Noisy) {
@@ -810,6 +1076,7 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
   Tile& T = *t;
   const Scenario& first = runs[lanes[0]];
   const std::size_t n = lanes.size();
+  T.lanes = std::min(L, (n + 7) / 8 * 8);
   std::vector<EstimateModel> est(S == TileSeen::Truth ? 0 : L);
   std::vector<DelayLine> delay(S == TileSeen::Delayed ? L : 0);
   for (std::size_t l = 0; l < L; ++l) {
@@ -819,6 +1086,10 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
     set_params(T.P, l, s);
     if constexpr (Rotors != TileRotors::Ideal) set_rotors(T.rotors, l, s);
     store(T.x, l, initial_state(s));
+    if constexpr (Law == TileLaw::VnhcStation) {  // station_initial_state: v_hat = v, the rest zero
+      const State x0 = initial_state(s);
+      T.z.vhx[l] = x0.v.x(), T.z.vhy[l] = x0.v.y(), T.z.vhz[l] = x0.v.z();
+    }
     T.P.gusts = T.P.gusts || !s.disturbance.gust_amplitude.isZero(0);
   }
   const double dt = first.sim.dt;
@@ -835,7 +1106,7 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
   const bool gusts = T.P.gusts;
   const auto trig_at = [&](double ts) {  // Simulation's lee-se3 calls cos and sin per stage
     if constexpr (Law == TileLaw::LeeSe3)
-      for (std::size_t l = 0; l < L; ++l) {
+      for (std::size_t l = 0; l < T.lanes; ++l) {
         const double th = T.P.ref_phase[l] + T.P.ref_rate[l] * ts;
         T.trig.c[l] = std::cos(th), T.trig.s[l] = std::sin(th);
       }
@@ -854,15 +1125,16 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
   };
   const auto gusts_at = [&](double ts) {
     if (!gusts) return;
-    for (std::size_t l = 0; l < L; ++l) T.gust_sin[l] = std::sin(2.0 * std::numbers::pi * ts / T.P.gust_period[l]);
+    for (std::size_t l = 0; l < T.lanes; ++l) T.gust_sin[l] = std::sin(2.0 * std::numbers::pi * ts / T.P.gust_period[l]);
   };
   // One RK4 stage at x + h k_prev (speeds w + h wk_prev) and time ts: its derivatives into k, wk.
-  const auto stage = [&]<bool First>(const TileDerivative& k_prev, const TileSpeeds& wk_prev, double h, double ts,
-                                     int point, TileDerivative& k, TileSpeeds& wk) {
+  const auto stage = [&]<bool First>(const TileDerivative& k_prev, const TileSpeeds& wk_prev,
+                                     const TileLawState& zk_prev, double h, double ts, int point, TileDerivative& k,
+                                     TileSpeeds& wk, TileLawState& zk) {
     gusts_at(ts);
     if (!First) trig_at(ts);
-    gusts ? stage_kernel<Law, Rotors, S, true, First>(T, k_prev, wk_prev, h, point, k, wk)
-          : stage_kernel<Law, Rotors, S, false, First>(T, k_prev, wk_prev, h, point, k, wk);
+    gusts ? stage_kernel<Law, Rotors, S, true, First>(T, k_prev, wk_prev, zk_prev, h, point, k, wk, zk)
+          : stage_kernel<Law, Rotors, S, false, First>(T, k_prev, wk_prev, zk_prev, h, point, k, wk, zk);
   };
 
   sample(0);
@@ -883,12 +1155,13 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
       }
     if (running == 0) break;
     const double t0 = double(k) * dt, h = 0.5 * dt;
-    stage.template operator()<true>(T.k1, T.wk1, 0.0, t0, 0, T.k1, T.wk1);  // at x, with the sample's inputs
-    stage.template operator()<false>(T.k1, T.wk1, h, t0 + h, 1, T.k2, T.wk2);
-    stage.template operator()<false>(T.k2, T.wk2, h, t0 + h, 1, T.k3, T.wk3);
-    stage.template operator()<false>(T.k3, T.wk3, dt, t0 + dt, 2, T.k4, T.wk4);
+    stage.template operator()<true>(T.k1, T.wk1, T.zk1, 0.0, t0, 0, T.k1, T.wk1, T.zk1);  // the sample's inputs
+    stage.template operator()<false>(T.k1, T.wk1, T.zk1, h, t0 + h, 1, T.k2, T.wk2, T.zk2);
+    stage.template operator()<false>(T.k2, T.wk2, T.zk2, h, t0 + h, 1, T.k3, T.wk3, T.zk3);
+    stage.template operator()<false>(T.k3, T.wk3, T.zk3, dt, t0 + dt, 2, T.k4, T.wk4, T.zk4);
     end_kernel(T, dt);
     if constexpr (Rotors == TileRotors::Lagging) speeds_end_kernel(T, dt);
+    if constexpr (Law == TileLaw::VnhcStation) law_state_end_kernel(T, dt);
     // The vehicles still flying whose step stayed finite take it; the rest keep their state.
     for (std::size_t l = 0; l < n; ++l) {
       if (!alive[l]) {
@@ -901,8 +1174,9 @@ void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes
     }
     commit_kernel(T);
     if constexpr (Rotors == TileRotors::Lagging) commit_speeds_kernel(T);
+    if constexpr (Law == TileLaw::VnhcStation) commit_law_state_kernel(T);
     if constexpr (S == TileSeen::Delayed)  // Simulation::step: the state after a step
-      for (std::size_t l = 0; l < L; ++l)
+      for (std::size_t l = 0; l < T.lanes; ++l)
         if (T.commit[l] != 0.0) delay[l].push(load(T.x, l));
     sample(k + 1);
     if (o.cancel && (k + 1) % 1024 == 0 && o.cancel->load(std::memory_order_relaxed)) {
@@ -931,6 +1205,7 @@ void fly_tile_with(std::span<const Scenario> runs, std::span<const std::size_t> 
     case LawKind::VnhcLevel: return fly_tile<TileLaw::VnhcLevel, Rotors, S>(runs, lanes, o, out);
     case LawKind::LeeSe3: return fly_tile<TileLaw::LeeSe3, Rotors, S>(runs, lanes, o, out);
     case LawKind::VnhcAttract: return fly_tile<TileLaw::VnhcAttract, Rotors, S>(runs, lanes, o, out);
+    case LawKind::VnhcStation: return fly_tile<TileLaw::VnhcStation, Rotors, S>(runs, lanes, o, out);
     default: return fly_tile<TileLaw::Vnhc, Rotors, S>(runs, lanes, o, out);
   }
 }

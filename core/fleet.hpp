@@ -1,6 +1,7 @@
 // Many independent vehicles flown together: what sightline-sweep runs. Each vehicle has its own
-// scenario. Those whose law has a closed form (vnhc, vnhc-level, vnhc-attract, lee-se3) on ideal rotors, seeing
-// the true state, fly in tiles of kFleetTile lanes that share the law, dt, duration and limits:
+// scenario. Those whose law has a closed form (every law but the generic solver's), with no held
+// input, fly in tiles of kFleetTile lanes that share the law, the kind of rotors and of estimate,
+// dt, duration and limits:
 // structure of arrays, the closed-loop RK4 step written once over a tile so the compiler
 // vectorises it across vehicles, a stage over a tile small enough for L1. Every other vehicle flies the
 // scalar Simulation. Either way a vehicle's summary is SummaryAccumulator's, as sightline-compare
@@ -18,11 +19,12 @@
 
 namespace sightline {
 
-// Lanes per tile: ~120 arrays of doubles (state, four stages, parameters, metrics) x 64 lanes
-// ~ 60 KB, the working set of one step; a stage's part of it stays in L1.
+// Lanes per tile. A tile holds ~400 arrays of 64 doubles (200 KB) for every law, rotor and
+// estimate it may fly; an ideal vnhc step touches ~150 of them (75 KB: state, four stages,
+// parameters, metrics), and a stage's part of that stays in L1.
 inline constexpr std::size_t kFleetTile = 64;
 
-// The laws written over a tile: vnhc, vnhc-level, vnhc-attract, lee-se3.
+// The laws written over a tile: vnhc, vnhc-level, vnhc-attract, lee-se3, vnhc-station.
 bool tiled_law(LawKind law);
 
 // A tile keeps each vehicle's delay line (its last states); a longer delay flies the scalar path.

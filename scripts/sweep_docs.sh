@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the maps docs/sweeps.md shows: the three sweeps of scenarios/sweeps/, then their
-# heat maps into docs/sweeps/ (about 20 s on two cores). Prints each sweep's wall time.
+# heat maps into docs/sweeps/ (about 4 s on two cores). Prints each sweep's wall time.
 #   scripts/sweep_docs.sh [BUILD_DIR [OUT_DIR]]   # defaults: build, docs/sweeps
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -1,4 +1,4 @@
-# 10^4 random runs of vnhc-attract after a vertical kick (docs/sweeps.md, "Cost"): about 70 s on two cores.
+# 10^4 random runs of vnhc-attract after a vertical kick (docs/sweeps.md, "Cost"): about 6 s on two cores.
 base: vertical-kick
 duration: 10
 runs: {random: 10000, seed: 1}
