@@ -116,6 +116,21 @@ struct Tally {
 
 constexpr double kMatch = 1e-12;
 
+// Under the sanitizers the tiles are neither cloned for AVX2 nor fast (the full fleet takes
+// 400 s under ASan, beside the GUI tests): there a fifth of it checks memory and the same
+// arithmetic; the Release build flies all of it.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kPerLaw = 14;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr int kPerLaw = 14;
+#else
+constexpr int kPerLaw = 70;
+#endif
+#else
+constexpr int kPerLaw = 70;
+#endif
+
 std::string without_numbers(const std::string& s) {
   static const std::regex number(R"([-+]?[0-9]+(\.[0-9]*)?(e[-+]?[0-9]+)?)");
   return std::regex_replace(s, number, "#");
@@ -212,27 +227,29 @@ TEST(Fleet, TiledLawsMatchTheScalarPathIncludingVehiclesThatExit) {
   std::vector<Scenario> runs;
   // 70 of each: a full tile, and one of 6 (the rest of its lanes padding).
   for (LawKind law : kTiledLaws)
-    for (int i = 0; i < 70; ++i) runs.push_back(random_vehicle(law, rng));
+    for (int i = 0; i < kPerLaw; ++i) runs.push_back(random_vehicle(law, rng));
   const Tally t = expect_fleet_matches_scalar(runs);
-  EXPECT_EQ(t.tiled, 70 * int(kTiledLaws.size()));
+  EXPECT_EQ(t.tiled, kPerLaw * int(kTiledLaws.size()));
+  // The counts below are of the full fleet, scaled to the one flown.
+  const auto at_least = [](int full) { return full * kPerLaw / 70; };
   for (LawKind law : kTiledLaws) {
     std::vector<Scenario> one;
     for (const Scenario& s : runs)
       if (s.sim.law == law) one.push_back(s);
     int exited = 0;
     for (const FleetResult& r : fly_fleet(one)) exited += !r.summary.stayed_regular;
-    EXPECT_GE(exited, 3) << law_name(law) << ": too few exits to test freezing";
+    EXPECT_GE(exited, kPerLaw == 70 ? 3 : 1) << law_name(law) << ": too few exits to test freezing";
     std::printf("%s: %d of %zu exited\n", std::string(law_name(law)).c_str(), exited, one.size());
   }
   // The test means something only if both kinds of vehicle are in it.
-  EXPECT_GE(t.exited, 5);
-  EXPECT_GE(t.stayed, 5);
+  EXPECT_GE(t.exited, at_least(25));
+  EXPECT_GE(t.stayed, at_least(25));
   // Rotors with and without lag, some saturating, are in it too.
-  EXPECT_GE(t.rotors - t.lagging, 30);
-  EXPECT_GE(t.lagging, 30);
-  EXPECT_GE(t.saturated, 10);
-  EXPECT_GE(t.noisy, 30);
-  EXPECT_GE(t.delayed, 30);
+  EXPECT_GE(t.rotors - t.lagging, at_least(30));
+  EXPECT_GE(t.lagging, at_least(30));
+  EXPECT_GE(t.saturated, at_least(10));
+  EXPECT_GE(t.noisy, at_least(30));
+  EXPECT_GE(t.delayed, at_least(30));
   // Most vehicles are not so sensitive: the test is mostly one of 1e-12. (A relative error of 1e-9
   // in one gain of the attract tile, which vnhc-station's shares, fails 144 vehicles' checks.)
   EXPECT_LE(t.ill_conditioned, int(runs.size()) * 30 / 100);

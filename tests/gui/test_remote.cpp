@@ -199,14 +199,19 @@ TEST(RemoteLink, ListsTheFleetFollowsThePickedVehicleAndCommandsOnlyIt) {
       EXPECT_EQ(f.latest.gains.k_z, 3.0);
     }
   }
-  // The other vehicles' trails are built from their samples, not one point per frame: 0.3 s
-  // of a at 1 kHz hands out about 300 points, contiguous in seq (each fleet() call drains them).
+  // The other vehicles' trails are built from their samples, not one point per frame: a at 1 kHz
+  // hands out about 10 points per 10 ms call, contiguous in seq (each fleet() call drains them).
+  // Counted per call, not per wall time: under ASan beside the fleet test the sims run slower.
   link.fleet();
-  wait_for([&] { return false; }, 30);
   std::vector<TrailPoint> points;
-  for (FleetEntry& f : link.fleet())
-    if (f.vehicle_id == base + "a") points = std::move(f.recent);
-  EXPECT_GT(points.size(), 150u) << "one point per call, not per sample";
+  int calls = 0;
+  ASSERT_TRUE(wait_for([&] {
+    ++calls;
+    for (FleetEntry& f : link.fleet())
+      if (f.vehicle_id == base + "a") points.insert(points.end(), f.recent.begin(), f.recent.end());
+    return points.size() > 150;
+  })) << points.size() << " points in " << calls << " calls";
+  EXPECT_GE(points.size(), 2u * unsigned(calls)) << "one point per call, not per sample";
   SeqGaps gaps;
   for (const TrailPoint& p : points) gaps(p.kind, p.seq);
   EXPECT_EQ(gaps.missed(), 0u);
