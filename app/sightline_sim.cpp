@@ -25,6 +25,7 @@
 #include "core/csv.hpp"
 #include "core/runner.hpp"
 #ifdef SIGHTLINE_HAVE_DDS
+#include "dds/ros2_bridge.hpp"
 #include "dds/sim_bridge.hpp"
 #endif
 
@@ -42,6 +43,8 @@ struct Options {
   bool quiet = false;
   bool dds = false;
   net::DdsOptions net;
+  bool ros2 = false;
+  net::Ros2Options ros2_opts;
   int wait_readers = 0;
   double wait_readers_timeout = 10.0;
 };
@@ -54,6 +57,9 @@ struct Summary {
   double first_limit_t = -1;
   std::uint64_t saturated_steps = 0;  // the rotors gave (allocation saturated)
   double first_saturated_t = -1, last_saturated_t = -1;
+#ifdef SIGHTLINE_HAVE_DDS
+  std::optional<net::Ros2Stats> ros2;
+#endif
   void add(const Sample& s) {
     if (s.saturated) {
       if (saturated_steps++ == 0) first_saturated_t = s.t;
@@ -128,6 +134,8 @@ int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string
   }
   constexpr std::size_t kBatchChunk = 1024;  // steps per turn, well inside the ring: our own cursor never blocks us
   const double total = sc.sim.duration;
+  const auto* orbit = std::get_if<OrbitPlacement>(&sc.initial);
+  const double orbit_radius = orbit ? orbit->radius : 0.0;
   std::unique_ptr<Runner> runner;
   std::unique_ptr<Session> batch_session;
   if (o.realtime)
@@ -151,6 +159,12 @@ int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string
         return app::kExitIoError;
       }
     }
+  }
+  std::unique_ptr<net::Ros2Bridge> ros2;
+  if (o.ros2) {
+    net::Ros2Options r = o.ros2_opts;
+    r.arc_radius = orbit_radius;
+    ros2 = std::make_unique<net::Ros2Bridge>(session.samples(), o.net, r);
   }
 #endif
   RowFilter rows(csv, o.csv_every);
@@ -198,6 +212,10 @@ int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string
     code = app::kExitIoError;
   }
 #ifdef SIGHTLINE_HAVE_DDS
+  if (ros2) {
+    ros2->finish();
+    sum.ros2 = ros2->stats();
+  }
   if (bridge) {
     bridge->finish();
     const net::BridgeStats st = bridge->stats();
@@ -253,8 +271,15 @@ int main(int argc, char** argv) {
   app.add_option("--wait-readers-timeout", o.wait_readers_timeout, "seconds --wait-readers waits (exit 1 after)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app::add_ros2_flags(app, o.ros2, o.ros2_opts);
 #endif
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
+#ifdef SIGHTLINE_HAVE_DDS
+  if (const std::string p = app::ros2_flags_problem(o.ros2, o.ros2_opts, o.net); !p.empty()) {
+    std::cerr << "sightline-sim: " << p << "\n";
+    return app::kExitBadInput;
+  }
+#endif
 
   Scenario sc;
   std::unique_ptr<CsvWriter> csv;
@@ -300,6 +325,14 @@ int main(int argc, char** argv) {
       fmt::print(out, "rotors saturated in {} steps, from t = {:.3f} s to t = {:.3f} s (the law asked for more than "
                  "they give: the allocation kept roll and pitch first, then yaw, then thrust)\n",
                  sum.saturated_steps, sum.first_saturated_t, sum.last_saturated_t);
+#ifdef SIGHTLINE_HAVE_DDS
+    if (sum.ros2)
+      fmt::print(out, "ros2: {} steps on /{}/{}/odom, /tf, wrench, task and /clock, {} marker arrays; "
+                 "its thread used {:.3f} s of CPU ({:.2f} % of a core)\n",
+                 sum.ros2->published, net::ros2_relative(o.ros2_opts.ros_namespace),
+                 o.net.vehicle_id, sum.ros2->markers, sum.ros2->cpu_seconds,
+                 wall > 0 ? 100 * sum.ros2->cpu_seconds / wall : 0.0);
+#endif
   }
   if (code == app::kExitIrregular)
     std::cerr << fmt::format("sightline-sim: left the regular set at t = {:.4f} s: {}\n",

@@ -109,6 +109,41 @@ void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle
       });
 }
 
+void add_ros2_flags(CLI::App& app, bool& enabled, net::Ros2Options& o) {
+  CLI::Option* flag = app.add_flag("--ros2", enabled,
+                                   "also publish ROS 2 topics (odom, tf, markers, wrench, task, clock; "
+                                   "docs/ros2.md) for rviz2, Foxglove, PlotJuggler, ros2 topic echo");
+  app.add_option("--ros2-rate", o.rate_hz,
+                 "with --ros2: publish odom, tf, wrench, task and clock at HZ of sim time (markers at most 10 Hz)")
+      ->check([](const std::string& v) {
+        try {
+          std::size_t used = 0;
+          const double hz = std::stod(v, &used);
+          if (used != v.size()) return std::string("must be a number in [0.1, 10000] Hz, got '" + v + "'");
+          const std::string p = net::ros2_rate_problem(hz);
+          return p.empty() ? p : p + ", got '" + v + "'";
+        } catch (const std::exception&) {
+          return std::string("must be a number in [0.1, 10000] Hz, got '" + v + "'");
+        }
+      })
+      ->needs(flag)
+      ->capture_default_str();
+  app.add_option("--ros-namespace", o.ros_namespace, "with --ros2: NS of the topics /NS/<vehicle-id>/...")
+      ->check([](const std::string& v) {
+        const std::string p = net::ros2_namespace_problem(v);
+        return p.empty() ? p : "'" + v + "' is not a ROS 2 namespace: " + p;
+      })
+      ->needs(flag)
+      ->capture_default_str();
+}
+
+std::string ros2_flags_problem(bool enabled, const net::Ros2Options&, const net::DdsOptions& dds) {
+  if (!enabled) return {};
+  if (const std::string p = net::ros2_token_problem(dds.vehicle_id); !p.empty())
+    return "--vehicle-id '" + dds.vehicle_id + "': with --ros2 it is part of ROS 2 topic and frame names: " + p;
+  return {};
+}
+
 std::optional<int> parse_or_exit(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);

@@ -14,6 +14,7 @@
 
 #include "core/scenario.hpp"
 #include "dds/dds_options.hpp"
+#include "dds/ros2_options.hpp"
 
 namespace sightline::app {
 
@@ -41,6 +42,12 @@ Scenario resolve_scenario(const ScenarioOptions& o);
 // --discovery-server. `vehicle_help`
 // says what the id means for this tool.
 void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle_help);
+
+// --ros2 (sets `enabled`), --ros2-rate HZ and --ros-namespace NS (docs/ros2.md). After
+// parsing, ros2_flags_problem() checks what CLI11 cannot: the vehicle id as a ROS name part.
+void add_ros2_flags(CLI::App& app, bool& enabled, net::Ros2Options& o);
+// "" or the message (naming the flag and the value) for a bad combination of the flags.
+std::string ros2_flags_problem(bool enabled, const net::Ros2Options& o, const net::DdsOptions& dds);
 
 // Parses argv; returns an exit code if the program should stop now (--help: 0, errors: 2).
 std::optional<int> parse_or_exit(CLI::App& app, int argc, char** argv);

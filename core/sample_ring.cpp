@@ -160,6 +160,14 @@ SampleRing::Cursor SampleRing::cursor(bool latest) const {
   return c;
 }
 
+void SampleRing::skip_to_recent(Cursor& c, std::size_t keep) const {
+  std::lock_guard lock(mutex_);
+  if (head_ > keep && c.next < head_ - keep) {
+    c.lost += head_ - keep - c.next;
+    c.next = head_ - keep;
+  }
+}
+
 std::size_t SampleRing::read(Cursor& c, std::vector<Sample>& out, std::size_t max) const {
   std::size_t n = 0;
   std::uint64_t end = UINT64_MAX;  // a read stops at the head it found, never chases the writer

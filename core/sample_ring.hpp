@@ -67,6 +67,10 @@ class SampleRing {
   // the reader yields (briefly, bounded) so the writer can move its staged samples in. A large
   // read therefore never overflows the staging area; the writer still never waits.
   std::size_t read(Cursor& c, std::vector<Sample>& out, std::size_t max = SIZE_MAX) const;
+  // Moves a cursor more than `keep` samples behind the newest to `keep` behind it; the skipped
+  // samples count as lost. For a reader that wants a recent view, not every sample (the ROS 2
+  // publisher, which decimates): it never copies more than it will look at. Not for a lossless cursor.
+  void skip_to_recent(Cursor& c, std::size_t keep) const;
   static constexpr std::size_t kReadChunk = 128;
 
   // Reader: sleeps until the writer moves in a sample this cursor has not read, wake_readers()

@@ -1,5 +1,5 @@
 # The Fast DDS layer: participant + QoS profiles, core <-> wire conversion, the sim side
-# (SimBridge) and the client side (RemoteVehicle). Target: sightline_dds.
+# (SimBridge; Ros2Bridge for --ros2) and the client side (RemoteVehicle). Target: sightline_dds.
 #
 # QoS profiles: dds/sightline_qos.xml is the shipped profile file. Its text is compiled into
 # the library (configure_file below) and loaded with load_XML_profiles_string, so binaries
@@ -17,9 +17,10 @@ add_library(sightline_dds STATIC
   convert.cpp
   participant.cpp
   remote_vehicle.cpp
+  ros2_bridge.cpp
   sim_bridge.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/qos_xml.cpp
 )
 target_link_libraries(sightline_dds
   PUBLIC sightline_core sightline_idl fastrtps fastcdr Threads::Threads
-  PRIVATE fmt::fmt sightline_warnings)
+  PRIVATE sightline_ros2_idl fmt::fmt sightline_warnings)

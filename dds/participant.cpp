@@ -68,16 +68,15 @@ void load_qos_profiles(const std::string& qos_file) {
   g_loaded_from = qos_file;
 }
 
-Participant::Participant(const DdsOptions& o, const std::string& role) {
+fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::string& name, const std::string& profile) {
   if (o.domain < 0 || o.domain > 232)
     throw std::runtime_error(fmt::format("--domain must be in [0, 232], got {}", o.domain));
   load_qos_profiles(o.qos_file);
   auto* f = DomainParticipantFactory::get_instance();
-  const std::string profile = o.participant_profile.empty() ? kDefaultParticipantProfile : o.participant_profile;
   fdds::DomainParticipantQos qos;
   if (f->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(fmt::format("DDS: no participant profile '{}' in the QoS profiles", profile));
-  qos.name(fmt::format("sightline-{}:{}", role, o.vehicle_id));
+  qos.name(name);
   if (!o.discovery_server.empty()) {
     // The same list format as ROS_DISCOVERY_SERVER, parsed by Fast DDS itself, so that the
     // servers' GUID prefixes follow fast-discovery-server's "-i ID" scheme.
@@ -90,8 +89,15 @@ Participant::Participant(const DdsOptions& o, const std::string& role) {
     discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
     discovery.m_DiscoveryServers = servers;
   }
-  participant = f->create_participant(o.domain, qos);
-  if (!participant) throw std::runtime_error(fmt::format("DDS: cannot create a participant on domain {}", o.domain));
+  fdds::DomainParticipant* p = f->create_participant(o.domain, qos);
+  if (!p) throw std::runtime_error(fmt::format("DDS: cannot create a participant on domain {}", o.domain));
+  return p;
+}
+
+Participant::Participant(const DdsOptions& o, const std::string& role) {
+  participant = create_participant(o, fmt::format("sightline-{}:{}", role, o.vehicle_id),
+                                   o.participant_profile.empty() ? kDefaultParticipantProfile : o.participant_profile);
+  auto* f = DomainParticipantFactory::get_instance();
   try {
     register_type<sightline::wire::VehicleStatePubSubType>(participant, kStateType);
     register_type<sightline::wire::CommandPubSubType>(participant, kCommandType);

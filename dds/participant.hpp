@@ -46,6 +46,10 @@ const char* embedded_qos_xml();
 // in Fast DDS, and an id like "a*" must not match "ab".
 std::string vehicle_partition(const std::string& vehicle_id);
 
+// A DomainParticipant from a participant profile of the loaded QoS profiles, named `name`, a
+// client of o.discovery_server if set. Throws std::runtime_error.
+fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::string& name, const std::string& profile);
+
 class Participant {
  public:
   // role: a short name for the participant ("sim", "echo", ...). Throws std::runtime_error.

@@ -228,5 +228,72 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
+
+    <!-- ROS 2 (dds/ros2_bridge.hpp, docs/ros2.md). The --ros2 participant is UDPv4 only: ROS 2
+         Jazzy's rmw_fastrtps runs Fast DDS 2.14, whose shared-memory transport is not known to
+         interoperate with 2.9's, and rmw_cyclonedds has none that Fast DDS speaks; over UDP
+         every vendor and version meets. -->
+    <participant profile_name="sightline_ros2_participant">
+      <rtps>
+        <name>sightline_ros2</name>
+        <userTransports>
+          <transport_id>sightline_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>250000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- ROS 2's default QoS (rmw_qos_profile_default): RELIABLE, VOLATILE, KEEP_LAST 10. A
+         reader that falls behind loses the oldest samples to the history; write() never waits.
+         DYNAMIC_REUSABLE: fastddsgen sizes an unbounded sequence for 100 elements, so a
+         preallocated MarkerArray sample would be ~0.5 MB per history slot. -->
+    <data_writer profile_name="sightline_ros2_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+
+    <!-- /tf: tf2's TransformBroadcaster publishes KEEP_LAST 100. -->
+    <data_writer profile_name="sightline_ros2_tf_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+
+    <!-- /tf_static: tf2's StaticTransformBroadcaster, TRANSIENT_LOCAL KEEP_LAST 1, so a viewer
+         that starts later still gets the target's frame. -->
+    <data_writer profile_name="sightline_ros2_tf_static_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
   </profiles>
 </dds>

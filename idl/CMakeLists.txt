@@ -34,3 +34,23 @@ set_target_properties(sightline_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Generated code: no sightline_warnings; its headers are system headers for our code.
 target_include_directories(sightline_idl SYSTEM PUBLIC ${gen_dir})
 target_link_libraries(sightline_idl PUBLIC fastrtps fastcdr)
+
+# The ROS 2 messages of --ros2 (idl/ros2_msgs.idl, Jazzy's definitions). Their C++ lives in the
+# ROS names' own namespaces (nav_msgs::msg::dds_, ...), which collide with nothing of ours, so
+# fastddsgen's type names are already the ones ROS 2 registers. Target: sightline_ros2_idl.
+set(ros2_idl ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs.idl)
+set(ros2_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/fastdds_ros2)
+set(ros2_gen_sources ${ros2_gen_dir}/ros2_msgs.cxx ${ros2_gen_dir}/ros2_msgsPubSubTypes.cxx)
+set(ros2_gen_headers ${ros2_gen_dir}/ros2_msgs.h ${ros2_gen_dir}/ros2_msgsPubSubTypes.h)
+add_custom_command(
+  OUTPUT ${ros2_gen_sources} ${ros2_gen_headers}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ros2_gen_dir}
+  COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -d ${ros2_gen_dir} ${ros2_idl}
+  DEPENDS ${ros2_idl}
+  WORKING_DIRECTORY ${ros2_gen_dir}
+  COMMENT "fastddsgen ros2_msgs.idl"
+  VERBATIM)
+add_library(sightline_ros2_idl STATIC ${ros2_gen_sources} ${ros2_gen_headers})
+set_target_properties(sightline_ros2_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(sightline_ros2_idl SYSTEM PUBLIC ${ros2_gen_dir})
+target_link_libraries(sightline_ros2_idl PUBLIC fastrtps fastcdr)

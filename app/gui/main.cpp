@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <regex>
+#include <variant>
 
 #include "app/gui/app.hpp"
 #include "app/gui/gl_context.hpp"
@@ -19,6 +20,7 @@
 #include "app/sim_options.hpp"
 #ifdef SIGHTLINE_GUI_HAVE_DDS
 #include "app/gui/remote_link.hpp"
+#include "dds/ros2_bridge.hpp"
 #endif
 
 namespace {
@@ -95,8 +97,19 @@ int main(int argc, char** argv) {
                  "a sightline-sweep runs.csv (with its spec.yaml beside it) to show as a map: a click on a cell flies "
                  "that run");
   net::DdsOptions dds;
-  app::add_dds_flags(cli, dds, "vehicle id to follow and command with --connect");
+  app::add_dds_flags(cli, dds, "vehicle id to follow and command with --connect (with --ros2: of the GUI's own sim)");
+  bool ros2 = false;
+  net::Ros2Options ros2_opts;
+  app::add_ros2_flags(cli, ros2, ros2_opts);
   if (auto code = app::parse_or_exit(cli, argc, argv)) return *code;
+  if (const std::string p = app::ros2_flags_problem(ros2, ros2_opts, dds); !p.empty()) {
+    std::cerr << "sightline: " << p << "\n";
+    return app::kExitBadInput;
+  }
+  if (ros2 && o.connect) {
+    std::cerr << "sightline: --ros2 publishes the GUI's own sim; with --connect, start sightline-sim with --ros2\n";
+    return app::kExitBadInput;
+  }
 
   int width = 0, height = 0;
   {
@@ -119,8 +132,8 @@ int main(int argc, char** argv) {
     return app::kExitBadInput;
   }
 #ifndef SIGHTLINE_GUI_HAVE_DDS
-  if (o.connect) {
-    std::cerr << "sightline: --connect needs a build with SIGHTLINE_WITH_DDS=ON\n";
+  if (o.connect || ros2) {
+    std::cerr << "sightline: --connect and --ros2 need a build with SIGHTLINE_WITH_DDS=ON\n";
     return app::kExitBadInput;
   }
 #endif
@@ -150,24 +163,48 @@ int main(int argc, char** argv) {
       link = std::make_unique<RemoteLink>(dds);
     }
 #endif
+    const SampleRing* local_samples = nullptr;  // the ring of the GUI's own sim
     if (!link) {
-      if (o.headless)
-        link = std::make_unique<SteppedLink>(scenario, o.sim_time_per_frame, so.duration);
-      else
-        link = std::make_unique<RunnerLink>(scenario, 1.0, false, so.duration);
+      if (o.headless) {
+        auto stepped = std::make_unique<SteppedLink>(scenario, o.sim_time_per_frame, so.duration);
+        local_samples = &stepped->session().samples();
+        link = std::move(stepped);
+      } else {
+        auto runner = std::make_unique<RunnerLink>(scenario, 1.0, false, so.duration);
+        local_samples = &runner->runner().samples();
+        link = std::move(runner);
+      }
     }
+#ifdef SIGHTLINE_GUI_HAVE_DDS
+    std::unique_ptr<net::Ros2Bridge> ros2_bridge;  // declared after the link: stops before it
+    if (ros2 && local_samples) {
+      if (const auto* orbit = std::get_if<OrbitPlacement>(&scenario.initial)) ros2_opts.arc_radius = orbit->radius;
+      ros2_bridge = std::make_unique<net::Ros2Bridge>(*local_samples, dds, ros2_opts);
+    }
+#endif
+    int code = 0;
     if (o.headless) {
       EglContext context;
       UiContext ui(nullptr, font_for(height));
       Framebuffer fb(width, height);
       GuiApp app(*link, config);
-      return run_frames<std::nullptr_t>(nullptr, app, ui, fb, o, true, screenshot);
+      code = run_frames<std::nullptr_t>(nullptr, app, ui, fb, o, true, screenshot);
+    } else {
+      GlfwWindow window(width, height, "Sightline");
+      UiContext ui(window.handle(), font_for(height));
+      Framebuffer fb(width, height);
+      GuiApp app(*link, config);
+      code = run_frames(&window, app, ui, fb, o, false, screenshot);
     }
-    GlfwWindow window(width, height, "Sightline");
-    UiContext ui(window.handle(), font_for(height));
-    Framebuffer fb(width, height);
-    GuiApp app(*link, config);
-    return run_frames(&window, app, ui, fb, o, false, screenshot);
+#ifdef SIGHTLINE_GUI_HAVE_DDS
+    if (ros2_bridge) {
+      ros2_bridge->finish();
+      const net::Ros2Stats st = ros2_bridge->stats();
+      std::cout << "sightline: ros2: " << st.published << " steps on /" << net::ros2_relative(ros2_opts.ros_namespace)
+                << "/" << dds.vehicle_id << "/odom, /tf, wrench, task and /clock, " << st.markers << " marker arrays\n";
+    }
+#endif
+    return code;
   } catch (const std::exception& e) {
     std::cerr << "sightline: " << e.what() << "\n";
     return app::kExitIoError;

@@ -1,6 +1,7 @@
 #include "app/gui/renderer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -236,9 +237,8 @@ void SceneRenderer::draw(const SceneInput& s, const OrbitCamera& camera, const V
   const Vec3f b1 = R.col(0), b2 = R.col(1), b3 = R.col(2);
   // Line of sight to the target, green on target through yellow to orange at e_pt >= 0.5.
   {
-    const float e = std::clamp(float(s.pointing_error) / 0.5f, 0.0f, 1.0f);
-    const Rgba c = e < 0.5f ? Rgba{0.30f + 1.4f * e, 0.95f, 0.35f - 0.3f * e, 1.0f}
-                            : Rgba{1.0f, 0.95f - 1.1f * (e - 0.5f), 0.20f, 1.0f};
+    const std::array<float, 4> rgba = colors::pointing_error(s.pointing_error);
+    const Rgba c{rgba[0], rgba[1], rgba[2], rgba[3]};
     const Vec3f los = target - p;
     const float len = los.norm();
     // Starts where b1 ends, so that b1 on target reads as one red-then-coloured line.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/gui/camera.hpp"
+#include "core/scene_colours.hpp"
 #include "core/simulation.hpp"
 
 namespace sightline::gui {
@@ -35,18 +36,7 @@ struct SceneInput {
   std::optional<State> ghost;  // the state the law sees, drawn muted beside the truth
 };
 
-// Colours of the scene (RGBA in [0,1]); the tests look for them.
-namespace colors {
-inline constexpr float background[3] = {0.085f, 0.095f, 0.125f};
-inline constexpr float b1[3] = {0.95f, 0.18f, 0.16f};
-inline constexpr float b2[3] = {0.25f, 0.85f, 0.30f};
-inline constexpr float b3[3] = {0.25f, 0.50f, 1.00f};
-inline constexpr float arc[3] = {0.35f, 0.90f, 1.00f};
-inline constexpr float plane[4] = {0.35f, 0.60f, 1.00f, 0.16f};
-inline constexpr float target[3] = {1.00f, 0.78f, 0.20f};
-inline constexpr float trail[3] = {0.95f, 0.55f, 1.00f};
-inline constexpr float other_trail[3] = {0.55f, 0.80f, 0.65f};  // trails of the vehicles not followed
-}  // namespace colors
+// Colours of the scene: core/scene_colours.hpp (sightline::colors).
 
 // Sizes of the drawn model (m).
 inline constexpr float kAxisLength = 0.40f;

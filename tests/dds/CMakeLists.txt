@@ -26,6 +26,8 @@ endfunction()
 sightline_dds_gtest(dds_pubsub_test)
 sightline_dds_gtest(dds_command_test)
 sightline_dds_gtest(arrival_predictor_test)
+sightline_dds_gtest(ros2_test)
+target_link_libraries(ros2_test PRIVATE sightline_ros2_idl)  # the reader side of the in-process check
 target_compile_definitions(dds_command_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Stand-in for `sightline-sim --realtime --dds` built from Runner + SimBridge (see the file).
@@ -60,3 +62,6 @@ add_test(NAME dds.e2e_discovery_server
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_discovery_server.sh $<TARGET_FILE:sightline-sim>
           $<TARGET_FILE:sightline-echo>)
 set_tests_properties(dds.e2e_discovery_server PROPERTIES LABELS "dds;e2e" TIMEOUT 90 RUN_SERIAL TRUE)
+# --ros2 with no reader: the bridge publishes at its rate and costs the sim next to nothing.
+add_test(NAME dds.e2e_ros2_cost COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_ros2_cost.sh $<TARGET_FILE:sightline-sim>)
+set_tests_properties(dds.e2e_ros2_cost PROPERTIES LABELS "dds;e2e" TIMEOUT 60 RUN_SERIAL TRUE)

@@ -20,3 +20,18 @@ foreach(kind helper sim)
     COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/interop_cyclone.sh ${sim_cmd} $<TARGET_FILE:interop_cyclone>)
   set_tests_properties(interop.cyclone_${kind} PROPERTIES LABELS "interop;dds" TIMEOUT 90 RUN_SERIAL TRUE)
 endforeach()
+
+# ROS 2 interop (sightline-sim --ros2): a Cyclone DDS reader with the test's own IDL of the ROS 2
+# Jazzy messages (ros2_msgs.idl, written from the .msg files, not the sim's) checks every ROS topic
+# against sightline/state of the same step.
+idlc_generate(TARGET sightline_ros2_cyclone_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs.idl DEFAULT_EXTENSIBILITY final)
+
+add_executable(interop_ros2 interop_ros2.c)
+target_link_libraries(interop_ros2 PRIVATE sightline_ros2_cyclone_types sightline_cyclone_types CycloneDDS::ddsc m)
+target_compile_options(interop_ros2 PRIVATE -Wall -Wextra -Wpedantic)
+
+foreach(variant default namespaced)
+  add_test(NAME interop.ros2_${variant}
+    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/interop_ros2.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:interop_ros2> ${variant})
+  set_tests_properties(interop.ros2_${variant} PROPERTIES LABELS "interop;dds" TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()

@@ -18,25 +18,8 @@
 
 #define MAX_SAMPLES 64
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-static void sleep_ms(int ms) {
-  struct timespec ts = {ms / 1000, (long)(ms % 1000) * 1000000L};
-  nanosleep(&ts, NULL);
-}
-
-static int failures = 0;
-#define CHECK(cond, ...)                        \
-  do {                                          \
-    if (!(cond)) {                              \
-      fprintf(stderr, "interop: CHECK failed: " __VA_ARGS__); \
-      fprintf(stderr, "\n");                    \
-      ++failures;                               \
-    }                                           \
-  } while (0)
+#define INTEROP_NAME "interop"
+#include "interop_util.h"
 
 static int finite3(const sightline_Vector3* v) { return isfinite(v->x) && isfinite(v->y) && isfinite(v->z); }
 
