@@ -103,6 +103,10 @@ int main(int argc, char** argv) {
   auto* vehicle = app.add_subcommand("vehicle", "fly another airframe (restarts the run; law and gains kept)");
   vehicle->add_option("preset", preset, vehicle_preset_list())->required();
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
+  if (const std::string p = net::prepare_security(dds); !p.empty()) {
+    std::cerr << "sightline-cmd: " << p << "\n";
+    return app::kExitBadInput;
+  }
 
   const auto given_gains = std::count_if(gain_values.begin(), gain_values.end(), [](const auto& v) { return v.has_value(); });
   if (*gains && given_gains == 0) {

@@ -82,6 +82,10 @@ int main(int argc, char** argv) {
                "state, then the live stream");
   app.add_option("--csv", csv, "write sightline-sim's CSV columns to PATH ('-': stdout) instead of text lines (one vehicle)");
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
+  if (const std::string p = net::prepare_security(dds); !p.empty()) {
+    std::cerr << "sightline-echo: " << p << "\n";
+    return app::kExitBadInput;
+  }
   if (csv && dds.vehicle_id.empty()) {  // the CSV has no vehicle column: one file, one vehicle
     std::cerr << "sightline-echo: --csv needs one --vehicle (got '', all vehicles)\n";
     return app::kExitBadInput;

@@ -279,6 +279,11 @@ int main(int argc, char** argv) {
     std::cerr << "sightline-sim: " << p << "\n";
     return app::kExitBadInput;
   }
+  if (o.dds || o.ros2)
+    if (const std::string p = net::prepare_security(o.net); !p.empty()) {
+      std::cerr << "sightline-sim: " << p << "\n";
+      return app::kExitBadInput;
+    }
 #endif
 
   Scenario sc;

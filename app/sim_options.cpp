@@ -86,6 +86,10 @@ void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle
       ->capture_default_str();
   app.add_option("--qos", o.qos_file, "Fast DDS XML profile file to load instead of the built-in one")
       ->check(CLI::ExistingFile);
+  app.add_option("--security", o.security_dir,
+                 "DDS Security: an enclave directory (SROS2 layout: identity_ca.cert.pem, cert.pem, key.pem, "
+                 "permissions_ca.cert.pem, governance.p7s, permissions.p7s; scripts/keystore.sh makes one). "
+                 "Default: ROS_SECURITY_ENABLE/KEYSTORE/ENCLAVE if set, else none");
   app.add_option("--discovery-server", o.discovery_server,
                  "HOST:PORT[;HOST:PORT...] of Fast DDS Discovery Servers (fast-discovery-server -i ID "
                  "-l HOST -p PORT; the position in the list is the ID) to discover peers through, "

@@ -13,14 +13,16 @@ endif()
 configure_file(qos_xml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/qos_xml.cpp @ONLY)
 set(SIGHTLINE_QOS_FILE ${CMAKE_CURRENT_SOURCE_DIR}/sightline_qos.xml CACHE INTERNAL "Shipped QoS profiles")
 
+find_package(OpenSSL REQUIRED)  # libssl-dev: the enclave checks of dds/security.cpp
 add_library(sightline_dds STATIC
   convert.cpp
   participant.cpp
   remote_vehicle.cpp
   ros2_bridge.cpp
+  security.cpp
   sim_bridge.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/qos_xml.cpp
 )
 target_link_libraries(sightline_dds
   PUBLIC sightline_core sightline_idl fastrtps fastcdr Threads::Threads
-  PRIVATE sightline_ros2_idl fmt::fmt sightline_warnings)
+  PRIVATE sightline_ros2_idl OpenSSL::SSL OpenSSL::Crypto fmt::fmt sightline_warnings)

@@ -2,7 +2,10 @@
 #pragma once
 
 #include <chrono>
+#include <optional>
 #include <string>
+
+#include "dds/security.hpp"
 
 namespace sightline::net {
 
@@ -27,6 +30,12 @@ struct DdsOptions {
   // Client side, following one vehicle: also hear every other vehicle's live stream (fleet();
   // the GUI draws them). Off: only the followed vehicle's sim sends us anything.
   bool watch_fleet = false;
+
+  // DDS Security: --security DIR (an enclave directory, SROS2 layout). Empty: the SROS2
+  // environment decides (dds/security.hpp). prepare_security() resolves and checks it into
+  // `security`; every participant of the process then authenticates with that enclave.
+  std::string security_dir;
+  std::optional<SecurityEnclave> security;
 
   // Participant profile of the QoS file: "sightline_participant" (SHM on the host + UDPv4, the
   // default when empty) or "sightline_participant_udp" (UDPv4 only).

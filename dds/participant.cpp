@@ -1,11 +1,17 @@
 #include "dds/participant.hpp"
 
+#include <errno.h>  // program_invocation_short_name
+
 #include <cctype>
+#include <iostream>
+#include <set>
+#include <sstream>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fmt/format.h>
@@ -31,6 +37,27 @@ void register_type(fdds::DomainParticipant* p, const char* wire_name) {
   if (type.register_type(p) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(fmt::format("DDS: cannot register type {}", wire_name));
 }
+
+// Says on stderr which participants a secured participant refused (they failed
+// authentication: another CA, a bad or expired certificate), so the sim's log shows them.
+struct SecurityListener : fdds::DomainParticipantListener {
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+    std::ostringstream guid;
+    guid << info.guid.guidPrefix;
+    {
+      std::lock_guard lock(mutex);  // once per participant: Fast DDS retries the handshake
+      if (!refused.insert(guid.str()).second) return;
+    }
+    std::cerr << fmt::format("{}: DDS Security: refused participant {}: it failed authentication (a certificate "
+                             "this enclave's identity CA did not sign, or an invalid one)\n",
+                             program_invocation_short_name, guid.str());
+  }
+  std::mutex mutex;
+  std::set<std::string> refused;
+};
+SecurityListener g_security_listener;
 
 }  // namespace
 
@@ -89,8 +116,27 @@ fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::stri
     discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
     discovery.m_DiscoveryServers = servers;
   }
-  fdds::DomainParticipant* p = f->create_participant(o.domain, qos);
-  if (!p) throw std::runtime_error(fmt::format("DDS: cannot create a participant on domain {}", o.domain));
+  if (o.security) {  // checked by prepare_security(); the builtin plugins of DDS Security 1.1
+    const SecurityEnclave& e = *o.security;
+    auto& props = qos.properties().properties();
+    props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + e.identity_ca);
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + e.cert);
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + e.key);
+    props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + e.permissions_ca);
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", "file://" + e.governance);
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + e.permissions);
+    props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
+  fdds::DomainParticipant* p =
+      o.security ? f->create_participant(o.domain, qos, &g_security_listener, fdds::StatusMask::none())
+                 : f->create_participant(o.domain, qos);
+  if (!p)
+    throw std::runtime_error(o.security ? fmt::format("DDS: cannot create a secured participant on domain {} with "
+                                                      "enclave {} (Fast DDS refused it: see its log above)",
+                                                      o.domain, o.security->dir)
+                                        : fmt::format("DDS: cannot create a participant on domain {}", o.domain));
   return p;
 }
 

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -66,8 +67,18 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     part_ = std::make_unique<Participant>(opts_, "client");
     connect_state_readers();
     ack_reader_ = part_->reader(part_->ack_topic, "sightline_ack_reader", &ack_listener_, kReaderMask);
-    command_writer_ = part_->writer(part_->command_topic, "sightline_command_writer", this,
-                                    fdds::StatusMask::publication_matched());
+    try {
+      command_writer_ = part_->writer(part_->command_topic, "sightline_command_writer", this,
+                                      fdds::StatusMask::publication_matched());
+    } catch (const std::runtime_error&) {
+      // DDS Security: an identity whose permissions do not grant publishing sightline/command
+      // (the observer) reads state only; every command is refused here, and says why.
+      if (!opts_.security) throw;
+      command_writer_ = nullptr;
+      no_commands_reason_ = fmt::format("this identity ({}, enclave {}) may not publish sightline/command: its "
+                                        "permissions.p7s does not grant it", opts_.security->subject,
+                                        opts_.security->dir);
+    }
   }
 
   const char* state_profile() const {
@@ -137,7 +148,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
 
   void keep_discovering() {
     if (received_.load(std::memory_order_relaxed) > 0 || state_writer_matched()) return;
-    if (std::chrono::steady_clock::now() - connected_at_ >= kRediscover) rediscover();
+    if (std::chrono::steady_clock::now() - connected_at_ >= rediscover_after()) rediscover();
   }
 
   // --- listener callbacks ---------------------------------------------------------------------
@@ -304,6 +315,10 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
         acks_.push_back(Ack{CommandAck{id, false, *problem}, opts_.vehicle_id});
         return id;
       }
+      if (!command_writer_) {
+        acks_.push_back(Ack{CommandAck{id, false, no_commands_reason_}, opts_.vehicle_id});
+        return id;
+      }
     }
     const auto now = std::chrono::steady_clock::now();
     pending_.push_back(Pending{to_wire(body, id, opts_.vehicle_id), now + kResend, now + kPendingLifetime});
@@ -327,7 +342,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
     const auto now = std::chrono::steady_clock::now();
     std::erase_if(pending_, [&](const Pending& p) { return now >= p.expires; });
     for (Pending& p : pending_)
-      if (now >= p.resend_at) {
+      if (command_writer_ && now >= p.resend_at) {
         command_writer_->write(&p.cmd);
         p.resend_at = now + kResend;
       }
@@ -339,15 +354,16 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   }
 
   bool wait_command_channel(std::chrono::milliseconds timeout) {
+    if (!command_writer_) return false;
     using Clock = std::chrono::steady_clock;
     const auto deadline = Clock::now() + timeout;
     for (;;) {
-      const auto attempt_end = std::min(deadline, Clock::now() + kRediscover);
+      const auto attempt_end = std::min(deadline, Clock::now() + rediscover_after());
       {
         std::unique_lock lock(ack_mutex_);
         if (ack_cv_.wait_until(lock, attempt_end, [&] { return channel_ready(); })) return true;
       }
-      if (Clock::now() + kRediscover / 2 >= deadline) return false;
+      if (Clock::now() + rediscover_after() / 2 >= deadline) return false;
       rediscover();
     }
   }
@@ -362,6 +378,7 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
       id = next_id_++;
     }
     if (auto problem = wire_problem(body, opts_.vehicle_id)) return CommandAck{id, false, *problem};
+    if (!command_writer_) return CommandAck{id, false, no_commands_reason_};
     const wire::Command c = to_wire(body, id, opts_.vehicle_id);
     std::optional<CommandAck> foreign;  // a refusal from a sim that is not the target
     std::unordered_set<std::string> foreign_responders;
@@ -453,6 +470,10 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   static constexpr std::size_t kMaxAnswered = 1024;
   static constexpr std::chrono::milliseconds kResend{250};
   static constexpr std::chrono::milliseconds kRediscover{1500};
+  // A secured match first runs the PKI-DH handshake and the permissions exchange; a rebuild in
+  // the middle of it would start it over (seen: a busy GUI never matched at 1.5 s).
+  static constexpr std::chrono::milliseconds kRediscoverSecured{6000};
+  std::chrono::milliseconds rediscover_after() const { return opts_.security ? kRediscoverSecured : kRediscover; }
   static constexpr std::chrono::milliseconds kForeignGrace{1000};
   static constexpr std::chrono::milliseconds kPendingLifetime{10000};
 
@@ -472,7 +493,8 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   fdds::DataReader* follow_reader_ = nullptr;        // the followed vehicle's samples (ring, latest)
   fdds::DataReader* fleet_reader_ = nullptr;         // every vehicle (following all, or watch_fleet)
   fdds::DataReader* ack_reader_ = nullptr;
-  fdds::DataWriter* command_writer_ = nullptr;
+  fdds::DataWriter* command_writer_ = nullptr;  // null: this secured identity may not command
+  std::string no_commands_reason_;
 
   std::atomic<int> follow_writers_{0}, fleet_writers_{0}, ack_writers_{0}, command_readers_{0};
   std::atomic<std::uint64_t> received_{0}, undecodable_{0};

@@ -2,6 +2,7 @@
 // headless through EGL surfaceless (--headless, or automatically without DISPLAY); both render
 // into the same offscreen framebuffer, so a screenshot is the same in either mode.
 #include <GLFW/glfw3.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -68,8 +69,10 @@ int run_frames(Window* window, GuiApp& app, UiContext& ui, Framebuffer& fb, cons
       std::cerr << "sightline: cannot write screenshot " << *screenshot << "\n";
       return app::kExitIoError;
     }
+    const std::optional<Sample>& shown = app.report().latest;
     std::cout << "sightline: wrote screenshot " << std::filesystem::absolute(*screenshot).string() << " ("
-              << img.width << "x" << img.height << ")\n";
+              << img.width << "x" << img.height << "), "
+              << (shown ? fmt::format("sim time {:.3f} s", shown->t) : std::string("no sample received yet")) << "\n";
   }
   return 0;
 }
@@ -106,6 +109,13 @@ int main(int argc, char** argv) {
     std::cerr << "sightline: " << p << "\n";
     return app::kExitBadInput;
   }
+#ifdef SIGHTLINE_GUI_HAVE_DDS
+  if (o.connect || ros2)
+    if (const std::string p = net::prepare_security(dds); !p.empty()) {
+      std::cerr << "sightline: " << p << "\n";
+      return app::kExitBadInput;
+    }
+#endif
   if (ros2 && o.connect) {
     std::cerr << "sightline: --ros2 publishes the GUI's own sim; with --connect, start sightline-sim with --ros2\n";
     return app::kExitBadInput;

@@ -373,6 +373,10 @@ void GuiApp::status_bar(float x, float y, float w, float h) {
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Status", nullptr, kPanel | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+  if (!status_.secured_as.empty()) {
+    ImGui::TextColored(ImVec4(0.45f, 0.9f, 0.5f, 1), "secured as %s", status_.secured_as.c_str());
+    ImGui::SameLine(0, 18);
+  }
   if (!latest_) {
     ImGui::TextDisabled(status_.connected ? "waiting for samples..." : "waiting for the remote sim...");
   } else {

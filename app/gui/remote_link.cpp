@@ -30,6 +30,7 @@ std::optional<Sample> RemoteLink::poll(std::vector<Sample>& fresh) {
 LinkStatus RemoteLink::status() const {
   LinkStatus s;
   s.source = "remote " + options_.vehicle_id + " @ domain " + std::to_string(options_.domain);
+  if (options_.security) s.secured_as = options_.security->subject;
   s.lost = cursor_.lost;
   s.connected = remote_->state_writer_matched();
   s.undecodable = remote_->undecodable();

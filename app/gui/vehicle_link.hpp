@@ -26,6 +26,7 @@ struct LinkStatus {
   bool connected = true;       // remote: a sim's state writer is matched
   std::uint64_t undecodable = 0;  // remote: states this build could not decode
   std::string problem;            // remote: why the last one could not be decoded
+  std::string secured_as;         // remote over DDS Security: the certificate's subject ("" unsecured)
 };
 
 // Another vehicle on the same DDS domain (--connect): drawn in the 3D view, pickable.

@@ -65,3 +65,11 @@ set_tests_properties(dds.e2e_discovery_server PROPERTIES LABELS "dds;e2e" TIMEOU
 # --ros2 with no reader: the bridge publishes at its rate and costs the sim next to nothing.
 add_test(NAME dds.e2e_ros2_cost COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_ros2_cost.sh $<TARGET_FILE:sightline-sim>)
 set_tests_properties(dds.e2e_ros2_cost PROPERTIES LABELS "dds;e2e" TIMEOUT 60 RUN_SERIAL TRUE)
+# DDS Security: a keystore from scripts/keystore.sh; who may command, who may read, and every
+# bad enclave refused at start (exit 2, naming the file).
+if(TARGET sightline)
+  add_test(NAME dds.e2e_security
+    COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_security.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-cmd>
+            $<TARGET_FILE:sightline-echo> $<TARGET_FILE:sightline> ${PROJECT_SOURCE_DIR}/scripts/keystore.sh)
+  set_tests_properties(dds.e2e_security PROPERTIES LABELS "dds;e2e" TIMEOUT 120 RUN_SERIAL TRUE)
+endif()

@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
   app.add_option("--wait-readers", dds.hold_for_readers);
   app.add_option("--wait-readers-timeout", wait_timeout);
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
+  if (const std::string p = net::prepare_security(dds); !p.empty()) {
+    std::cerr << "dds_test_sim: " << p << "\n";
+    return app::kExitBadInput;
+  }
   app::install_shutdown_signals();
 
   Scenario s = load_scenario("orbit");
