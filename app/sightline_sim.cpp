@@ -225,6 +225,11 @@ int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string
                                o.realtime ? " (a reader fell behind; batch mode waits for readers)" : "");
       if (!o.realtime) code = app::kExitIoError;
     }
+    if (st.unacknowledged) {
+      std::cerr << "sightline-sim: error: a reader of sightline/state had not acknowledged every sample 10 s after "
+                   "the run (batch mode promises each of them every sample)\n";
+      code = app::kExitIoError;
+    }
   }
 #endif
   if (!last.regular()) {

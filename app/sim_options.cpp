@@ -86,6 +86,11 @@ void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle
       ->capture_default_str();
   app.add_option("--qos", o.qos_file, "Fast DDS XML profile file to load instead of the built-in one")
       ->check(CLI::ExistingFile);
+  app.add_option("--fault-drop-data", o.fault_drop_data_percent,
+                 "testing: drop PCT % of the DATA messages this process sends (Fast DDS's test UDP transport, "
+                 "which then replaces SHM and UDP; docs/reliability.md)")
+      ->check(CLI::Range(0u, 100u))
+      ->group("Fault injection");
   app.add_option("--security", o.security_dir,
                  "DDS Security: an enclave directory (SROS2 layout: identity_ca.cert.pem, cert.pem, key.pem, "
                  "permissions_ca.cert.pem, governance.p7s, permissions.p7s; scripts/keystore.sh makes one). "

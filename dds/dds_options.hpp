@@ -37,6 +37,11 @@ struct DdsOptions {
   std::string security_dir;
   std::optional<SecurityEnclave> security;
 
+  // Fault injection (tests, docs/reliability.md): drop this percentage of the DATA and DATA_FRAG
+  // messages this process sends, through Fast DDS's test UDPv4 transport, which then replaces
+  // every other transport (no SHM: it would carry the data around the faults). 0: off.
+  unsigned fault_drop_data_percent = 0;
+
   // Participant profile of the QoS file: "sightline_participant" (SHM on the host + UDPv4, the
   // default when empty) or "sightline_participant_udp" (UDPv4 only).
   std::string participant_profile;

@@ -2,7 +2,9 @@
 
 #include <errno.h>  // program_invocation_short_name
 
+#include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <fmt/format.h>
 
 #include "dds/hardened_type.hpp"
@@ -128,6 +131,13 @@ fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::stri
     props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", "file://" + e.governance);
     props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + e.permissions);
     props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
+  if (o.fault_drop_data_percent > 0) {
+    auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+    lossy->dropDataMessagesPercentage = std::uint8_t(std::min(o.fault_drop_data_percent, 100u));
+    lossy->dropDataFragMessagesPercentage = lossy->dropDataMessagesPercentage;
+    qos.transport().user_transports = {lossy};
+    qos.transport().use_builtin_transports = false;
   }
   fdds::DomainParticipant* p =
       o.security ? f->create_participant(o.domain, qos, &g_security_listener, fdds::StatusMask::none())

@@ -96,7 +96,15 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     if (publisher_.joinable()) publisher_.join();
     ring_.release(cursor_);
     // Reliable subscribers get everything before the writer goes away.
-    state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(lossless_ ? 10 : 2, 0));
+    const ReturnCode_t acked =
+        state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(lossless_ ? 10 : 2, 0));
+    // Batch promises every sample to every reader that was there: a reader that has not
+    // acknowledged them all by now (a lossy link, a stalled reader) makes the run fail loudly.
+    if (lossless_ && acked != ReturnCode_t::RETCODE_OK) {
+      fdds::PublicationMatchedStatus st;
+      state_writer_->get_publication_matched_status(st);
+      if (st.current_count > 0) unacknowledged_.store(true, std::memory_order_relaxed);
+    }
   }
 
   // Batch: a full writer history (KEEP_ALL) makes write() wait for the readers' acks; retry
@@ -287,6 +295,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     s.commands_accepted = accepted_.load(std::memory_order_relaxed);
     s.commands_refused = refused_.load(std::memory_order_relaxed);
     s.publisher_cpu_seconds = 1e-9 * double(publisher_cpu_ns_.load(std::memory_order_relaxed));
+    s.unacknowledged = unacknowledged_.load(std::memory_order_relaxed);
     return s;
   }
 
@@ -311,6 +320,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   StateWriterListener state_writer_listener_{this};
   std::atomic<std::uint64_t> published_{0}, lost_{0}, write_failed_{0}, resent_{0};
   std::atomic<std::uint64_t> publisher_cpu_ns_{0};  // set when the publisher thread ends
+  std::atomic<bool> unacknowledged_{false};          // set by finish()
 
   std::mutex command_mutex_;
   // Ids seen lately and their ack (nullopt: submitted, not yet applied); guarded by command_mutex_.

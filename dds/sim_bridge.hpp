@@ -27,6 +27,8 @@ struct BridgeStats {
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_refused = 0;
   double publisher_cpu_seconds = 0;  // CPU time of the publisher thread; set once it has stopped
+  // Batch: finish() waited 10 s and a matched reader still had not acknowledged every sample.
+  bool unacknowledged = false;
 };
 
 class SimBridge {

@@ -73,3 +73,8 @@ if(TARGET sightline)
             $<TARGET_FILE:sightline-echo> $<TARGET_FILE:sightline> ${PROJECT_SOURCE_DIR}/scripts/keystore.sh)
   set_tests_properties(dds.e2e_security PROPERTIES LABELS "dds;e2e" TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
+# Faults on the wire: DATA dropped by Fast DDS's test UDP transport (--fault-drop-data).
+add_test(NAME dds.e2e_faults
+  COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_faults.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-echo>
+          $<TARGET_FILE:sightline-cmd>)
+set_tests_properties(dds.e2e_faults PROPERTIES LABELS "dds;e2e" TIMEOUT 180 RUN_SERIAL TRUE)
