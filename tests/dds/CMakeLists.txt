@@ -72,7 +72,7 @@ if(TARGET sightline)
     COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_security.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-cmd>
             $<TARGET_FILE:sightline-echo> $<TARGET_FILE:sightline> ${PROJECT_SOURCE_DIR}/scripts/keystore.sh)
   set_tests_properties(dds.e2e_security PROPERTIES LABELS "dds;e2e" TIMEOUT 120 RUN_SERIAL TRUE
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_security.supp")
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_security.supp:print_suppressions=0")
 endif()
 # Faults on the wire: DATA dropped by Fast DDS's test UDP transport (--fault-drop-data).
 add_test(NAME dds.e2e_faults
