@@ -163,11 +163,18 @@ TEST(Ros2Bridge, OdometryIsTheStateWithTheTwistInTheBodyFrameAtTheRate) {
   // 2 s at 50 Hz: steps 0, 20, ..., 2000.
   EXPECT_TRUE(test::wait_until([&] { return listener.size() >= 101; }, milliseconds(10000)));
   bridge.finish();
-  std::lock_guard lock(listener.m);
-  ASSERT_EQ(listener.got.size(), 101u);
+  // The reader goes first, so no listener call runs while we look (and none holds Fast DDS's
+  // reader lock while it waits for ours).
+  p->delete_contained_entities();
+  factory->delete_participant(p);
+  const std::vector<nav::Odometry_> got = [&] {
+    std::lock_guard lock(listener.m);
+    return listener.got;
+  }();
+  ASSERT_EQ(got.size(), 101u);
   const Eigen::Matrix3d R = q.toRotationMatrix();
-  for (std::size_t k = 0; k < listener.got.size(); ++k) {
-    const nav::Odometry_& o = listener.got[k];
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    const nav::Odometry_& o = got[k];
     const double tk = 0.02 * double(k);
     const double stamp = o.header().stamp().sec() + 1e-9 * o.header().stamp().nanosec();
     EXPECT_NEAR(stamp, tk, 1e-9) << k;
@@ -188,8 +195,6 @@ TEST(Ros2Bridge, OdometryIsTheStateWithTheTwistInTheBodyFrameAtTheRate) {
   const Ros2Stats st = bridge.stats();
   EXPECT_EQ(st.published, 101u);
   EXPECT_GT(st.markers, 0u);
-  p->delete_contained_entities();
-  factory->delete_participant(p);
 }
 
 }  // namespace
