@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
     return app::kExitBadInput;
   }
   app::install_shutdown_signals();
+  dds.patient_discovery = csv.has_value();  // a recording that starts late has lost rows
   try {
     net::RemoteVehicle remote(dds);
     SampleRing& ring = remote.samples();

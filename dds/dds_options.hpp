@@ -30,6 +30,11 @@ struct DdsOptions {
   // Client side, following one vehicle: also hear every other vehicle's live stream (fleet();
   // the GUI draws them). Off: only the followed vehicle's sim sends us anything.
   bool watch_fleet = false;
+  // Client side: a recorder (sightline-echo --csv), for which a late start costs rows. It waits
+  // kRediscoverPatient, not 1.5 s, before it replaces a participant that has matched nothing
+  // (dds/remote_vehicle.cpp): on a lossy link discovery takes seconds (Fast DDS repairs a lost
+  // endpoint announcement once a second), and a replaced reader is one the sim had matched.
+  bool patient_discovery = false;
 
   // DDS Security: --security DIR (an enclave directory, SROS2 layout). Empty: the SROS2
   // environment decides (dds/security.hpp). prepare_security() resolves and checks it into

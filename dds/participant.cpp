@@ -10,6 +10,7 @@
 #include <sstream>
 #include <cstring>
 #include <mutex>
+#include <random>
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -98,6 +99,29 @@ void load_qos_profiles(const std::string& qos_file) {
   g_loaded_from = qos_file;
 }
 
+// An RTPS datagram (header, then submessages of 4-byte headers) with a DATA, DATA_FRAG or
+// encrypted submessage body in it: what --fault-drop-data may lose.
+bool datagram_carries_data(const std::uint8_t* buf, std::uint32_t len) {
+  constexpr std::uint32_t kHeader = 20;
+  constexpr std::uint8_t kSecBody = 0x30, kData = 0x15, kDataFrag = 0x16;
+  if (len < kHeader || buf[0] != 'R' || buf[1] != 'T' || buf[2] != 'P' || buf[3] != 'S') return false;
+  for (std::uint32_t pos = kHeader; pos + 4 <= len;) {
+    const std::uint8_t id = buf[pos];
+    if (id == kData || id == kDataFrag || id == kSecBody) return true;
+    const bool little = buf[pos + 1] & 1u;
+    const std::uint32_t size = little ? (buf[pos + 2] | buf[pos + 3] << 8) : (buf[pos + 2] << 8 | buf[pos + 3]);
+    if (size == 0) break;  // the last submessage runs to the end
+    pos += 4 + size;
+  }
+  return false;
+}
+
+// 0..99, independent per call; each sending thread has its own generator.
+unsigned random_percent() {
+  thread_local std::minstd_rand gen{std::random_device{}()};
+  return std::uniform_int_distribution<unsigned>{0, 99}(gen);
+}
+
 fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::string& name, const std::string& profile) {
   if (o.domain < 0 || o.domain > 232)
     throw std::runtime_error(fmt::format("--domain must be in [0, 232], got {}", o.domain));
@@ -133,9 +157,15 @@ fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::stri
     props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
   }
   if (o.fault_drop_data_percent > 0) {
+    // Not dropDataMessagesPercentage: Fast DDS 2.9 counts it per DATA submessage with a
+    // deterministic accumulator and drops the whole datagram when the count wraps, so a
+    // datagram that bundles ten repairs is always dropped at 10 % (four at 30 %) and a
+    // reader that has to catch up never does. A network loses datagrams, not submessages.
     auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
-    lossy->dropDataMessagesPercentage = std::uint8_t(std::min(o.fault_drop_data_percent, 100u));
-    lossy->dropDataFragMessagesPercentage = lossy->dropDataMessagesPercentage;
+    lossy->messages_filter_ = [percent = std::min(o.fault_drop_data_percent, 100u)](
+                                  eprosima::fastrtps::rtps::CDRMessage_t& msg) {
+      return datagram_carries_data(msg.buffer, msg.length) && random_percent() < percent;
+    };
     qos.transport().user_transports = {lossy};
     qos.transport().use_builtin_transports = false;
   }

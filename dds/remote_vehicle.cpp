@@ -473,7 +473,12 @@ struct RemoteVehicle::Impl : fdds::DataWriterListener {
   // A secured match first runs the PKI-DH handshake and the permissions exchange; a rebuild in
   // the middle of it would start it over (seen: a busy GUI never matched at 1.5 s).
   static constexpr std::chrono::milliseconds kRediscoverSecured{6000};
-  std::chrono::milliseconds rediscover_after() const { return opts_.security ? kRediscoverSecured : kRediscover; }
+  // DdsOptions::patient_discovery: at 30 % loss, one endpoint announcement in three is lost and
+  // repaired a second later; 6 s leaves five repairs.
+  static constexpr std::chrono::milliseconds kRediscoverPatient{6000};
+  std::chrono::milliseconds rediscover_after() const {
+    return opts_.security || opts_.patient_discovery ? std::max(kRediscoverSecured, kRediscoverPatient) : kRediscover;
+  }
   static constexpr std::chrono::milliseconds kForeignGrace{1000};
   static constexpr std::chrono::milliseconds kPendingLifetime{10000};
 
