@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -287,6 +288,10 @@ void Session::wait_for_work(std::chrono::steady_clock::time_point deadline) {
   // Bounded, so that a clock jump or a lost notification costs at most 100 ms.
   const auto now = std::chrono::steady_clock::now();
   deadline = std::min(deadline, now + (ring_.try_flush() ? std::chrono::milliseconds(100) : std::chrono::milliseconds(1)));
+  if (deadline - now <= kCommandWakeHorizon) {
+    std::this_thread::sleep_until(deadline);
+    return;
+  }
   std::unique_lock lock(queue_mutex_);
   queue_cv_.wait_until(lock, deadline, [&] { return stop_.load(std::memory_order_relaxed) || !queue_.empty(); });
 }

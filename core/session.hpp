@@ -72,7 +72,10 @@ class Session {
   // Sleeps until `deadline`, a queued command or request_stop(). Before sleeping it makes sure
   // the last sample is in the ring, not staged behind a reader's lock (otherwise, paused, the
   // status a command just changed would never reach a reader): if the lock is busy it sleeps
-  // at most 1 ms and tries again on the next call.
+  // at most 1 ms and tries again on the next call. A deadline within kCommandWakeHorizon is
+  // slept to without waking for commands: that step applies them, and a storm of commands
+  // between steps would otherwise wake the sim thread (and emit an Update sample) for each.
+  static constexpr std::chrono::microseconds kCommandWakeHorizon{2000};
   void wait_for_work(std::chrono::steady_clock::time_point deadline);
   // End of the run: flushes the ring and refuses whatever is still queued.
   void finish();

@@ -36,8 +36,9 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$logs/ubsan"
 # Every test but five long flights whose value is their numbers, not memory safety: vnhc-station's
 # four 600 s goal flights and the figures (which fly the same 600 s cases) take 5-20 minutes each
 # under ASan + UBSan (about 115x Release). The same code runs here in the shorter station tests.
+# And the soak: its promise is flat RSS, and under ASan RSS is the allocator's quarantine filling.
 (cd "$root/build-asan" && ctest -j "$jobs" --timeout 600 \
-   -E '^(VnhcStation\.(HoldsPointingAltitudeAndRadiusInTheReadmesWind|HoldsThemInTwiceThatWind|RecoversFromTheVerticalKick|KeepsTheCalmOrbitToRoundOff)|docs\.figures_up_to_date)$')
+   -E '^(VnhcStation\.(HoldsPointingAltitudeAndRadiusInTheReadmesWind|HoldsThemInTwiceThatWind|RecoversFromTheVerticalKick|KeepsTheCalmOrbitToRoundOff)|docs\.figures_up_to_date|soak\.two_minutes)$')
 if compgen -G "$logs/*" >/dev/null; then echo "sanitizer reports:"; cat "$logs"/*; exit 1; fi
 unset ASAN_OPTIONS UBSAN_OPTIONS
 

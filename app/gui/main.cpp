@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <regex>
+#include <thread>
 #include <variant>
 
 #include "app/gui/app.hpp"
@@ -35,6 +37,7 @@ struct GuiOptions {
   std::optional<std::string> screenshot;
   std::string size = "1280x720";
   double sim_time_per_frame = 1.0 / 60.0;
+  double fps = 0;  // 0: no cap (headless renders flat out; a window waits for vsync)
   bool connect = false;
   std::string sweep;
 };
@@ -48,7 +51,15 @@ int run_frames(Window* window, GuiApp& app, UiContext& ui, Framebuffer& fb, cons
   const int frames = o.frames.value_or(-1);
   // ImGui sizes auto-fitting windows a frame or two late: never capture before frame 3.
   const int total = frames < 0 ? -1 : std::max(frames, screenshot ? 3 : 1);
+  using Clock = std::chrono::steady_clock;
+  const auto period = o.fps > 0 ? std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.fps))
+                                : Clock::duration::zero();
+  auto next_frame = Clock::now();
   for (int n = 0; total < 0 || n < total; ++n) {
+    if (o.fps > 0) {  // a fixed rate, not a fixed sleep: the frame's own time is inside it
+      std::this_thread::sleep_until(next_frame);
+      next_frame = std::max(next_frame + period, Clock::now() - period);
+    }
     if constexpr (!std::is_same_v<Window, std::nullptr_t>) {
       if (window->should_close()) break;
       glfwPollEvents();
@@ -95,6 +106,8 @@ int main(int argc, char** argv) {
   cli.add_option("--sim-time-per-frame", o.sim_time_per_frame,
                  "headless: simulated seconds per frame (deterministic stepping)")
       ->capture_default_str();
+  cli.add_option("--fps", o.fps, "at most HZ frames a second (default: headless, as fast as it renders; a window, its vsync)")
+      ->check(CLI::Range(0.1, 1000.0));
   cli.add_flag("--connect", o.connect, "show a sim running in another process over DDS");
   cli.add_option("--sweep", o.sweep,
                  "a sightline-sweep runs.csv (with its spec.yaml beside it) to show as a map: a click on a cell flies "

@@ -34,6 +34,10 @@ target_compile_definitions(dds_command_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJ
 add_executable(dds_test_sim dds_test_sim.cpp ${_tsan_shim})
 target_link_libraries(dds_test_sim PRIVATE sightline_dds sightline_app_options sightline_warnings)
 
+# Commands at a steady rate, answers counted: scripts/soak.sh and dds.e2e_storm.
+add_executable(soak_commander soak_commander.cpp ${_tsan_shim})
+target_link_libraries(soak_commander PRIVATE sightline_dds sightline_app_options sightline_warnings)
+
 # End to end across processes: sim CSV == echo CSV, and sightline-cmd exit codes.
 # *_helper runs against dds_test_sim, *_sim against the real sightline-sim.
 find_program(BASH bash REQUIRED)
@@ -79,3 +83,15 @@ add_test(NAME dds.e2e_faults
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_faults.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-echo>
           $<TARGET_FILE:sightline-cmd>)
 set_tests_properties(dds.e2e_faults PROPERTIES LABELS "dds;e2e" TIMEOUT 180 RUN_SERIAL TRUE)
+# A storm of 10 kHz commands from two processes (tests/dds/e2e_storm.sh). Not "e2e": its
+# lateness bound is a measurement against the quiet value, which a busy-loop pass would skew.
+if(SIGHTLINE_SANITIZE)
+  set(_storm_sanitized sanitized)
+endif()
+add_test(NAME dds.e2e_storm
+  COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_storm.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:soak_commander>
+          ${_storm_sanitized})
+set_tests_properties(dds.e2e_storm PROPERTIES LABELS "dds;storm" TIMEOUT 180 RUN_SERIAL TRUE)
+# Two minutes of scripts/soak.sh (docs/reliability.md, "Soak").
+add_test(NAME soak.two_minutes COMMAND ${BASH} ${PROJECT_SOURCE_DIR}/scripts/soak.sh 2 $<TARGET_FILE_DIR:sightline-sim>)
+set_tests_properties(soak.two_minutes PROPERTIES LABELS "dds;soak" TIMEOUT 400 RUN_SERIAL TRUE)

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# A command storm (docs/reliability.md, "Faults"): two processes send 5 kHz of commands each to
+# one real-time sim, half of them invalid (negative or NaN gains, refused by the sim).
+#   Every command is answered exactly once (soak_commander exits 0 only then).
+#   The sim's memory stays bounded: RSS after the storm within 4 MB of before it.
+#   Its step lateness p99 during the storm (after the first 4 s) stays within 2x the quiet value
+#   measured first (at least 0.1 ms); not under a sanitizer, whose run time is not ours.
+# The generators run at nice 10: they stand in for other machines, and on two shared cores the
+# sim would otherwise measure their CPU, not its own.
+# Usage: e2e_storm.sh SIM COMMANDER [sanitized]
+SIM=$1 COMMANDER=$2 SANITIZED=${3:-}
+DOMAIN_OFFSET=149
+source "$(dirname "$0")/e2e_lib.sh"
+common=(--domain "$DOMAIN" --vehicle "$VEHICLE")
+
+"$SIM" --realtime --dds --allow-remote-commands --law vnhc-attract "${common[@]}" --duration 600 --quiet \
+  >"$WORK/sim.out" 2>&1 &
+SIM_PID=$!; PIDS+=("$SIM_PID")
+rss() { awk '/^VmRSS/ { print $2 }' "/proc/$1/status"; }
+max_p99() {  # the largest lateness_p99_max_ms of the report lines from t >= $2 s in file $1
+  awk -v from="$2" 'match($0, /t=[0-9]+s/) { t = substr($0, RSTART + 2, RLENGTH - 3) + 0 }
+    t >= from && match($0, /lateness_p99_max_ms=[0-9.]+/) { v = substr($0, RSTART + 20) + 0; if (v > m) m = v }
+    END { printf "%.3f\n", m }' "$1"
+}
+
+"$COMMANDER" "${common[@]}" --rate 2 --seconds 8 --report-every 1 --mix storm >"$WORK/quiet.out" 2>&1 \
+  || { cat "$WORK/quiet.out"; fail "quiet: commands unanswered"; }
+quiet=$(max_p99 "$WORK/quiet.out" 3)
+rss_before=$(rss "$SIM_PID")
+
+for i in 1 2; do
+  nice -n 10 "$COMMANDER" "${common[@]}" --rate 5000 --seconds 10 --report-every 1 --mix storm --seed "$i" \
+    >"$WORK/storm$i.out" 2>&1 &
+  PIDS+=($!)
+done
+for i in 1 2; do
+  wait_pid "${PIDS[$i]}" 60
+  [ "$WAIT_RC" -eq 0 ] || { cat "$WORK/storm$i.out"; fail "storm $i: commands unanswered"; }
+  grep final "$WORK/storm$i.out"
+  grep -q "final .*sent=50000 answered=50000 .*unanswered=0" "$WORK/storm$i.out" || fail "storm $i: not 50000 sent and answered"
+done
+rss_after=$(rss "$SIM_PID")
+echo "sim RSS ${rss_before} kB before the storm, ${rss_after} kB after"
+[ $(( rss_after - rss_before )) -le 4096 ] || fail "the sim's RSS grew by $(( rss_after - rss_before )) kB in the storm"
+
+storm=$(awk '{ print }' <(max_p99 "$WORK/storm1.out" 4) <(max_p99 "$WORK/storm2.out" 4) | sort -g | tail -1)
+echo "lateness p99: quiet ${quiet} ms, in the storm ${storm} ms"
+if [ -z "$SANITIZED" ]; then
+  awk -v q="$quiet" -v s="$storm" 'BEGIN { if (q < 0.1) q = 0.1; exit !(s <= 2 * q) }' \
+    || fail "the storm's lateness p99 ${storm} ms is more than twice the quiet ${quiet} ms"
+fi
+kill -INT "$SIM_PID"; wait_pid "$SIM_PID" 20
+[ "$WAIT_RC" -eq 0 ] || { cat "$WORK/sim.out"; fail "sim exit $WAIT_RC"; }
+PIDS=()
+check_shm
+echo PASS
