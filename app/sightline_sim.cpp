@@ -40,6 +40,7 @@ struct Options {
   unsigned csv_every = 1;
   bool realtime = false;
   double speed = 1.0;
+  int rt_priority = 0;  // 0: the sim thread keeps the normal scheduling policy
   bool quiet = false;
   bool dds = false;
   net::DdsOptions net;
@@ -171,7 +172,13 @@ int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string
   Progress progress(!o.quiet);
   std::vector<Sample> batch;
   batch.reserve(4096);
-  if (runner) runner->start();
+  if (runner) {
+    runner->start();
+    if (o.rt_priority > 0)
+      if (const std::string problem = runner->set_realtime_priority(o.rt_priority); !problem.empty())
+        std::cerr << fmt::format("sightline-sim: warning: --rt-priority {}: {}; the sim thread keeps normal "
+                                 "scheduling (grant CAP_SYS_NICE or raise `ulimit -r`)\n", o.rt_priority, problem);
+  }
   const auto t0 = Clock::now();
   Sample last = {};
   for (bool done = false; !done;) {
@@ -255,10 +262,15 @@ int main(int argc, char** argv) {
   app.add_option("--csv-every", o.csv_every, "log every N-th step (the first and last state are always logged)")
       ->check(CLI::Range(1u, 1000000000u))
       ->capture_default_str();
-  app.add_flag("--realtime", o.realtime, "pace the simulation against the wall clock (default: batch, as fast as possible)");
+  CLI::Option* realtime_flag = app.add_flag("--realtime", o.realtime, "pace the simulation against the wall clock (default: batch, as fast as possible)");
   app.add_option("--speed", o.speed, "with --realtime: sim seconds per wall second")
       ->check(CLI::Range(kMinSpeed, kMaxSpeed))
       ->capture_default_str();
+  app.add_option("--rt-priority", o.rt_priority,
+                 "with --realtime: run the sim thread under SCHED_FIFO at this priority (1-99; needs root, "
+                 "CAP_SYS_NICE or an rtprio limit; refused: a warning, and normal scheduling)")
+      ->check(CLI::Range(1, 99))
+      ->needs(realtime_flag);
   app.add_flag("-q,--quiet", o.quiet, "no progress line and no summary");
 #ifdef SIGHTLINE_HAVE_DDS
   app.add_flag("--dds", o.dds, "publish every sample on DDS topic sightline/state while running");

@@ -4,6 +4,7 @@
 #include <sys/prctl.h>
 
 #include <chrono>
+#include <cstring>
 
 namespace sightline {
 
@@ -13,6 +14,15 @@ Runner::~Runner() { stop(); }
 
 void Runner::start() {
   if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+}
+
+std::string Runner::set_realtime_priority(int priority) {
+  if (!thread_.joinable()) return "the sim thread is not running";
+  sched_param param{};
+  param.sched_priority = priority;
+  if (const int err = pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &param); err != 0)
+    return std::strerror(err);
+  return "";
 }
 
 void Runner::stop() {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <atomic>
+#include <string>
 #include <thread>
 
 #include "core/session.hpp"
@@ -25,6 +26,10 @@ class Runner {
   Runner& operator=(const Runner&) = delete;
 
   void start();
+  // After start(): runs the sim thread under SCHED_FIFO at `priority` (1-99), so that the
+  // process's own DDS threads and other programs on a busy machine no longer delay its steps.
+  // Returns "" or why the system refused (it needs CAP_SYS_NICE or an rtprio limit, ulimit -r).
+  std::string set_realtime_priority(int priority);
   void stop();           // ask the sim thread to end and join it
   void wait_finished();  // join once the session is done (stop_at_duration)
   bool finished() const { return finished_.load(std::memory_order_acquire); }

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Soak: MINUTES of everything at once on one DDS domain, with the numbers once a minute.
-#   - a real-time sim (--dds, and --ros2 when the sim has it), vnhc-attract;
+#   - a real-time sim (--dds, and --ros2 when the sim has it), vnhc-attract, --rt-priority 10
+#     (where refused, it warns in the sim log and runs at normal priority);
 #   - a headless GUI (--connect, 10 frames a second; when BINDIR has the GUI);
 #   - an echo restarted every 3 s (discovery churn) and a lossless echo that stays, whose every
 #     line is checked: a step index (seq) skipped is a sample lost;
@@ -42,9 +43,10 @@ ros2=()
 # The orbit for as long as the soak lasts, also after a reset: resets name this file, which the
 # sim resolves in its working directory (a built-in's own duration, 10 s, would end the run).
 printf 'sim: {duration: 1.0e7, law: vnhc-attract}\n' >"$WORK/soak.yaml"
-(cd "$WORK" && exec "$BIN/sightline-sim" --realtime --dds "${ros2[@]}" --allow-remote-commands --scenario soak.yaml \
+(cd "$WORK" && exec "$BIN/sightline-sim" --realtime --rt-priority 10 --dds "${ros2[@]}" --allow-remote-commands --scenario soak.yaml \
    "${common[@]}" --quiet >"$WORK/sim.out" 2>&1) &
 SIM=$!; PIDS+=("$SIM")
+sleep 1; grep -h warning "$WORK/sim.out" || true  # --rt-priority refused
 
 # The lossless echo: every sample of the followed vehicle, in order. seq counts steps since the
 # last reset, so it goes up by one per step, stays on an update, and drops back on a reset.
