@@ -232,6 +232,10 @@ int run(const Options& o, Scenario sc, CsvWriter* csv, Summary& sum, std::string
                                o.realtime ? " (a reader fell behind; batch mode waits for readers)" : "");
       if (!o.realtime) code = app::kExitIoError;
     }
+    if (!o.realtime && st.readers_left_early > 0)  // the run goes on without them: the CSV is whole
+      std::cerr << fmt::format("sightline-sim: warning: {} reader(s) of sightline/state left before the end of the "
+                               "run and missed the rest (a killed reader is noticed when its 10 s lease ends)\n",
+                               st.readers_left_early);
     if (st.unacknowledged) {
       std::cerr << "sightline-sim: error: a reader of sightline/state had not acknowledged every sample 10 s after "
                    "the run (batch mode promises each of them every sample)\n";

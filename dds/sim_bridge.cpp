@@ -44,6 +44,10 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     Impl* impl;
     explicit StateWriterListener(Impl* i) : impl(i) {}
     void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+      if (s.current_count_change < 0) {  // how far the stream was then: a reader that left before its end missed some
+        std::lock_guard lock(impl->left_mutex_);
+        impl->left_at_.push_back(impl->published_.load(std::memory_order_relaxed));
+      }
       if (s.current_count_change <= 0) return;
       impl->reader_joined_.store(true, std::memory_order_release);
       impl->ring_.wake_readers();
@@ -296,6 +300,11 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     s.commands_refused = refused_.load(std::memory_order_relaxed);
     s.publisher_cpu_seconds = 1e-9 * double(publisher_cpu_ns_.load(std::memory_order_relaxed));
     s.unacknowledged = unacknowledged_.load(std::memory_order_relaxed);
+    {
+      std::lock_guard lock(left_mutex_);
+      s.readers_left_early = std::size_t(std::count_if(left_at_.begin(), left_at_.end(),
+                                                       [&](std::uint64_t at) { return at < s.published; }));
+    }
     return s;
   }
 
@@ -321,6 +330,8 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   std::atomic<std::uint64_t> published_{0}, lost_{0}, write_failed_{0}, resent_{0};
   std::atomic<std::uint64_t> publisher_cpu_ns_{0};  // set when the publisher thread ends
   std::atomic<bool> unacknowledged_{false};          // set by finish()
+  mutable std::mutex left_mutex_;
+  std::vector<std::uint64_t> left_at_;  // guarded by left_mutex_: published_ when a state reader unmatched
 
   std::mutex command_mutex_;
   // Ids seen lately and their ack (nullopt: submitted, not yet applied); guarded by command_mutex_.

@@ -29,6 +29,10 @@ struct BridgeStats {
   double publisher_cpu_seconds = 0;  // CPU time of the publisher thread; set once it has stopped
   // Batch: finish() waited 10 s and a matched reader still had not acknowledged every sample.
   bool unacknowledged = false;
+  // State readers that left before the last sample was published: closed early, or gone without
+  // a word (killed; Fast DDS unmatches those when their 10 s lease ends, and a batch writer
+  // waits for them until then). They missed the samples after they left.
+  std::uint64_t readers_left_early = 0;
 };
 
 class SimBridge {

@@ -2,11 +2,13 @@
 
 // The frame loop: poll the link, lay out the panels (panels.cpp), send the edits, render.
 #include <GLFW/glfw3.h>
+#include <fmt/format.h>
 #include <imgui.h>
 #include <backends/imgui_impl_opengl3.h>
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <utility>
 
 #include "app/gui/gl.hpp"
@@ -125,7 +127,12 @@ void GuiApp::frame(Framebuffer& fb, bool advance) {
   if (auto s = link_.poll(fresh_)) latest_ = *s;
   ingest(fresh_);
   track_fleet();
+  const bool was_lost = status_.sim_lost;
   status_ = link_.status();
+  if (status_.sim_lost != was_lost)  // on stdout too: a headless or scripted viewer can tell
+    std::cout << (status_.sim_lost ? fmt::format("sightline: {} lost: no sample for {:.1f} s\n", link_.followed(), status_.silent_for)
+                                   : fmt::format("sightline: {} is back: following it again\n", link_.followed()))
+              << std::flush;
   if (latest_) seam_.observe(*latest_);
 
   const ImGuiIO& io = ImGui::GetIO();

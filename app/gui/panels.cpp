@@ -377,6 +377,11 @@ void GuiApp::status_bar(float x, float y, float w, float h) {
     ImGui::TextColored(ImVec4(0.45f, 0.9f, 0.5f, 1), "secured as %s", status_.secured_as.c_str());
     ImGui::SameLine(0, 18);
   }
+  if (status_.sim_lost) {
+    ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "SIM LOST: no sample for %.1f s (waiting for it to come back)",
+                       status_.silent_for);
+    ImGui::SameLine(0, 18);
+  }
   if (!latest_) {
     ImGui::TextDisabled(status_.connected ? "waiting for samples..." : "waiting for the remote sim...");
   } else {

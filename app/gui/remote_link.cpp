@@ -1,10 +1,13 @@
 #include "app/gui/remote_link.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace sightline::gui {
 
 namespace {
+// Silence longer than this (or ten usual gaps, for a slow sim) while running: the sim is lost.
+constexpr double kLostAfter = 1.5;  // s
 // The viewer backfills its plots from the followed sim's last second and draws every vehicle.
 net::DdsOptions viewer_options(net::DdsOptions o) {
   o.state_history = true;
@@ -23,7 +26,13 @@ std::optional<Sample> RemoteLink::poll(std::vector<Sample>& fresh) {
   const std::size_t before = fresh.size();
   remote_->samples().read(cursor_, fresh);
   // The newest state, not the last of the history a follow() replays into the plots.
-  if (fresh.size() > before) latest_ = remote_->latest().value_or(fresh.back());
+  if (fresh.size() > before) {
+    latest_ = remote_->latest().value_or(fresh.back());
+    const auto now = std::chrono::steady_clock::now();
+    const double gap = std::chrono::duration<double>(now - last_fresh_).count();
+    usual_gap_ = usual_gap_ == 0.0 ? gap : 0.9 * usual_gap_ + 0.1 * std::min(gap, kLostAfter);
+    last_fresh_ = now;
+  }
   return latest_;
 }
 
@@ -33,6 +42,10 @@ LinkStatus RemoteLink::status() const {
   if (options_.security) s.secured_as = options_.security->subject;
   s.lost = cursor_.lost;
   s.connected = remote_->state_writer_matched();
+  if (latest_) {
+    s.silent_for = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_fresh_).count();
+    s.sim_lost = !s.connected || (!latest_->paused && s.silent_for > std::max(kLostAfter, 10 * usual_gap_));
+  }
   s.undecodable = remote_->undecodable();
   if (s.undecodable) s.problem = remote_->last_problem();
   return s;
@@ -58,6 +71,8 @@ void RemoteLink::follow(const std::string& vehicle_id) {
   options_.vehicle_id = vehicle_id;
   cursor_ = remote_->samples().cursor(true);  // the previous vehicle's samples are not this one's
   latest_ = remote_->latest();
+  last_fresh_ = std::chrono::steady_clock::now();
+  usual_gap_ = 0.0;
 }
 
 }  // namespace sightline::gui

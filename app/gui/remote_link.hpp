@@ -4,6 +4,7 @@
 // SIGHTLINE_WITH_DDS.
 #pragma once
 
+#include <chrono>
 #include <memory>
 
 #include "app/gui/vehicle_link.hpp"
@@ -28,6 +29,10 @@ class RemoteLink final : public VehicleLink {
   std::unique_ptr<net::RemoteVehicle> remote_;
   SampleRing::Cursor cursor_;
   std::optional<Sample> latest_;
+  // Silence detection: a running sim publishes every step, so a gap far longer than usual
+  // means it is gone, long before DDS's 10 s lease says so.
+  std::chrono::steady_clock::time_point last_fresh_ = std::chrono::steady_clock::now();
+  double usual_gap_ = 0.0;  // s, a moving average of the time between polls that brought samples
 };
 
 }  // namespace sightline::gui

@@ -27,6 +27,10 @@ struct LinkStatus {
   std::uint64_t undecodable = 0;  // remote: states this build could not decode
   std::string problem;            // remote: why the last one could not be decoded
   std::string secured_as;         // remote over DDS Security: the certificate's subject ("" unsecured)
+  // remote: the followed sim went silent while running (killed, or its host gone) for
+  // `silent_for` seconds; a paused sim sends nothing and is lost only once its lease ends.
+  bool sim_lost = false;
+  double silent_for = 0;
 };
 
 // Another vehicle on the same DDS domain (--connect): drawn in the 3D view, pickable.

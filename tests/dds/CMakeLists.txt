@@ -83,11 +83,22 @@ add_test(NAME dds.e2e_faults
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_faults.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-echo>
           $<TARGET_FILE:sightline-cmd>)
 set_tests_properties(dds.e2e_faults PROPERTIES LABELS "dds;e2e" TIMEOUT 180 RUN_SERIAL TRUE)
+if(SIGHTLINE_SANITIZE)
+  set(_storm_sanitized sanitized)  # lateness bounds are not checked under a sanitizer
+endif()
+# Peers killed with SIGKILL: a reader under a real-time and a batch sim, and the sim under the
+# GUI and an echo (tests/dds/e2e_kill.sh).
+if(TARGET sightline)
+  set(_kill_gui $<TARGET_FILE:sightline>)
+else()
+  set(_kill_gui "")
+endif()
+add_test(NAME dds.e2e_kill
+  COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_kill.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-echo>
+          $<TARGET_FILE:soak_commander> "${_kill_gui}" ${_storm_sanitized})
+set_tests_properties(dds.e2e_kill PROPERTIES LABELS "dds;e2e" TIMEOUT 240 RUN_SERIAL TRUE)
 # A storm of 10 kHz commands from two processes (tests/dds/e2e_storm.sh). Not "e2e": its
 # lateness bound is a measurement against the quiet value, which a busy-loop pass would skew.
-if(SIGHTLINE_SANITIZE)
-  set(_storm_sanitized sanitized)
-endif()
 add_test(NAME dds.e2e_storm
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_storm.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:soak_commander>
           ${_storm_sanitized})

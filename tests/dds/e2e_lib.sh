@@ -27,7 +27,8 @@ wait_pid() {
 # fails after SECONDS. A condition to wait for, not a time: a loaded machine only takes longer.
 wait_lines() {
   local file=$1 pattern=$2 n=$3 limit=$4 t=0
-  until [ "$(grep -cE -- "$pattern" "$file" 2>/dev/null || true)" -ge "$n" ]; do
+  local count
+  until count=$(grep -cE -- "$pattern" "$file" 2>/dev/null); [ "${count:-0}" -ge "$n" ]; do
     sleep 0.1; t=$((t + 1))
     [ "$t" -lt $((limit * 10)) ] || fail "$file: fewer than $n lines matching '$pattern' after ${limit}s"
   done
