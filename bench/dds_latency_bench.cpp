@@ -13,7 +13,9 @@
 //             ddsperf is installed (package cyclonedds-tools): the round-trip median, for scale.
 //   lateness - p99 of the Runner's step start vs its deadline, DDS off and DDS on.
 // Usage: dds_latency_bench [--seconds S] [--domain N] [--vehicles N] [--rounds N] [--sim PATH] [--qos FILE]
-//                          [latency|shm|fleet|late|ddsperf|lateness|all]...
+//                          [latency|shm|secured|fleet|late|ddsperf|lateness|all]...
+//   secured - the SHM and UDPv4 rows again, then both with DDS Security (a keystore made by
+//             scripts/keystore.sh; the sim's and the observer's enclaves), in the same run.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -40,6 +42,7 @@
 #include "core/scenario.hpp"
 #include "dds/participant.hpp"
 #include "dds/remote_vehicle.hpp"
+#include "dds/security.hpp"
 #include "dds/sim_bridge.hpp"
 #include "sightline.h"
 
@@ -139,19 +142,36 @@ Scenario bench_scenario(double seconds) {
   return s;
 }
 
-void latency(const char* label, const std::string& profile, int domain, double seconds, bool spin = false) {
-  DdsOptions o;
-  o.spin_for_push = spin;
-  o.qos_file = g_qos;
-  o.domain = domain;
-  o.vehicle_id = "bench";
-  o.participant_profile = profile;
+// The enclaves of a keystore (scripts/keystore.sh) for a secured row: the sim's for the bridge,
+// the observer's for the subscriber. Empty: unsecured.
+struct Enclaves {
+  std::string sim, reader;
+};
+
+DdsOptions secured(DdsOptions o, const std::string& enclave) {
+  if (enclave.empty()) return o;
+  o.security_dir = enclave;
+  if (const std::string problem = prepare_security(o); !problem.empty()) throw std::runtime_error(problem);
+  return o;
+}
+
+void latency(const char* label, const std::string& profile, int domain, double seconds, bool spin = false,
+             const Enclaves& enclaves = {}) {
+  DdsOptions plain;
+  plain.spin_for_push = spin;
+  plain.qos_file = g_qos;
+  plain.domain = domain;
+  plain.vehicle_id = "bench";
+  plain.participant_profile = profile;
+  const DdsOptions o = secured(plain, enclaves.sim);
   Runner runner(bench_scenario(seconds), RunnerOptions{});
-  Participant sub(o, "bench-sub");
+  Participant sub(secured(plain, enclaves.reader), "bench-sub");
   StampListener listener;
   sub.reader(sub.state_topic, "sightline_state_reader", &listener, fdds::StatusMask::data_available());
   SimBridge bridge(runner, o);
-  if (!bridge.wait_for_readers(1, std::chrono::seconds(10))) throw std::runtime_error("the subscriber did not match");
+  // A secured match first runs the authentication handshake: give it longer.
+  if (!bridge.wait_for_readers(1, std::chrono::seconds(enclaves.sim.empty() ? 10 : 30)))
+    throw std::runtime_error("the subscriber did not match");
   runner.start();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // warm-up: discovery traffic settles
   const BridgeStats before = bridge.stats();
@@ -413,6 +433,15 @@ std::string default_sim_path(const char* argv0) {
   return (dir / "sightline-sim").string();
 }
 
+// A fresh keystore from scripts/keystore.sh (openssl) in a temporary directory; its path.
+std::string make_keystore() {
+  char dir[] = "/tmp/sightline-bench-keystore-XXXXXX";
+  if (!mkdtemp(dir)) throw std::runtime_error("cannot make a temporary directory for the keystore");
+  const std::string cmd = std::string("bash '") + SIGHTLINE_SOURCE_DIR + "/scripts/keystore.sh' '" + dir + "' > /dev/null";
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("scripts/keystore.sh failed: " + cmd);
+  return dir;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -430,7 +459,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--qos") && has_value) g_qos = argv[++i];
     else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
       std::printf("usage: %s [--seconds S=10] [--domain N=42] [--vehicles N=10] [--rounds N=8] [--sim PATH] [--qos FILE] "
-                  "[latency|shm|fleet|late|ddsperf|lateness|all]...\n",
+                  "[latency|shm|secured|fleet|late|ddsperf|lateness|all]...\n",
                   argv[0]);
       return 0;
     } else what.push_back(argv[i]);
@@ -443,10 +472,18 @@ int main(int argc, char** argv) {
   const auto wants = [&](const char* w) { return std::find(what.begin(), what.end(), w) != what.end() || what[0] == "all"; };
   try {
     std::printf("dds_latency_bench: %.0f s per row, 1 kHz, reliable; latency = subscriber callback - stamp_ns\n", seconds);
-    if (wants("latency")) {
+    if (wants("latency") || wants("secured")) {
       latency("step -> sub, SHM", "sightline_participant", domain, seconds);
       latency("step -> sub, UDPv4", "sightline_participant_udp", domain + 1, seconds);
-      latency("SHM, publisher spins", "sightline_participant", domain, seconds, true);
+    }
+    if (wants("latency")) latency("SHM, publisher spins", "sightline_participant", domain, seconds, true);
+    if (wants("latency") || wants("secured")) {
+      // DDS Security (encrypted data, discovery and liveliness): the same rows, in the same run.
+      const std::string keystore = make_keystore();
+      const Enclaves enclaves{keystore + "/enclaves/sim", keystore + "/enclaves/observer"};
+      latency("SHM, secured", "sightline_participant", domain + 6, seconds, false, enclaves);
+      latency("UDPv4, secured", "sightline_participant_udp", domain + 7, seconds, false, enclaves);
+      std::filesystem::remove_all(keystore);
     }
     if (std::find(what.begin(), what.end(), "shm") != what.end()) {
       latency("step -> sub, SHM", "sightline_participant", domain, seconds);
