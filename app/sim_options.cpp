@@ -87,8 +87,8 @@ void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle
   app.add_option("--qos", o.qos_file, "Fast DDS XML profile file to load instead of the built-in one")
       ->check(CLI::ExistingFile);
   app.add_option("--fault-drop-data", o.fault_drop_data_percent,
-                 "testing: drop PCT % of the DATA messages this process sends (Fast DDS's test UDP transport, "
-                 "which then replaces SHM and UDP; docs/reliability.md)")
+                 "testing: lose PCT % of the UDP datagrams with data this process sends, at random (Fast DDS's "
+                 "test UDP transport, which then replaces SHM and UDP; docs/reliability.md)")
       ->check(CLI::Range(0u, 100u))
       ->group("Fault injection");
   app.add_option("--security", o.security_dir,

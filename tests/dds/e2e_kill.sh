@@ -13,11 +13,6 @@ SIM=$1 ECHO=$2 COMMANDER=$3 GUI=${4:-} SANITIZED=${5:-}
 DOMAIN_OFFSET=163
 source "$(dirname "$0")/e2e_lib.sh"
 common=(--domain "$DOMAIN" --vehicle "$VEHICLE")
-p99s() {  # lateness_p99_max_ms of the report lines from t >= $2 s in file $1, one a line
-  awk -v from="$2" 'match($0, /t=[0-9]+s/) { t = substr($0, RSTART + 2, RLENGTH - 3) + 0 }
-    t >= from && match($0, /lateness_p99_max_ms=[0-9.]+/) { print substr($0, RSTART + 20) + 0 }' "$1"
-}
-median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
 
 # --- a reader killed under a real-time sim ----------------------------------------------------
 "$SIM" --realtime --rt-priority 10 --dds --allow-remote-commands --law vnhc-attract "${common[@]}" --duration 600 --quiet \
@@ -35,12 +30,7 @@ kill -KILL "$READER"; wait "$READER" 2>/dev/null
   || { cat "$WORK/after.out"; fail "the sim stopped answering after the reader was killed"; }
 after=$(p99s "$WORK/after.out" 2 | sort -g | tail -1)
 echo "lateness p99: ${before} ms before, at most ${after} ms after a reader was killed"
-if grep -q "rt-priority" "$WORK/sim.out"; then
-  echo "not checked: $(grep rt-priority "$WORK/sim.out")"
-elif [ -z "$SANITIZED" ]; then
-  awk -v b="$before" -v a="$after" 'BEGIN { if (b < 0.125) b = 0.125; exit !(a <= 2 * b) }' \
-    || fail "after a reader was killed the lateness p99 is ${after} ms, more than twice ${before} ms"
-fi
+check_lateness "$before" "$after" "after a reader was killed" "$WORK/sim.out" "$SANITIZED"
 kill -INT "$SIM_PID"; wait_pid "$SIM_PID" 20
 [ "$WAIT_RC" -eq 0 ] || { cat "$WORK/sim.out"; fail "real-time sim exit $WAIT_RC"; }
 PIDS=()
@@ -102,11 +92,10 @@ else
 fi
 PIDS=()
 # A killed process cannot remove its shared-memory files, and Fast DDS 2.9's `fastdds shm clean`
-# counts its ports as in use: remove the new files that no live process maps (what check_shm
-# would report), and the rest must be gone.
+# counts its ports as in use: remove the new files no live process uses. (The other DDS tests
+# check that a process that exits removes its own.)
 sleep 0.2
 for f in $(comm -13 <(echo "$SHM_BEFORE") <(shm_list)); do
-  grep -qs "/dev/shm/$f" /proc/[0-9]*/maps || rm -f "/dev/shm/$f"
+  shm_in_use "$f" || rm -f "/dev/shm/$f"
 done
-check_shm
 echo PASS

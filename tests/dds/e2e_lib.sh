@@ -34,14 +34,37 @@ wait_lines() {
   done
 }
 # Every /dev/shm/fastrtps_* created during the test must be gone (participants deleted). Files
-# another live process still maps are that process's (a concurrent suite, another Fast DDS
-# user): only the new files nobody maps any more count as ours, left behind.
+# another live process still maps, or holds open (a segment's `_el` lock file is open, not
+# mapped), are that process's (a concurrent suite, another Fast DDS user): only the new files
+# no process uses any more count as ours, left behind.
+shm_in_use() { grep -qs "/dev/shm/$1" /proc/[0-9]*/maps || ls -l /proc/[0-9]*/fd 2>/dev/null | grep -qF "/dev/shm/$1"; }
 check_shm() {
   local left="" f
   sleep 0.2
   for f in $(comm -13 <(echo "$SHM_BEFORE") <(shm_list)); do
     [ -e "/dev/shm/$f" ] || continue
-    grep -qs "/dev/shm/$f" /proc/[0-9]*/maps || left="$left $f"
+    shm_in_use "$f" || left="$left $f"
   done
   [ -z "$left" ] || fail "left in /dev/shm:$left"
+}
+
+# Step lateness, as soak_commander reports it (dds.e2e_storm, dds.e2e_kill).
+# p99s FILE FROM: the lateness_p99_max_ms of FILE's report lines from t >= FROM s, one a line.
+p99s() {
+  awk -v from="$2" 'match($0, /t=[0-9]+s/) { t = substr($0, RSTART + 2, RLENGTH - 3) + 0 }
+    t >= from && match($0, /lateness_p99_max_ms=[0-9.]+/) { print substr($0, RSTART + 20) + 0 }' "$1"
+}
+median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
+# check_lateness QUIET MEASURED WHAT SIM_LOG SANITIZED: fails unless MEASURED <= 2 x QUIET, the
+# quiet value taken as at least 0.125 ms (an eighth of a 1 ms step: below it the p99 is the
+# kernel's wake-up jitter). Not checked under a sanitizer, nor where SIM_LOG says the sim was
+# refused --rt-priority (its thread then shares the cores with its own DDS threads).
+check_lateness() {
+  local quiet=$1 measured=$2 what=$3 log=$4 sanitized=$5
+  if grep -q "rt-priority" "$log"; then
+    echo "not checked: $(grep rt-priority "$log")"
+  elif [ -z "$sanitized" ]; then
+    awk -v q="$quiet" -v m="$measured" 'BEGIN { if (q < 0.125) q = 0.125; exit !(m <= 2 * q) }' \
+      || fail "$what: lateness p99 ${measured} ms, more than twice the quiet ${quiet} ms"
+  fi
 }

@@ -21,19 +21,17 @@ common=(--domain "$DOMAIN" --vehicle "$VEHICLE")
   --quiet >"$WORK/sim.out" 2>&1 &
 SIM_PID=$!; PIDS+=("$SIM_PID")
 rss() { awk '/^VmRSS/ { print $2 }' "/proc/$1/status"; }
-p99s() {  # the lateness_p99_max_ms values of the report lines from t >= $2 s in file $1, one a line
-  awk -v from="$2" 'match($0, /t=[0-9]+s/) { t = substr($0, RSTART + 2, RLENGTH - 3) + 0 }
-    t >= from && match($0, /lateness_p99_max_ms=[0-9.]+/) { print substr($0, RSTART + 20) + 0 }' "$1"
-}
 
 "$COMMANDER" "${common[@]}" --rate 2 --seconds 8 --report-every 1 --mix storm >"$WORK/quiet.out" 2>&1 \
   || { cat "$WORK/quiet.out"; fail "quiet: commands unanswered"; }
 # The quiet value: the median of its one-second reports (a single slow second is not the quiet).
-quiet=$(p99s "$WORK/quiet.out" 3 | sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }')
+quiet=$(p99s "$WORK/quiet.out" 3 | median)
 rss_before=$(rss "$SIM_PID")
 
+# Under a sanitizer everything runs 2-3x slower: a tenth of the rate still drives every path.
+rate=5000; [ -n "$SANITIZED" ] && rate=500
 for i in 1 2; do
-  nice -n 10 "$COMMANDER" "${common[@]}" --rate 5000 --seconds 10 --report-every 1 --mix storm --seed "$i" \
+  nice -n 10 "$COMMANDER" "${common[@]}" --rate "$rate" --seconds 10 --report-every 1 --mix storm --seed "$i" \
     >"$WORK/storm$i.out" 2>&1 &
   PIDS+=($!)
 done
@@ -42,7 +40,7 @@ for i in 1 2; do
   [ "$WAIT_RC" -eq 0 ] || { cat "$WORK/storm$i.out"; fail "storm $i: commands unanswered"; }
   grep final "$WORK/storm$i.out"
   read -r sent answered < <(sed -n 's/.*final .* sent=\([0-9]*\) answered=\([0-9]*\) .*/\1 \2/p' "$WORK/storm$i.out")
-  [ "${sent:-0}" -ge 49000 ] && [ "$sent" -eq "$answered" ] || fail "storm $i: sent ${sent:-?}, answered ${answered:-?}"
+  [ "${sent:-0}" -ge $(( rate * 98 / 10 )) ] && [ "$sent" -eq "$answered" ] || fail "storm $i: sent ${sent:-?}, answered ${answered:-?}"
 done
 rss_after=$(rss "$SIM_PID")
 echo "sim RSS ${rss_before} kB before the storm, ${rss_after} kB after"
@@ -50,12 +48,7 @@ echo "sim RSS ${rss_before} kB before the storm, ${rss_after} kB after"
 
 storm=$(cat <(p99s "$WORK/storm1.out" 4) <(p99s "$WORK/storm2.out" 4) | sort -g | tail -1)
 echo "lateness p99: quiet ${quiet} ms, in the storm ${storm} ms"
-if grep -q "rt-priority" "$WORK/sim.out"; then
-  echo "not checked: $(grep rt-priority "$WORK/sim.out")"
-elif [ -z "$SANITIZED" ]; then
-  awk -v q="$quiet" -v s="$storm" 'BEGIN { if (q < 0.125) q = 0.125; exit !(s <= 2 * q) }' \
-    || fail "the storm's lateness p99 ${storm} ms is more than twice the quiet ${quiet} ms"
-fi
+check_lateness "$quiet" "$storm" "in the storm" "$WORK/sim.out" "$SANITIZED"
 kill -INT "$SIM_PID"; wait_pid "$SIM_PID" 20
 [ "$WAIT_RC" -eq 0 ] || { cat "$WORK/sim.out"; fail "sim exit $WAIT_RC"; }
 PIDS=()
