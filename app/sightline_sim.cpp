@@ -296,7 +296,7 @@ int main(int argc, char** argv) {
 #endif
   if (auto code = app::parse_or_exit(app, argc, argv)) return *code;
 #ifdef SIGHTLINE_HAVE_DDS
-  if (const std::string p = app::ros2_flags_problem(o.ros2, o.ros2_opts, o.net); !p.empty()) {
+  if (const std::string p = app::ros2_flags_problem(o.ros2, o.net); !p.empty()) {
     std::cerr << "sightline-sim: " << p << "\n";
     return app::kExitBadInput;
   }
@@ -358,6 +358,9 @@ int main(int argc, char** argv) {
                  sum.ros2->published, net::ros2_relative(o.ros2_opts.ros_namespace),
                  o.net.vehicle_id, sum.ros2->markers, sum.ros2->cpu_seconds,
                  wall > 0 ? 100 * sum.ros2->cpu_seconds / wall : 0.0);
+    if (sum.ros2 && sum.ros2->skipped > 0)  // it reads the newest 1024: it fell that far behind
+      fmt::print(out, "ros2: {} samples skipped (the bridge reads only the newest; ROS 2 is a view, not the record)\n",
+                 sum.ros2->skipped);
 #endif
   }
   if (code == app::kExitIrregular)

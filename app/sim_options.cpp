@@ -146,7 +146,7 @@ void add_ros2_flags(CLI::App& app, bool& enabled, net::Ros2Options& o) {
       ->capture_default_str();
 }
 
-std::string ros2_flags_problem(bool enabled, const net::Ros2Options&, const net::DdsOptions& dds) {
+std::string ros2_flags_problem(bool enabled, const net::DdsOptions& dds) {
   if (!enabled) return {};
   if (const std::string p = net::ros2_token_problem(dds.vehicle_id); !p.empty())
     return "--vehicle-id '" + dds.vehicle_id + "': with --ros2 it is part of ROS 2 topic and frame names: " + p;

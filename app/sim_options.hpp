@@ -47,7 +47,7 @@ void add_dds_flags(CLI::App& app, net::DdsOptions& o, const std::string& vehicle
 // parsing, ros2_flags_problem() checks what CLI11 cannot: the vehicle id as a ROS name part.
 void add_ros2_flags(CLI::App& app, bool& enabled, net::Ros2Options& o);
 // "" or the message (naming the flag and the value) for a bad combination of the flags.
-std::string ros2_flags_problem(bool enabled, const net::Ros2Options& o, const net::DdsOptions& dds);
+std::string ros2_flags_problem(bool enabled, const net::DdsOptions& dds);
 
 // Parses argv; returns an exit code if the program should stop now (--help: 0, errors: 2).
 std::optional<int> parse_or_exit(CLI::App& app, int argc, char** argv);

@@ -56,20 +56,17 @@ bi::Time_ ros_time(double t) {
   return out;
 }
 
-gm::Point_ point(const Vec3& v) {
-  gm::Point_ p;
-  p.x(v.x());
-  p.y(v.y());
-  p.z(v.z());
-  return p;
+// geometry_msgs Point and Vector3: the same three doubles under two names.
+template <class Msg>
+Msg xyz(const Vec3& v) {
+  Msg m;
+  m.x(v.x());
+  m.y(v.y());
+  m.z(v.z());
+  return m;
 }
-gm::Vector3_ vector(const Vec3& v) {
-  gm::Vector3_ p;
-  p.x(v.x());
-  p.y(v.y());
-  p.z(v.z());
-  return p;
-}
+gm::Point_ point(const Vec3& v) { return xyz<gm::Point_>(v); }
+gm::Vector3_ vector(const Vec3& v) { return xyz<gm::Vector3_>(v); }
 gm::Quaternion_ quaternion(const Quat& q) {
   gm::Quaternion_ r;
   r.x(q.x());
@@ -218,6 +215,10 @@ struct Ros2Bridge::Impl {
     if (s.kind == SampleKind::Start || s.t < last_t_) {  // a (re)start: every marker again
       full = true;
       last_full_t_ = -1e300;
+      // The first run's orbit is the configured one; a reset may fly another, which starts on
+      // its orbit: the vehicle's horizontal distance from the target there.
+      if (started_ || arc_radius_ <= 0) arc_radius_ = (s.x.p - s.task.target).head<2>().norm();
+      started_ = true;
     }
     last_t_ = s.t;
     if (!have_task_ || s.task.target != last_task_.target || s.task.altitude != last_task_.altitude) {
@@ -298,7 +299,7 @@ struct Ros2Bridge::Impl {
     const double z0 = s.task.altitude;
     if (full) {
       last_full_t_ = s.t;
-      const double r = ros_.arc_radius > 0 ? ros_.arc_radius : (s.x.p - target).head<2>().norm();
+      const double r = arc_radius_ > 0 ? arc_radius_ : (s.x.p - target).head<2>().norm();
       vm::Marker_ arc = marker(s, kArcId, kLineStrip);
       arc.scale().x(0.02);  // line width [m]
       arc.color(colour(colors::arc[0], colors::arc[1], colors::arc[2], 1));
@@ -364,6 +365,8 @@ struct Ros2Bridge::Impl {
   std::mutex stop_mutex_;
   std::condition_variable stop_cv_;
   bool stop_ = false;  // guarded by stop_mutex_
+  double arc_radius_ = ros_.arc_radius;  // bridge thread: the current run's orbit arc radius (<= 0: not known)
+  bool started_ = false;   // bridge thread: a first run was seen
   std::atomic<std::uint64_t> published_{0}, markers_sent_{0}, skipped_{0}, cpu_ns_{0};
 };
 

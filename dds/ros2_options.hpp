@@ -59,8 +59,9 @@ inline std::string ros2_vehicle_topic(const std::string& ns, const std::string& 
 struct Ros2Options {
   std::string ros_namespace = kRos2DefaultNamespace;  // the NS of /NS/ID/...
   double rate_hz = kRos2DefaultRateHz;                // odom, tf, wrench, task, clock (sim time)
-  // The orbit arc's radius about the target (the scenario's orbit); <= 0: the vehicle's
-  // horizontal distance from the target whenever the arc is sent.
+  // The orbit arc's radius about the target in the first run (the scenario's orbit); <= 0: the
+  // vehicle's horizontal distance from the target at the start. After a reset: that distance
+  // at the reset (a reset flies its orbit from a point on it).
   double arc_radius = 0;
 };
 

@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
   net::Ros2Options ros2_opts;
   app::add_ros2_flags(cli, ros2, ros2_opts);
   if (auto code = app::parse_or_exit(cli, argc, argv)) return *code;
-  if (const std::string p = app::ros2_flags_problem(ros2, ros2_opts, dds); !p.empty()) {
+  if (const std::string p = app::ros2_flags_problem(ros2, dds); !p.empty()) {
     std::cerr << "sightline: " << p << "\n";
     return app::kExitBadInput;
   }
