@@ -4,8 +4,11 @@
 // Under TSan this is the bridge thread's hand-off.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -88,13 +91,15 @@ TEST(SampleRingSkip, SkipsToTheNewestAndCountsTheRestLost) {
 }
 
 namespace nav = nav_msgs::msg::dds_;
+namespace vm = visualization_msgs::msg::dds_;
 
-// Collects Odometry messages (Fast DDS listener thread -> test thread, under a mutex).
-struct OdomReader : fdds::DataReaderListener {
+// Collects one topic's messages (Fast DDS listener thread -> test thread, under a mutex).
+template <class Msg>
+struct Collector : fdds::DataReaderListener {
   std::mutex m;
-  std::vector<nav::Odometry_> got;
+  std::vector<Msg> got;
   void on_data_available(fdds::DataReader* r) override {
-    nav::Odometry_ msg;
+    Msg msg;
     fdds::SampleInfo info;
     while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK)
       if (info.valid_data) {
@@ -106,6 +111,61 @@ struct OdomReader : fdds::DataReaderListener {
     std::lock_guard lock(m);
     return got.size();
   }
+  std::vector<Msg> copy() {
+    std::lock_guard lock(m);
+    return got;
+  }
+};
+
+// A reliable KEEP_ALL reader of one ROS 2 topic, on a participant of its own (the bridge's
+// profile), matched to the bridge's writer. close() deletes the reader first, so no listener
+// call runs while the test looks (and none holds Fast DDS's reader lock while it waits for ours).
+class Ros2Reader {
+ public:
+  template <class PubSubType>
+  static std::unique_ptr<Ros2Reader> open(int domain, const std::string& topic, fdds::DataReaderListener* listener) {
+    auto r = std::unique_ptr<Ros2Reader>(new Ros2Reader);
+    load_qos_profiles("");
+    fdds::DomainParticipantQos pqos;
+    if (factory()->get_participant_qos_from_profile("sightline_ros2_participant", pqos) != ReturnCode_t::RETCODE_OK)
+      return nullptr;
+    r->p_ = factory()->create_participant(domain, pqos);
+    if (!r->p_) return nullptr;
+    fdds::TypeSupport type(new PubSubType());
+    type->auto_fill_type_object(false);
+    type->auto_fill_type_information(false);
+    if (type.register_type(r->p_) != ReturnCode_t::RETCODE_OK) return nullptr;
+    fdds::Topic* t = r->p_->create_topic(topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::Subscriber* sub = r->p_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    fdds::DataReaderQos rqos = fdds::DATAREADER_QOS_DEFAULT;
+    rqos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    rqos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    r->reader_ = t && sub ? sub->create_datareader(t, rqos, listener, fdds::StatusMask::data_available()) : nullptr;
+    if (!r->reader_) return nullptr;
+    return r;
+  }
+  ~Ros2Reader() { close(); }
+  bool wait_matched() {
+    return test::wait_until(
+        [&] {
+          fdds::SubscriptionMatchedStatus st;
+          reader_->get_subscription_matched_status(st);
+          return st.current_count > 0;
+        },
+        milliseconds(10000));
+  }
+  void close() {
+    if (!p_) return;
+    p_->delete_contained_entities();
+    factory()->delete_participant(p_);
+    p_ = nullptr;
+  }
+
+ private:
+  Ros2Reader() = default;
+  static fdds::DomainParticipantFactory* factory() { return fdds::DomainParticipantFactory::get_instance(); }
+  fdds::DomainParticipant* p_ = nullptr;
+  fdds::DataReader* reader_ = nullptr;
 };
 
 TEST(Ros2Bridge, OdometryIsTheStateWithTheTwistInTheBodyFrameAtTheRate) {
@@ -118,31 +178,10 @@ TEST(Ros2Bridge, OdometryIsTheStateWithTheTwistInTheBodyFrameAtTheRate) {
   SampleRing ring(4096, 256);
   Ros2Bridge bridge(ring, dds, ros);
 
-  load_qos_profiles("");
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos pqos;
-  ASSERT_EQ(factory->get_participant_qos_from_profile("sightline_ros2_participant", pqos), ReturnCode_t::RETCODE_OK);
-  fdds::DomainParticipant* p = factory->create_participant(dds.domain, pqos);
-  ASSERT_NE(p, nullptr);
-  fdds::TypeSupport type(new nav::Odometry_PubSubType());
-  type->auto_fill_type_object(false);
-  type->auto_fill_type_information(false);
-  ASSERT_EQ(type.register_type(p), ReturnCode_t::RETCODE_OK);
-  fdds::Topic* topic = p->create_topic("rt/lab/quad/quad7/odom", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  fdds::Subscriber* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  fdds::DataReaderQos rqos = fdds::DATAREADER_QOS_DEFAULT;
-  rqos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  rqos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  OdomReader listener;
-  fdds::DataReader* reader = sub->create_datareader(topic, rqos, &listener, fdds::StatusMask::data_available());
+  Collector<nav::Odometry_> listener;
+  auto reader = Ros2Reader::open<nav::Odometry_PubSubType>(dds.domain, "rt/lab/quad/quad7/odom", &listener);
   ASSERT_NE(reader, nullptr);
-  ASSERT_TRUE(test::wait_until(
-      [&] {
-        fdds::SubscriptionMatchedStatus st;
-        reader->get_subscription_matched_status(st);
-        return st.current_count > 0;
-      },
-      milliseconds(10000)));
+  ASSERT_TRUE(reader->wait_matched());
 
   // 2 s of 1 ms steps, pushed as a sim would, a little faster than real time; a turning,
   // rotated vehicle, so that a world-frame twist or a swapped quaternion shows.
@@ -163,14 +202,8 @@ TEST(Ros2Bridge, OdometryIsTheStateWithTheTwistInTheBodyFrameAtTheRate) {
   // 2 s at 50 Hz: steps 0, 20, ..., 2000.
   EXPECT_TRUE(test::wait_until([&] { return listener.size() >= 101; }, milliseconds(10000)));
   bridge.finish();
-  // The reader goes first, so no listener call runs while we look (and none holds Fast DDS's
-  // reader lock while it waits for ours).
-  p->delete_contained_entities();
-  factory->delete_participant(p);
-  const std::vector<nav::Odometry_> got = [&] {
-    std::lock_guard lock(listener.m);
-    return listener.got;
-  }();
+  reader->close();
+  const std::vector<nav::Odometry_> got = listener.copy();
   ASSERT_EQ(got.size(), 101u);
   const Eigen::Matrix3d R = q.toRotationMatrix();
   for (std::size_t k = 0; k < got.size(); ++k) {
@@ -195,6 +228,64 @@ TEST(Ros2Bridge, OdometryIsTheStateWithTheTwistInTheBodyFrameAtTheRate) {
   const Ros2Stats st = bridge.stats();
   EXPECT_EQ(st.published, 101u);
   EXPECT_GT(st.markers, 0u);
+}
+
+// The orbit arc: the configured radius in the first run, and after a reset to another orbit
+// the new one (the vehicle's horizontal distance from the target at the reset), not the old.
+TEST(Ros2Bridge, TheArcFollowsAResetToAnotherOrbit) {
+  DdsOptions dds;
+  dds.domain = test::unique_domain(43);
+  dds.vehicle_id = "quad8";
+  Ros2Options ros;
+  ros.arc_radius = 1.0;
+  SampleRing ring(4096, 256);
+  Ros2Bridge bridge(ring, dds, ros);
+  Collector<vm::MarkerArray_> listener;
+  auto reader = Ros2Reader::open<vm::MarkerArray_PubSubType>(dds.domain, "rt/sightline/quad8/markers", &listener);
+  ASSERT_NE(reader, nullptr);
+  ASSERT_TRUE(reader->wait_matched());
+
+  // 1 s on a 1 m orbit, then a reset that flies 1 s on a 2 m one (about a target off the origin).
+  const Vec3 target(0.5, -0.25, 0.0);
+  for (const double radius : {1.0, 2.0}) {
+    double t = 0;
+    for (int i = 0; i <= 1000; ++i, t += 1e-3) {
+      Sample s;
+      s.seq = std::uint64_t(i);
+      s.t = t;
+      s.kind = i == 0 ? SampleKind::Start : SampleKind::Step;
+      s.task.target = target;
+      s.task.altitude = 0.58;
+      s.x.p = target + Vec3(radius * std::cos(t), radius * std::sin(t), 0.58);
+      ring.push(s);
+      if (i % 10 == 0) std::this_thread::sleep_for(milliseconds(8));
+    }
+  }
+  const auto arcs_seen = [&] {
+    std::size_t n = 0;
+    for (const vm::MarkerArray_& a : listener.copy())
+      for (const vm::Marker_& m : a.markers()) n += m.id() == 0 && !m.points().empty();
+    return n;
+  };
+  EXPECT_TRUE(test::wait_until([&] { return arcs_seen() >= 2; }, milliseconds(10000)));
+  bridge.finish();
+  reader->close();
+  std::vector<double> radii;  // of each arc sent, in order
+  for (const vm::MarkerArray_& a : listener.copy())
+    for (const vm::Marker_& m : a.markers()) {
+      if (m.id() != 0 || m.points().empty()) continue;
+      double lo = 1e300, hi = 0;
+      for (const auto& pt : m.points()) {
+        const double r = std::hypot(pt.x() - target.x(), pt.y() - target.y());
+        lo = std::min(lo, r);
+        hi = std::max(hi, r);
+      }
+      EXPECT_LT(hi - lo, 1e-9);
+      radii.push_back(hi);
+    }
+  ASSERT_GE(radii.size(), 2u);
+  EXPECT_NEAR(radii.front(), 1.0, 1e-9);
+  EXPECT_NEAR(radii.back(), 2.0, 1e-9);
 }
 
 }  // namespace
