@@ -130,7 +130,7 @@ void GuiApp::frame(Framebuffer& fb, bool advance) {
   const bool was_lost = status_.sim_lost;
   status_ = link_.status();
   if (status_.sim_lost != was_lost)  // on stdout too: a headless or scripted viewer can tell
-    std::cout << (status_.sim_lost ? fmt::format("sightline: {} lost: no sample for {:.1f} s\n", link_.followed(), status_.silent_for)
+    std::cout << (status_.sim_lost ? fmt::format("sightline: {} lost: {}\n", link_.followed(), status_.lost_reason)
                                    : fmt::format("sightline: {} is back: following it again\n", link_.followed()))
               << std::flush;
   if (latest_) seam_.observe(*latest_);

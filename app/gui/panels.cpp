@@ -378,8 +378,8 @@ void GuiApp::status_bar(float x, float y, float w, float h) {
     ImGui::SameLine(0, 18);
   }
   if (status_.sim_lost) {
-    ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "SIM LOST: no sample for %.1f s (waiting for it to come back)",
-                       status_.silent_for);
+    ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "SIM LOST: %s (waiting for it to come back)",
+                       status_.lost_reason.c_str());
     ImGui::SameLine(0, 18);
   }
   if (!latest_) {

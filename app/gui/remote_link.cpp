@@ -1,5 +1,7 @@
 #include "app/gui/remote_link.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <string>
 
@@ -44,7 +46,10 @@ LinkStatus RemoteLink::status() const {
   s.connected = remote_->state_writer_matched();
   if (latest_) {
     s.silent_for = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_fresh_).count();
-    s.sim_lost = !s.connected || (!latest_->paused && s.silent_for > std::max(kLostAfter, 10 * usual_gap_));
+    const bool silent = !latest_->paused && s.silent_for > std::max(kLostAfter, 10 * usual_gap_);
+    s.sim_lost = !s.connected || silent;
+    if (s.sim_lost)
+      s.lost_reason = silent ? fmt::format("no sample for {:.1f} s", s.silent_for) : "its sim left the domain";
   }
   s.undecodable = remote_->undecodable();
   if (s.undecodable) s.problem = remote_->last_problem();

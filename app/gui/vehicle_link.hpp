@@ -28,9 +28,10 @@ struct LinkStatus {
   std::string problem;            // remote: why the last one could not be decoded
   std::string secured_as;         // remote over DDS Security: the certificate's subject ("" unsecured)
   // remote: the followed sim went silent while running (killed, or its host gone) for
-  // `silent_for` seconds; a paused sim sends nothing and is lost only once its lease ends.
+  // `silent_for` seconds, or its writer left (it exited; or, paused, its lease ended).
   bool sim_lost = false;
   double silent_for = 0;
+  std::string lost_reason;  // "no sample for 1.5 s", "its sim left the domain"
 };
 
 // Another vehicle on the same DDS domain (--connect): drawn in the 3D view, pickable.
