@@ -2,7 +2,8 @@
 # A command storm (docs/reliability.md, "Faults"): two processes send 5 kHz of commands each to
 # one real-time sim, half of them invalid (negative or NaN gains, refused by the sim).
 #   Every command is answered exactly once (soak_commander exits 0 only then).
-#   The sim's memory stays bounded: RSS after the storm within 4 MB of before it.
+#   The sim's memory stays bounded: RSS after the storm within 4 MB of before it (not checked
+#   under a sanitizer).
 #   Its step lateness p99 during the storm (after the first 4 s) stays within 2x the quiet value
 #   measured first, taken as at least 0.125 ms (an eighth of a step: below it the p99 is the
 #   kernel's wake-up jitter, 0.05-0.2 ms here); not under a sanitizer, whose run time is not ours.
@@ -44,7 +45,9 @@ for i in 1 2; do
 done
 rss_after=$(rss "$SIM_PID")
 echo "sim RSS ${rss_before} kB before the storm, ${rss_after} kB after"
-[ $(( rss_after - rss_before )) -le 4096 ] || fail "the sim's RSS grew by $(( rss_after - rss_before )) kB in the storm"
+# Not under a sanitizer: there RSS is its allocator's quarantine filling up.
+[ -n "$SANITIZED" ] || [ $(( rss_after - rss_before )) -le 4096 ] \
+  || fail "the sim's RSS grew by $(( rss_after - rss_before )) kB in the storm"
 
 storm=$(cat <(p99s "$WORK/storm1.out" 4) <(p99s "$WORK/storm2.out" 4) | sort -g | tail -1)
 echo "lateness p99: quiet ${quiet} ms, in the storm ${storm} ms"
