@@ -50,7 +50,8 @@ sleep 1; grep -h warning "$WORK/sim.out" || true  # --rt-priority refused
 
 # The lossless echo: every sample of the followed vehicle, in order. seq counts steps since the
 # last reset, so it goes up by one per step, stays on an update, and drops back on a reset.
-"$BIN/sightline-echo" "${common[@]}" 2>"$WORK/echo.err" | awk -v stats="$WORK/echo.stats" '
+mkfifo "$WORK/echo.fifo"
+awk -v stats="$WORK/echo.stats" '
   function dump() { printf "lines=%d lost=%d resets=%d\n", lines, lost, resets > stats; close(stats) }
   match($0, / seq=[0-9]+/) {
     seq = substr($0, RSTART + 5, RLENGTH - 5) + 0; lines++
@@ -58,10 +59,10 @@ sleep 1; grep -h warning "$WORK/sim.out" || true  # --rt-priority refused
     prev = seq
     if (lines % 1000 == 0) dump()
   }
-  END { dump() }' &
-ECHO_PIPE=$!; PIDS+=("$ECHO_PIPE")
-ECHO=""
-for _ in $(seq 50); do ECHO=$(pgrep -n -f "sightline-echo --domain $DOMAIN --vehicle $VEHICLE\$") && break; sleep 0.1; done
+  END { dump() }' <"$WORK/echo.fifo" &
+CHECKER=$!; PIDS+=("$CHECKER")
+"$BIN/sightline-echo" "${common[@]}" >"$WORK/echo.fifo" 2>"$WORK/echo.err" &
+ECHO=$!; PIDS+=("$ECHO")
 
 GUI=""
 if [ -x "$BIN/sightline" ]; then
@@ -70,7 +71,11 @@ if [ -x "$BIN/sightline" ]; then
   GUI=$!; PIDS+=("$GUI")
 fi
 
-( while :; do timeout -s INT 3 "$BIN/sightline-echo" "${common[@]}" >/dev/null 2>&1; done ) &
+# (SIGTERM: a background job of a script ignores SIGINT until the echo installs its handler.)
+( while :; do
+    "$BIN/sightline-echo" "${common[@]}" >/dev/null 2>&1 &
+    echo $! >"$WORK/churn.pid"; sleep 3; kill -TERM $! 2>/dev/null; wait $!
+  done ) &
 CHURN_PID=$!
 
 "$BIN/soak_commander" "${common[@]}" --rate 10 --seconds $(( SECONDS_TOTAL + 5 )) --report-every 10 \
@@ -78,7 +83,7 @@ CHURN_PID=$!
 CMD=$!; PIDS+=("$CMD")
 
 rss() { awk '/^VmRSS/ { print $2 }' "/proc/$1/status" 2>/dev/null || echo 0; }
-churn_rss() { local p; p=$(pgrep -f "sightline-echo ${common[*]}\$" | grep -vx "$ECHO" | tail -1); [ -n "$p" ] && rss "$p" || echo -; }
+churn_rss() { local p; p=$(cat "$WORK/churn.pid" 2>/dev/null); [ -n "$p" ] && [ -e "/proc/$p" ] && rss "$p" || echo -; }
 stat_of() { grep -oE "(^| )$1=[0-9.]+" "$2" 2>/dev/null | tail -1 | cut -d= -f2; }
 # The largest step lateness p99 the sim reported in the last minute (six 10 s report lines).
 lateness_of_minute() { sed -n 's/.* lateness_p99_max_ms=\([0-9.]*\).*/\1/p' "$1" | tail -6 | sort -g | tail -1; }
@@ -110,7 +115,7 @@ wait "$CMD"; cmd_rc=$?
 kill "$CHURN_PID" 2>/dev/null; wait "$CHURN_PID" 2>/dev/null; CHURN_PID=""
 if [ -n "$GUI" ]; then wait "$GUI"; gui_rc=$?; else gui_rc=0; fi
 kill -INT "$SIM"; wait "$SIM"; sim_rc=$?
-sleep 2; kill -INT "$ECHO" 2>/dev/null; wait "$ECHO_PIPE"
+sleep 2; kill -TERM "$ECHO" 2>/dev/null; wait "$ECHO"; wait "$CHECKER"
 PIDS=()
 final=$(grep final "$WORK/cmd.out")
 echo "commands: ${final#commander: final }"
