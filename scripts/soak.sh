@@ -78,7 +78,7 @@ fi
   done ) &
 CHURN_PID=$!
 
-"$BIN/soak_commander" "${common[@]}" --rate 10 --seconds $(( SECONDS_TOTAL + 5 )) --report-every 10 \
+"$BIN/soak_commander" "${common[@]}" --rate 10 --seconds $(( SECONDS_TOTAL + 30 )) --report-every 10 \
   --reset soak.yaml >"$WORK/cmd.out" 2>"$WORK/cmd.err" &
 CMD=$!; PIDS+=("$CMD")
 
@@ -92,8 +92,10 @@ names=(sim echo commander); pids=("$SIM" "$ECHO" "$CMD")
 [ -n "$GUI" ] && names+=(gui) && pids+=("$GUI")
 failed=0
 echo "soak: $MINUTES min on domain $DOMAIN, vehicle $VEHICLE${ros2:+ (with --ros2)}; RSS in kB"
+started=$(date +%s)
 for minute in $(seq 1 "$MINUTES"); do
-  sleep 60 & wait $!
+  # On the clock, not 60 s after the last report: the reports' own time would add up.
+  sleep $(( started + minute * 60 - $(date +%s) )) & wait $!
   line="minute $minute:"
   for i in "${!names[@]}"; do
     r=$(rss "${pids[$i]}")
