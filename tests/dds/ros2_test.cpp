@@ -199,18 +199,25 @@ TEST(Ros2Bridge, OdometryIsTheStateWithTheTwistInTheBodyFrameAtTheRate) {
     ring.push(s);
     if (i % 10 == 0) std::this_thread::sleep_for(milliseconds(8));
   }
-  // 2 s at 50 Hz: steps 0, 20, ..., 2000.
-  EXPECT_TRUE(test::wait_until([&] { return listener.size() >= 101; }, milliseconds(10000)));
+  // 2 s at 50 Hz: steps 0, 20, ..., 2000, published by the bridge; the reader gets them all on
+  // a quiet machine. Its writers are KEEP_LAST 10 (ROS 2 is a view, the sim never waits for
+  // it), so a reader stalled for 200 ms on a loaded one misses some: each that arrives must
+  // still be exact and on the 20 ms grid.
+  EXPECT_TRUE(test::wait_until([&] { return bridge.stats().published >= 101; }, milliseconds(10000)));
+  test::wait_until([&] { return listener.size() >= 101; }, milliseconds(3000));
   bridge.finish();
   reader->close();
   const std::vector<nav::Odometry_> got = listener.copy();
-  ASSERT_EQ(got.size(), 101u);
+  EXPECT_GE(got.size(), 90u) << "more than a tenth of the messages missing";
+  EXPECT_LE(got.size(), 101u);
   const Eigen::Matrix3d R = q.toRotationMatrix();
+  double previous = -1;
   for (std::size_t k = 0; k < got.size(); ++k) {
     const nav::Odometry_& o = got[k];
-    const double tk = 0.02 * double(k);
     const double stamp = o.header().stamp().sec() + 1e-9 * o.header().stamp().nanosec();
-    EXPECT_NEAR(stamp, tk, 1e-9) << k;
+    EXPECT_NEAR(stamp / 0.02, std::round(stamp / 0.02), 1e-6) << k << ": not on the 50 Hz grid";
+    EXPECT_GT(stamp, previous) << k << ": out of order or repeated";
+    previous = stamp;
     EXPECT_EQ(o.header().frame_id(), "world");
     EXPECT_EQ(o.child_frame_id(), "quad7/base_link");
     EXPECT_NEAR(o.pose().pose().position().x(), std::cos(stamp), 1e-9);
