@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include <fmt/format.h>
@@ -51,6 +52,18 @@ void print_human(const sightline::Sample& s, const std::string& vehicle) {
                         s.estimate.gyro_bias.x(), s.estimate.gyro_bias.y(), s.estimate.gyro_bias.z(), s.estimate.delay,
                         s.law_mass)
           : std::string());
+}
+
+// The first sample heard of a vehicle was not its run's start: the samples before it were
+// published before this reader matched, and are not in what it prints or writes. Said on stderr,
+// so that a CSV that starts late is never taken for a whole run (holes later on are the
+// "missed" counts; this is the hole at the start).
+void say_missed_start(const sightline::Sample& s, const std::string& vehicle) {
+  std::cerr << fmt::format(
+      "sightline-echo: {}the first sample heard is step {} (t = {} s): the samples before it were published "
+      "before this reader matched{}\n",
+      vehicle.empty() ? std::string() : fmt::format("vehicle '{}': ", vehicle), s.seq, s.t,
+      s.seq > 0 ? fmt::format(" (steps 0 to {})", s.seq - 1) : std::string());
 }
 
 // Keeps, in order, only the newest sample of each vehicle (Sample::source).
@@ -102,6 +115,10 @@ int main(int argc, char** argv) {
   dds.patient_discovery = csv.has_value();  // a recording that starts late has lost rows
   try {
     net::RemoteVehicle remote(dds);
+    // The reader exists from here on: a batch sim started after this line loses it no row.
+    if (writer)
+      std::cerr << fmt::format("sightline-echo: recording vehicle '{}' on domain {} to {}\n", dds.vehicle_id, dds.domain,
+                               *csv == "-" ? "stdout" : *csv);
     SampleRing& ring = remote.samples();
     SampleRing::Cursor cursor = ring.lossless_cursor();
     std::vector<Sample> batch;
@@ -114,6 +131,7 @@ int main(int argc, char** argv) {
     // a heartbeat has told it that nothing older is coming) only the newest is printed. The CSV
     // keeps every row from the moment of matching.
     bool at_start = !dds.state_history && !writer;
+    std::set<std::uint32_t> first_heard;  // the vehicles (Sample::source) a sample was heard of
     while (!app::shutdown_requested()) {
       remote.keep_discovering();  // the Fast DDS 2.9 discovery stall (docs/dds.md, "Known issues")
       batch.clear();
@@ -123,6 +141,11 @@ int main(int argc, char** argv) {
         // live ones a step apart): take the rest of it too.
         for (int i = 0; i < 64 && ring.wait_for_new(cursor, std::chrono::microseconds(300)); ++i)
           ring.read(cursor, batch, 4096);
+      }
+      for (const Sample& s : batch)
+        if (first_heard.insert(s.source).second && s.kind != SampleKind::Start)
+          say_missed_start(s, dds.vehicle_id.empty() ? remote.vehicle_of(s.source) : dds.vehicle_id);
+      if (at_start && !batch.empty()) {
         keep_newest_per_vehicle(batch);
         at_start = false;
       }

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -83,13 +84,20 @@ bool parallel_for(std::size_t items, std::size_t n, unsigned threads, std::atomi
                   const char* what, const Work& work) {
   const auto t0 = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next{0}, done{0}, finished{0};
+  // The last item wakes this thread at once: polling alone cost every sweep a fixed wait (0.4 s
+  // for a one-run sweep, with 0 s of CPU).
+  std::mutex wake_mutex;
+  std::condition_variable wake;
   {
     std::vector<std::jthread> workers;
     for (unsigned w = 0; w < std::min<std::size_t>(threads, std::max<std::size_t>(items, 1)); ++w)
       workers.emplace_back([&] {
         for (std::size_t i; !cancel.load(std::memory_order_relaxed) && (i = next.fetch_add(1)) < items;) {
           work(i, done);
-          finished.fetch_add(1, std::memory_order_release);
+          if (finished.fetch_add(1, std::memory_order_release) + 1 == items) {
+            std::lock_guard lock(wake_mutex);  // no lost wake-up between the check and the wait
+            wake.notify_all();
+          }
         }
       });
     const auto bar = [&](std::size_t k) {
@@ -100,14 +108,22 @@ bool parallel_for(std::size_t items, std::size_t n, unsigned threads, std::atomi
                                width - filled, k, n, rate, eta(double(n - k) / rate))
                 << std::flush;
     };
+    auto next_bar = std::chrono::steady_clock::now();
+    std::unique_lock lock(wake_mutex);
     while (finished.load(std::memory_order_acquire) < items) {
       if (app::shutdown_requested()) {
         cancel.store(true);
         break;
       }
-      if (tty) bar(done.load(std::memory_order_acquire));
-      app::sleep_unless_shutdown(std::chrono::milliseconds(200));
+      if (tty && std::chrono::steady_clock::now() >= next_bar) {
+        bar(done.load(std::memory_order_acquire));
+        next_bar += std::chrono::milliseconds(200);
+      }
+      // A signal cannot notify: 20 ms bounds how late SIGINT is seen.
+      wake.wait_for(lock, std::chrono::milliseconds(20),
+                    [&] { return finished.load(std::memory_order_acquire) >= items; });
     }
+    lock.unlock();
     if (tty) bar(done.load(std::memory_order_acquire));
   }  // joins the workers
   if (tty) std::cerr << "\n";

@@ -1,5 +1,11 @@
 // Core budgets of DESIGN.md Sec. 4: one RK4 step per law, one generic solve, batch
 // real-time factor, and the cost of a CSV row.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include <benchmark/benchmark.h>
 
 #include "core/csv.hpp"
@@ -7,6 +13,7 @@
 #include "core/lee_se3.hpp"
 #include "core/session.hpp"
 #include "core/simulation.hpp"
+#include "core/sweep.hpp"
 #include "core/vc_solver.hpp"
 
 namespace sightline {
@@ -266,6 +273,71 @@ void BM_CsvRow(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_CsvRow);
+
+// A sweep run's setup (issue 27: <= 20 us): its scenario from the base and its axis values, on
+// the fast path (no YAML) and on the YAML path it replaced, for the spec of the 2048-run sweep
+// of docs/sweeps.md (two random axes over vnhc-level's kick).
+void sweep_setup(benchmark::State& st, bool fast) {
+  const SweepSpec spec = parse_sweep_spec(
+      "base: vertical-kick\nduration: 2\nruns: {random: 2048, seed: 3}\naxes:\n  law: [vnhc-level]\n"
+      "  initial.orbit.vertical_speed: {linear: [0.05, 0.5]}\n  gains.k_z: {linear: [1, 8]}\n",
+      "bench.yaml");
+  const SweepBuilder builder(spec);
+  std::vector<std::vector<std::string>> values;
+  for (std::uint64_t i = 0; i < 2048; ++i) values.push_back(sweep_run_values(spec, i));
+  std::uint64_t i = 0;
+  for (auto _ : st) {
+    const std::uint64_t k = i++ % 2048;
+    Scenario s = fast ? builder.scenario(k, values[k]) : builder.yaml_scenario(k, values[k]);
+    benchmark::DoNotOptimize(s);
+  }
+}
+void BM_SweepRunSetup(benchmark::State& st) { sweep_setup(st, true); }
+void BM_SweepRunSetupYaml(benchmark::State& st) { sweep_setup(st, false); }
+BENCHMARK(BM_SweepRunSetup);
+BENCHMARK(BM_SweepRunSetupYaml);
+
+// End to end, process start included (wall time): sightline-sweep on a one-run spec (<= 30 ms)
+// and on the 2048 x 2 s vnhc-level sweep, beside one scalar sightline-sim flying the same
+// 4.1 million steps (the sweep must be >= 10x faster).
+int run_tool(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+std::string spec_file(const std::string& name, const std::string& text) {
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+void BM_SweepProcess(benchmark::State& st) {
+  const bool one = st.range(0) == 1;
+  const std::string spec = one ? spec_file("bench_sweep_one.yaml",
+                                           "base: orbit\nduration: 0.01\nruns: {random: 1, seed: 3}\naxes:\n"
+                                           "  gains.k_z: {linear: [1, 2]}\n")
+                               : spec_file("bench_sweep_2048.yaml",
+                                           "base: vertical-kick\nduration: 2\nruns: {random: 2048, seed: 3}\naxes:\n"
+                                           "  law: [vnhc-level]\n  initial.orbit.vertical_speed: {linear: [0.05, 0.5]}\n"
+                                           "  gains.k_z: {linear: [1, 8]}\n");
+  const std::string out = (std::filesystem::temp_directory_path() / "bench_sweep_out").string();
+  for (auto _ : st)
+    if (run_tool({SIGHTLINE_BIN_DIR "/sightline-sweep", spec, "--out", out, "-q"}) != 0) st.SkipWithError("sweep failed");
+  st.SetLabel(one ? "1 run of 0.01 s" : "2048 runs x 2 s, vnhc-level");
+}
+BENCHMARK(BM_SweepProcess)->Arg(1)->Arg(2048)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_ScalarBatchProcess(benchmark::State& st) {
+  for (auto _ : st)
+    if (run_tool({SIGHTLINE_BIN_DIR "/sightline-sim", "--scenario", "vertical-kick", "--law", "vnhc-level", "--duration",
+                  "4096", "-q"}) != 0)
+      st.SkipWithError("sim failed");
+  st.SetLabel("4096 s of vnhc-level: the sweep's 4.1e6 steps in one sim");
+}
+BENCHMARK(BM_ScalarBatchProcess)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace sightline

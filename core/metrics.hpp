@@ -27,6 +27,7 @@ struct RegularityLimits {
   double min_abs_s3 = 0.05;
   double min_rho = 0.05;
   double max_cond = 1e6;
+  friend bool operator==(const RegularityLimits&, const RegularityLimits&) = default;
 };
 
 // Why a state is outside the regular set; 0 means regular.

@@ -33,6 +33,7 @@ struct OrbitPlacement {
   double vertical_speed = 0.0;
   double yaw_offset_deg = 0.0;
   double altitude_offset = 0.0;
+  friend bool operator==(const OrbitPlacement&, const OrbitPlacement&) = default;
 };
 
 struct SimSettings {
@@ -40,6 +41,7 @@ struct SimSettings {
   double duration = 10.0;
   LawKind law = LawKind::Vnhc;
   double control_period = 0.0;  // > 0: sampled-data mode, input held for this long
+  friend bool operator==(const SimSettings&, const SimSettings&) = default;
 };
 
 // What the law believes of the vehicle where it differs from the truth (`vehicle`): 0 (or a
@@ -65,6 +67,7 @@ struct Scenario {
   SimSettings sim;
   RegularityLimits limits;
   Disturbance disturbance;
+  friend bool operator==(const Scenario&, const Scenario&) = default;  // every field, exactly
 };
 
 // Airframes: `paper` (1 kg, J = diag(2, 2, 6), ideal actuators: the paper's vehicle) and

@@ -59,15 +59,23 @@ SweepAxis parse_axis(const SweepSpec& spec, const std::string& path, const YAML:
     for (const YAML::Node& v : n) a.values.push_back(scalar_value(spec, v, key));
     if (a.values.empty()) fail(spec, fmt::format("{}: an empty list of values", key));
   } else if (n.IsMap()) {
+    // Random runs draw from the range itself: there a point count means nothing and may be left out.
+    const char* form = spec.random ? "[a, b] (or [a, b, n])" : "[a, b, n]";
     if (n.size() != 1 || !(n["linear"] || n["log"]))
-      fail(spec, fmt::format("{}: expected a list, {{linear: [a, b, n]}} or {{log: [a, b, n]}}", key));
+      fail(spec, fmt::format("{}: expected a list, {{linear: {}}} or {{log: {}}}", key, form, form));
     const bool log = bool(n["log"]);
     const YAML::Node r = log ? n["log"] : n["linear"];
     const std::string rk = key + (log ? ".log" : ".linear");
-    if (!r.IsSequence() || r.size() != 3) fail(spec, fmt::format("{}: expected [a, b, n]", rk));
+    if (!r.IsSequence() || !(r.size() == 3 || (spec.random && r.size() == 2)))
+      fail(spec, fmt::format("{}: expected {}", rk, form));
     a.kind = log ? SweepAxis::Kind::Log : SweepAxis::Kind::Linear;
     a.lo = number(spec, r[0], rk + "[0]");
     a.hi = number(spec, r[1], rk + "[1]");
+    if (r.size() == 2) {
+      if (log && !(a.lo > 0 && a.hi > 0))
+        fail(spec, fmt::format("{}: a log range needs a > 0 and b > 0, got [{}, {}]", rk, a.lo, a.hi));
+      return a;
+    }
     const double count = number(spec, r[2], rk + "[2]");
     if (count < 1 || count != std::floor(count) || count > 1e6)
       fail(spec, fmt::format("{}[2]: the number of points must be a whole number in [1, 1e6], got {}", rk, r[2].Scalar()));
@@ -317,11 +325,185 @@ std::vector<std::string> sweep_run_values(const SweepSpec& spec, std::uint64_t i
   return values;
 }
 
-struct SweepBuilder::Base : BaseScenario {};
+namespace {
 
-SweepBuilder::SweepBuilder(const SweepSpec& spec) : spec_(spec), base_(std::make_shared<Base>(Base{load_base(spec)})) {}
+// A run's scenario without YAML: the base's built Scenario with each axis value written into
+// its field, then validate(). Only for keys that read_scenario() reads as one plain number (or
+// a law name) with no effect on other keys; a value that does not pass, and every other key,
+// takes the YAML path, which is the reference (it also words every error). 0.12 ms -> ~2 us.
+using NumberField = void (*)(Scenario&, double);
 
-Scenario SweepBuilder::scenario(std::uint64_t index, const std::vector<std::string>& values) const {
+template <auto Member, auto Field>
+void set_number(Scenario& s, double v) {
+  (s.*Member).*Field = v;
+}
+template <auto Member, auto Field, int I>
+void set_component(Scenario& s, double v) {
+  ((s.*Member).*Field)(I) = v;
+}
+template <auto Field>
+void set_orbit(Scenario& s, double v) {
+  std::get<OrbitPlacement>(s.initial).*Field = v;
+}
+template <auto Field, int I>
+void set_state_component(Scenario& s, double v) {
+  (std::get<State>(s.initial).*Field)(I) = v;
+}
+
+#define SIGHTLINE_VEC3(key, member, field)                                   \
+  {key "[0]", &set_component<&Scenario::member, &field, 0>, Placement::Any}, \
+  {key "[1]", &set_component<&Scenario::member, &field, 1>, Placement::Any}, \
+  {key "[2]", &set_component<&Scenario::member, &field, 2>, Placement::Any}
+#define SIGHTLINE_STATE_VEC3(key, field)                               \
+  {key "[0]", &set_state_component<&State::field, 0>, Placement::State}, \
+  {key "[1]", &set_state_component<&State::field, 1>, Placement::State}, \
+  {key "[2]", &set_state_component<&State::field, 2>, Placement::State}
+
+enum class Placement { Any, Orbit, State };  // what the base's initial state must be for the key
+struct NumberKey {
+  std::string_view path;
+  NumberField set;
+  Placement needs;
+};
+// The plain-number keys of read_scenario(), by their dotted paths. Not here (they take the
+// YAML path): vehicle.preset (it sets other keys), actuators.model and .layout, estimate.seed
+// (an integer), initial.quaternion (normalised), and gains (kGainSpecs, below).
+const NumberKey kNumberKeys[] = {
+    {"vehicle.mass", &set_number<&Scenario::vehicle, &VehicleParams::mass>, Placement::Any},
+    {"vehicle.gravity", &set_number<&Scenario::vehicle, &VehicleParams::gravity>, Placement::Any},
+    SIGHTLINE_VEC3("vehicle.inertia", vehicle, VehicleParams::inertia),
+    {"actuators.arm", &set_number<&Scenario::actuators, &Actuators::arm>, Placement::Any},
+    {"actuators.k_thrust", &set_number<&Scenario::actuators, &Actuators::k_thrust>, Placement::Any},
+    {"actuators.k_drag", &set_number<&Scenario::actuators, &Actuators::k_drag>, Placement::Any},
+    {"actuators.speed_min", &set_number<&Scenario::actuators, &Actuators::speed_min>, Placement::Any},
+    {"actuators.speed_max", &set_number<&Scenario::actuators, &Actuators::speed_max>, Placement::Any},
+    {"actuators.time_constant", &set_number<&Scenario::actuators, &Actuators::time_constant>, Placement::Any},
+    {"estimate.position_noise", &set_number<&Scenario::estimate, &EstimateModel::position_noise>, Placement::Any},
+    {"estimate.velocity_noise", &set_number<&Scenario::estimate, &EstimateModel::velocity_noise>, Placement::Any},
+    {"estimate.attitude_noise", &set_number<&Scenario::estimate, &EstimateModel::attitude_noise>, Placement::Any},
+    {"estimate.rate_noise", &set_number<&Scenario::estimate, &EstimateModel::rate_noise>, Placement::Any},
+    SIGHTLINE_VEC3("estimate.gyro_bias", estimate, EstimateModel::gyro_bias),
+    {"estimate.delay", &set_number<&Scenario::estimate, &EstimateModel::delay>, Placement::Any},
+    {"law_model.mass", &set_number<&Scenario::law_model, &LawModel::mass>, Placement::Any},
+    SIGHTLINE_VEC3("law_model.inertia", law_model, LawModel::inertia),
+    SIGHTLINE_VEC3("task.target", task, Task::target),
+    {"task.altitude", &set_number<&Scenario::task, &Task::altitude>, Placement::Any},
+    {"initial.orbit.radius", &set_orbit<&OrbitPlacement::radius>, Placement::Orbit},
+    {"initial.orbit.angle_deg", &set_orbit<&OrbitPlacement::angle_deg>, Placement::Orbit},
+    {"initial.orbit.speed_scale", &set_orbit<&OrbitPlacement::speed_scale>, Placement::Orbit},
+    {"initial.orbit.vertical_speed", &set_orbit<&OrbitPlacement::vertical_speed>, Placement::Orbit},
+    {"initial.orbit.yaw_offset_deg", &set_orbit<&OrbitPlacement::yaw_offset_deg>, Placement::Orbit},
+    {"initial.orbit.altitude_offset", &set_orbit<&OrbitPlacement::altitude_offset>, Placement::Orbit},
+    SIGHTLINE_STATE_VEC3("initial.position", p),
+    SIGHTLINE_STATE_VEC3("initial.velocity", v),
+    SIGHTLINE_STATE_VEC3("initial.omega", omega),
+    {"sim.dt", &set_number<&Scenario::sim, &SimSettings::dt>, Placement::Any},
+    {"sim.duration", &set_number<&Scenario::sim, &SimSettings::duration>, Placement::Any},
+    {"sim.control_period", &set_number<&Scenario::sim, &SimSettings::control_period>, Placement::Any},
+    SIGHTLINE_VEC3("disturbance.wind", disturbance, Disturbance::wind),
+    SIGHTLINE_VEC3("disturbance.gust_amplitude", disturbance, Disturbance::gust_amplitude),
+    {"disturbance.gust_period", &set_number<&Scenario::disturbance, &Disturbance::gust_period>, Placement::Any},
+    {"regularity.min_abs_s3", &set_number<&Scenario::limits, &RegularityLimits::min_abs_s3>, Placement::Any},
+    {"regularity.min_rho", &set_number<&Scenario::limits, &RegularityLimits::min_rho>, Placement::Any},
+    {"regularity.max_cond", &set_number<&Scenario::limits, &RegularityLimits::max_cond>, Placement::Any},
+};
+#undef SIGHTLINE_VEC3
+#undef SIGHTLINE_STATE_VEC3
+
+// How one axis is written into a built Scenario: a number field, a gain, the law, or (none of
+// them) only through the YAML path.
+struct FastAxis {
+  NumberField set = nullptr;
+  int gain = -1;  // kGainSpecs index
+  bool law = false;
+  // A list's values, read once as read_scenario() reads them (nullopt: not a number / a law,
+  // so the YAML path words the error).
+  std::map<std::string, std::optional<double>, std::less<>> numbers;
+  std::map<std::string, std::optional<LawKind>, std::less<>> laws;
+  bool fast() const { return set || gain >= 0 || law; }
+};
+
+FastAxis fast_axis(const SweepAxis& a, const Scenario& base) {
+  FastAxis f;
+  if (a.path == "law") {
+    f.law = true;
+    for (const std::string& v : a.values) f.laws.emplace(v, parse_law(v));
+    return f;
+  }
+  for (int i = 0; i < kGainCount; ++i)
+    if (a.path == fmt::format("gains.{}", kGainSpecs[i].key)) f.gain = i;
+  for (const NumberKey& k : kNumberKeys)
+    if (a.path == k.path) {
+      const bool orbit = std::holds_alternative<OrbitPlacement>(base.initial);
+      if (k.needs == Placement::Any || (k.needs == Placement::Orbit) == orbit) f.set = k.set;
+    }
+  if (!f.fast()) return f;
+  for (const std::string& v : a.values) {
+    double d;
+    const bool ok = YAML::convert<double>::decode(YAML::Node(v), d) && std::isfinite(d);
+    f.numbers.emplace(v, ok ? std::optional<double>(d) : std::nullopt);
+  }
+  return f;
+}
+
+}  // namespace
+
+struct SweepBuilder::Base : BaseScenario {
+  std::vector<FastAxis> fast;
+  bool all_fast = false;
+};
+
+SweepBuilder::SweepBuilder(const SweepSpec& spec) : spec_(spec) {
+  auto b = std::make_shared<Base>(Base{load_base(spec), {}, true});
+  for (const SweepAxis& a : spec.axes) {
+    b->fast.push_back(fast_axis(a, b->scenario));
+    b->all_fast = b->all_fast && b->fast.back().fast();
+  }
+  base_ = std::move(b);
+}
+
+std::optional<Scenario> SweepBuilder::fast_scenario(const std::vector<std::string>& values) const {
+  if (!base_->all_fast || values.size() != spec_.axes.size()) return std::nullopt;
+  Scenario s = base_->scenario;
+  if (spec_.duration > 0) s.sim.duration = spec_.duration;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const FastAxis& f = base_->fast[k];
+    const SweepAxis& a = spec_.axes[k];
+    if (f.law) {
+      const auto it = f.laws.find(values[k]);
+      const std::optional<LawKind> law = it != f.laws.end() ? it->second : parse_law(values[k]);
+      if (!law) return std::nullopt;
+      s.sim.law = *law;
+      continue;
+    }
+    std::optional<double> v;
+    if (a.kind == SweepAxis::Kind::List) {
+      const auto it = f.numbers.find(values[k]);
+      if (it == f.numbers.end()) return std::nullopt;
+      v = it->second;
+    } else {  // a drawn or computed point, written in shortest round-trip form
+      char* end = nullptr;
+      const double d = std::strtod(values[k].c_str(), &end);
+      if (end && *end == '\0' && std::isfinite(d)) v = d;
+    }
+    if (!v) return std::nullopt;
+    if (f.gain >= 0) {
+      s.gains.*kGainSpecs[f.gain].field = *v;
+      s.gains_given |= 1u << f.gain;
+    } else {
+      f.set(s, *v);
+    }
+  }
+  choose_law(s, s.sim.law);  // as read_scenario(): gains not given follow the (new) law
+  try {
+    validate(s);
+  } catch (const ConfigError&) {
+    return std::nullopt;  // the YAML path words it
+  }
+  return s;
+}
+
+Scenario SweepBuilder::yaml_scenario(std::uint64_t index, const std::vector<std::string>& values) const {
   // yaml-cpp nodes share state even when only read: each call works on its own deep copy, made
   // under a lock.
   YAML::Node root;
@@ -331,6 +513,11 @@ Scenario SweepBuilder::scenario(std::uint64_t index, const std::vector<std::stri
   }
   BaseScenario own{root, base_->scenario, base_->name};
   return run_scenario(spec_, own, index, values);
+}
+
+Scenario SweepBuilder::scenario(std::uint64_t index, const std::vector<std::string>& values) const {
+  if (std::optional<Scenario> s = fast_scenario(values)) return std::move(*s);
+  return yaml_scenario(index, values);
 }
 
 std::vector<SweepRun> build_sweep_runs(const SweepSpec& spec, std::uint64_t only_shard, std::uint64_t shards) {

@@ -54,7 +54,14 @@ std::vector<std::string> sweep_run_values(const SweepSpec& spec, std::uint64_t i
 class SweepBuilder {
  public:
   explicit SweepBuilder(const SweepSpec& spec);
+  // fast_scenario() when it answers, else yaml_scenario().
   Scenario scenario(std::uint64_t index, const std::vector<std::string>& values) const;
+  // Without YAML: the base's Scenario with the values written into their fields and validated
+  // (a few us). nullopt when an axis is not a plain number, a gain or the law, or the result
+  // does not validate: then only the YAML path, which words the error, decides.
+  std::optional<Scenario> fast_scenario(const std::vector<std::string>& values) const;
+  // The reference: the base's YAML with the values written in, read as a scenario file.
+  Scenario yaml_scenario(std::uint64_t index, const std::vector<std::string>& values) const;
  private:
   const SweepSpec& spec_;
   struct Base;

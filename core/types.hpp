@@ -19,12 +19,14 @@ struct VehicleParams {
   double mass = 1.0;
   double gravity = 9.8;
   Vec3 inertia{2.0, 2.0, 6.0};
+  friend bool operator==(const VehicleParams&, const VehicleParams&) = default;
 };
 
 // Pointing-altitude task: lock b1 on the line of sight to `target`, hold e3'p = altitude.
 struct Task {
   Vec3 target = Vec3::Zero();
   double altitude = 0.58;
+  friend bool operator==(const Task&, const Task&) = default;
 };
 
 // Every law's gains, named by meaning (core/gains.hpp lists them with their units and the
@@ -87,6 +89,9 @@ struct State {
   Vec3 v = Vec3::Zero();
   Quat q = Quat::Identity();
   Vec3 omega = Vec3::Zero();
+  friend bool operator==(const State& a, const State& b) {  // exact, for tests (Eigen's Quaternion has no ==)
+    return a.p == b.p && a.v == b.v && a.q.coeffs() == b.q.coeffs() && a.omega == b.omega;
+  }
 };
 
 // Total thrust along b3 and body torques.

@@ -42,28 +42,23 @@ void register_type(fdds::DomainParticipant* p, const char* wire_name) {
     throw std::runtime_error(fmt::format("DDS: cannot register type {}", wire_name));
 }
 
-// Says on stderr which participants a secured participant refused (they failed
-// authentication: another CA, a bad or expired certificate), so the sim's log shows them.
-struct SecurityListener : fdds::DomainParticipantListener {
-  void onParticipantAuthentication(fdds::DomainParticipant*,
-                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
-    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
-    std::ostringstream guid;
-    guid << info.guid.guidPrefix;
-    {
-      std::lock_guard lock(mutex);  // once per participant: Fast DDS retries the handshake
-      if (!refused.insert(guid.str()).second) return;
-    }
-    std::cerr << fmt::format("{}: DDS Security: refused participant {}: it failed authentication (a certificate "
-                             "this enclave's identity CA did not sign, or an invalid one)\n",
-                             program_invocation_short_name, guid.str());
-  }
-  std::mutex mutex;
-  std::set<std::string> refused;
-};
-SecurityListener g_security_listener;
+ParticipantListener g_security_listener;  // for participants created without a listener of their own
 
 }  // namespace
+
+void ParticipantListener::onParticipantAuthentication(fdds::DomainParticipant*,
+                                                      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+  std::ostringstream guid;
+  guid << info.guid.guidPrefix;
+  {
+    std::lock_guard lock(refused_mutex_);  // once per participant: Fast DDS retries the handshake
+    if (!refused_.insert(guid.str()).second) return;
+  }
+  std::cerr << fmt::format("{}: DDS Security: refused participant {}: it failed authentication (a certificate "
+                           "this enclave's identity CA did not sign, or an invalid one)\n",
+                           program_invocation_short_name, guid.str());
+}
 
 std::string vehicle_partition(const std::string& vehicle_id) {
   std::string out = "sightline.vehicle.";
@@ -122,7 +117,8 @@ unsigned random_percent() {
   return std::uniform_int_distribution<unsigned>{0, 99}(gen);
 }
 
-fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::string& name, const std::string& profile) {
+fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::string& name, const std::string& profile,
+                                            ParticipantListener* listener) {
   if (o.domain < 0 || o.domain > 232)
     throw std::runtime_error(fmt::format("--domain must be in [0, 232], got {}", o.domain));
   load_qos_profiles(o.qos_file);
@@ -156,6 +152,10 @@ fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::stri
     props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + e.permissions);
     props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
   }
+  if (o.patient_discovery) {  // a recorder: a batch sim that hears of it waits for its reader
+    const std::string tag = std::string(kRecorderUserData) + o.vehicle_id;
+    qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(tag.begin(), tag.end()));
+  }
   if (o.fault_drop_data_percent > 0) {
     // Not dropDataMessagesPercentage: Fast DDS 2.9 counts it per DATA submessage with a
     // deterministic accumulator and drops the whole datagram when the count wraps, so a
@@ -169,9 +169,9 @@ fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::stri
     qos.transport().user_transports = {lossy};
     qos.transport().use_builtin_transports = false;
   }
-  fdds::DomainParticipant* p =
-      o.security ? f->create_participant(o.domain, qos, &g_security_listener, fdds::StatusMask::none())
-                 : f->create_participant(o.domain, qos);
+  if (!listener && o.security) listener = &g_security_listener;
+  fdds::DomainParticipant* p = listener ? f->create_participant(o.domain, qos, listener, fdds::StatusMask::none())
+                                        : f->create_participant(o.domain, qos);
   if (!p)
     throw std::runtime_error(o.security ? fmt::format("DDS: cannot create a secured participant on domain {} with "
                                                       "enclave {} (Fast DDS refused it: see its log above)",
@@ -180,9 +180,10 @@ fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::stri
   return p;
 }
 
-Participant::Participant(const DdsOptions& o, const std::string& role) {
+Participant::Participant(const DdsOptions& o, const std::string& role, ParticipantListener* listener) {
   participant = create_participant(o, fmt::format("sightline-{}:{}", role, o.vehicle_id),
-                                   o.participant_profile.empty() ? kDefaultParticipantProfile : o.participant_profile);
+                                   o.participant_profile.empty() ? kDefaultParticipantProfile : o.participant_profile,
+                                   listener);
   auto* f = DomainParticipantFactory::get_instance();
   try {
     register_type<sightline::wire::VehicleStatePubSubType>(participant, kStateType);

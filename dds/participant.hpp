@@ -3,8 +3,12 @@
 // the right order. Not part of the public interface (sim_bridge.hpp, remote_vehicle.hpp).
 #pragma once
 
+#include <mutex>
+#include <set>
 #include <string>
+#include <string_view>
 
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -46,14 +50,33 @@ const char* embedded_qos_xml();
 // in Fast DDS, and an id like "a*" must not match "ab".
 std::string vehicle_partition(const std::string& vehicle_id);
 
+// The user data of a recorder's participant (DdsOptions::patient_discovery), followed by the
+// vehicle id it follows: a batch sim that discovers one holds its first sample until the
+// recorder's reader has matched (dds/sim_bridge.cpp), so it loses no row.
+inline constexpr std::string_view kRecorderUserData = "sightline.recorder:";
+
+// A participant's listener: says on stderr which participants a secured participant refused
+// (they failed authentication: another CA, a bad or expired certificate), so a sim's log shows
+// them. Derive from it to hear more (remote participants discovered, ...).
+struct ParticipantListener : fdds::DomainParticipantListener {
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+
+ private:
+  std::mutex refused_mutex_;
+  std::set<std::string> refused_;
+};
+
 // A DomainParticipant from a participant profile of the loaded QoS profiles, named `name`, a
-// client of o.discovery_server if set. Throws std::runtime_error.
-fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::string& name, const std::string& profile);
+// client of o.discovery_server if set; `listener` (it must outlive the participant) or, when
+// secured, a ParticipantListener of the process. Throws std::runtime_error.
+fdds::DomainParticipant* create_participant(const DdsOptions& o, const std::string& name, const std::string& profile,
+                                            ParticipantListener* listener = nullptr);
 
 class Participant {
  public:
   // role: a short name for the participant ("sim", "echo", ...). Throws std::runtime_error.
-  Participant(const DdsOptions& o, const std::string& role);
+  Participant(const DdsOptions& o, const std::string& role, ParticipantListener* listener = nullptr);
   ~Participant();  // deletes every entity, then the participant
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

@@ -8,7 +8,9 @@
 #include <atomic>
 #include <deque>
 #include <mutex>
+#include <iostream>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -20,6 +22,8 @@
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fmt/format.h>
 
 #include "dds/arrival_predictor.hpp"
@@ -49,13 +53,39 @@ struct SimBridge::Impl : fdds::DataReaderListener {
         impl->left_at_.push_back(impl->published_.load(std::memory_order_relaxed));
       }
       if (s.current_count_change <= 0) return;
+      {
+        std::lock_guard lock(impl->discovery_mutex_);
+        impl->matched_.insert(eprosima::fastrtps::rtps::iHandle2GUID(s.last_subscription_handle).guidPrefix);
+      }
       impl->reader_joined_.store(true, std::memory_order_release);
       impl->ring_.wake_readers();
     }
   };
 
+  // Hears the recorders on the domain (participants whose user data is kRecorderUserData and
+  // our vehicle id, or no id: every vehicle), for the batch start's hold.
+  struct DiscoveryListener : ParticipantListener {
+    Impl* impl;
+    explicit DiscoveryListener(Impl* i) : impl(i) {}
+    void on_participant_discovery(fdds::DomainParticipant*,
+                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+      using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+      const auto& data = info.info.m_userData.data_vec();
+      const std::string tag(data.begin(), data.end());
+      if (!tag.starts_with(kRecorderUserData)) return;
+      const std::string follows = tag.substr(kRecorderUserData.size());
+      if (!follows.empty() && follows != impl->opts_.vehicle_id) return;
+      std::lock_guard lock(impl->discovery_mutex_);
+      if (info.status == Info::DISCOVERED_PARTICIPANT)
+        impl->recorders_.insert(info.info.m_guid.guidPrefix);
+      else if (info.status == Info::REMOVED_PARTICIPANT || info.status == Info::DROPPED_PARTICIPANT)
+        impl->recorders_.erase(info.info.m_guid.guidPrefix);
+    }
+  };
+
   Impl(SampleRing& ring, Session* session, const DdsOptions& options)
-      : ring_(ring), session_(session), opts_(options), lossless_(session && !session->realtime()), part_(options, "sim") {
+      : ring_(ring), session_(session), opts_(options), lossless_(session && !session->realtime()),
+        created_(std::chrono::steady_clock::now()), discovery_listener_(this), part_(options, "sim", &discovery_listener_) {
     if (opts_.publish_every == 0) throw std::runtime_error("publish_every must be at least 1");
     if (opts_.vehicle_id.size() > kMaxWireString)
       throw std::runtime_error(fmt::format("vehicle id longer than {} characters", kMaxWireString));
@@ -125,6 +155,38 @@ struct SimBridge::Impl : fdds::DataReaderListener {
     }
   }
 
+  // True once every recorder heard of has a reader matched with our state writer.
+  bool recorders_matched() {
+    std::lock_guard lock(discovery_mutex_);
+    return std::all_of(recorders_.begin(), recorders_.end(), [&](const auto& p) { return matched_.count(p) > 0; });
+  }
+
+  // Batch: a reader that was running when this sim started gets every sample. The first write
+  // waits kBatchDiscoveryGrace (two of every participant's announcement periods: each running
+  // participant is heard of by then, on a loaded machine too), then for each recorder heard of
+  // to match (a condition, up to kRecorderMatchTimeout more: a recorder that matches later
+  // says so itself). Meanwhile the sim thread steps into the ring; the cost is the grace, in
+  // wall time only (docs/dds.md). finish() does not cut it short: a run shorter than the grace
+  // is held all the same.
+  void hold_for_discovery() {
+    const auto grace_end = created_ + kBatchDiscoveryGrace, give_up = grace_end + kRecorderMatchTimeout;
+    for (;;) {
+      if (stop_.load(std::memory_order_acquire)) return;
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= grace_end && recorders_matched()) return;
+      if (now >= give_up) {
+        std::lock_guard lock(discovery_mutex_);
+        std::cerr << fmt::format("warning: {} recorder(s) heard of did not match sightline/state within {} s; "
+                                 "publishing without them\n",
+                                 std::count_if(recorders_.begin(), recorders_.end(),
+                                               [&](const auto& p) { return matched_.count(p) == 0; }),
+                                 std::chrono::duration<double>(kBatchDiscoveryGrace + kRecorderMatchTimeout).count());
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+
   void publish_loop() {
     prctl(PR_SET_TIMERSLACK, 1000UL);  // 1 us: the wake-up after a push is not delayed by slack
     pthread_setname_np(pthread_self(), "sl-publisher");  // for top -H, perf, gdb
@@ -134,6 +196,7 @@ struct SimBridge::Impl : fdds::DataReaderListener {
            !finishing_.load(std::memory_order_acquire) &&
            !wait_for_readers(opts_.hold_for_readers, std::chrono::milliseconds(50))) {
     }
+    if (lossless_) hold_for_discovery();
     std::vector<Sample> batch;
     batch.reserve(kBatch);
     wire::VehicleState msg;  // the last sample written (sent again to a reader that joins)
@@ -312,10 +375,18 @@ struct SimBridge::Impl : fdds::DataReaderListener {
   static constexpr std::chrono::milliseconds kResendAfterQuiet{20};
   static constexpr std::size_t kRecent = 256;
 
+  // Batch start (hold_for_discovery): the wait for readers that were there before us.
+  static constexpr std::chrono::milliseconds kBatchDiscoveryGrace{500};
+  static constexpr std::chrono::seconds kRecorderMatchTimeout{10};
+
   SampleRing& ring_;
   Session* session_;  // null: publish-only (tests); only its thread-safe members are used
   DdsOptions opts_;
   const bool lossless_;
+  const std::chrono::steady_clock::time_point created_;
+  std::mutex discovery_mutex_;  // guards recorders_ and matched_ (Fast DDS threads, the publisher)
+  std::set<eprosima::fastrtps::rtps::GuidPrefix_t> recorders_, matched_;
+  DiscoveryListener discovery_listener_;  // before part_: the participant calls it from its start
   Participant part_;
   fdds::DataWriter* state_writer_ = nullptr;
   fdds::DataWriter* ack_writer_ = nullptr;

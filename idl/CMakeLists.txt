@@ -10,12 +10,14 @@ set(SIGHTLINE_IDL_FILE ${CMAKE_CURRENT_SOURCE_DIR}/sightline.idl CACHE INTERNAL 
 
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/fastdds)
 set(wrapped_idl ${gen_dir}/sightline.idl)
+# Created at configure time: a custom command's WORKING_DIRECTORY must exist before it runs, and
+# only Ninja creates output folders itself (Unix Makefiles does not).
+file(MAKE_DIRECTORY ${gen_dir})
 set(gen_sources ${gen_dir}/sightline.cxx ${gen_dir}/sightlinePubSubTypes.cxx)
 set(gen_headers ${gen_dir}/sightline.h ${gen_dir}/sightlinePubSubTypes.h)
 
 add_custom_command(
   OUTPUT ${wrapped_idl}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
   COMMAND ${CMAKE_COMMAND} -DIN=${SIGHTLINE_IDL_FILE} -DOUT=${wrapped_idl}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/wrap_module.cmake
   DEPENDS ${SIGHTLINE_IDL_FILE} ${CMAKE_CURRENT_SOURCE_DIR}/wrap_module.cmake
@@ -40,11 +42,11 @@ target_link_libraries(sightline_idl PUBLIC fastrtps fastcdr)
 # fastddsgen's type names are already the ones ROS 2 registers. Target: sightline_ros2_idl.
 set(ros2_idl ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs.idl)
 set(ros2_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/fastdds_ros2)
+file(MAKE_DIRECTORY ${ros2_gen_dir})
 set(ros2_gen_sources ${ros2_gen_dir}/ros2_msgs.cxx ${ros2_gen_dir}/ros2_msgsPubSubTypes.cxx)
 set(ros2_gen_headers ${ros2_gen_dir}/ros2_msgs.h ${ros2_gen_dir}/ros2_msgsPubSubTypes.h)
 add_custom_command(
   OUTPUT ${ros2_gen_sources} ${ros2_gen_headers}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${ros2_gen_dir}
   COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -d ${ros2_gen_dir} ${ros2_idl}
   DEPENDS ${ros2_idl}
   WORKING_DIRECTORY ${ros2_gen_dir}

@@ -30,7 +30,7 @@ SECONDS_TOTAL=$(( MINUTES * 60 ))
 common=(--domain "$DOMAIN" --vehicle "$VEHICLE")
 PIDS=()
 cleanup() {
-  [ -n "${CHURN_PID:-}" ] && kill "$CHURN_PID" 2>/dev/null
+  [ -n "${CHURN_PID:-}" ] && kill -TERM "$CHURN_PID" 2>/dev/null
   for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; done
   wait 2>/dev/null
   rm -rf "$WORK"
@@ -72,9 +72,15 @@ if [ -x "$BIN/sightline" ]; then
 fi
 
 # (SIGTERM: a background job of a script ignores SIGINT until the echo installs its handler.)
-( while :; do
+# Stopped with SIGTERM, the loop stops the echo it started last (and its sleep) before it exits:
+# killing the loop alone left that echo running forever on the domain.
+( child=""; nap=""
+  trap 'kill -TERM $child $nap 2>/dev/null; wait $child $nap 2>/dev/null; exit 0' TERM
+  while :; do
     "$BIN/sightline-echo" "${common[@]}" >/dev/null 2>&1 &
-    echo $! >"$WORK/churn.pid"; sleep 3; kill -TERM $! 2>/dev/null; wait $!
+    child=$!; echo "$child" >"$WORK/churn.pid"
+    sleep 3 & nap=$!; wait "$nap"; nap=""
+    kill -TERM "$child" 2>/dev/null; wait "$child"; child=""
   done ) &
 CHURN_PID=$!
 
@@ -114,7 +120,7 @@ for minute in $(seq 1 "$MINUTES"); do
 done
 
 wait "$CMD"; cmd_rc=$?
-kill "$CHURN_PID" 2>/dev/null; wait "$CHURN_PID" 2>/dev/null; CHURN_PID=""
+kill -TERM "$CHURN_PID" 2>/dev/null; wait "$CHURN_PID" 2>/dev/null; CHURN_PID=""
 if [ -n "$GUI" ]; then wait "$GUI"; gui_rc=$?; else gui_rc=0; fi
 kill -INT "$SIM"; wait "$SIM"; sim_rc=$?
 sleep 2; kill -TERM "$ECHO" 2>/dev/null; wait "$ECHO"; wait "$CHECKER"

@@ -32,6 +32,10 @@ add_test(NAME docs.dependency_table
   COMMAND ${PYTHON3_FOR_DOCS} ${PROJECT_SOURCE_DIR}/scripts/doc_packages.py ${PROJECT_SOURCE_DIR}/README.md
           ${PROJECT_SOURCE_DIR}/scripts/packages.txt)
 set_tests_properties(docs.dependency_table PROPERTIES LABELS "docs" TIMEOUT 30)
+# Every relative link (and its #anchor), every repository path in backticks and every document
+# the docs cite resolves inside the repository (scripts/doc_links.py).
+add_test(NAME docs.links COMMAND ${PYTHON3_FOR_DOCS} ${PROJECT_SOURCE_DIR}/scripts/doc_links.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.links PROPERTIES LABELS "docs" TIMEOUT 30)
 if(SIGHTLINE_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -80,6 +82,101 @@ TEST(Sweep, AVectorComponentIsAnAxisAndKeepsTheOtherTwo) {
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].scenario.disturbance.wind, Vec3(0.3, 0, 0));
   EXPECT_EQ(runs[0].scenario.vehicle.inertia, Vec3(2, 2, 5));
+}
+
+// The fast path (no YAML per run) builds exactly the scenario the YAML path builds, on every key
+// it takes, over bases of each kind: the built-in orbit, a file with an explicit state and a
+// Crazyflie with its rotors. Random draws over wide ranges make some runs invalid: there the
+// fast path declines and the YAML path's error is the one reported.
+TEST(Sweep, TheFastPathBuildsTheScenarioTheYamlPathBuilds) {
+  const std::string explicit_base = ::testing::TempDir() + "sweep_explicit_base.yaml";
+  {
+    std::ofstream f(explicit_base);
+    f << "initial: {position: [0.9, 0.1, 0.58], velocity: [0.1, 0.2, 0], omega: [0, 0, 0.3]}\n"
+         "sim: {law: vnhc-attract}\ngains: {k_z: 2}\n";
+  }
+  const std::string crazyflie_base = ::testing::TempDir() + "sweep_crazyflie_base.yaml";
+  {
+    std::ofstream f(crazyflie_base);
+    f << "vehicle: {preset: crazyflie}\nsim: {law: vnhc-station}\n";
+  }
+  const std::string common =
+      "runs: {random: 400, seed: 11}\nduration: 2\naxes:\n"
+      "  vehicle.mass: {log: [0.5, 2]}\n  vehicle.inertia[1]: {linear: [1, 3]}\n"
+      "  task.altitude: {linear: [0.3, 0.9]}\n  task.target[0]: [0, 0.1]\n"
+      "  gains.k_z: {linear: [0, 8]}\n  gains.lambda_yaw: [1, 2.5, 4]\n"
+      "  disturbance.wind[0]: {linear: [-0.5, 0.5]}\n  disturbance.gust_period: [2, 4]\n"
+      "  estimate.position_noise: [0, 0.001]\n  estimate.delay: [0, 0.002]\n"
+      "  law_model.mass: [0, 1.1]\n  sim.dt: [0.001, 0.002]\n  regularity.min_abs_s3: [0.05, 0.1]\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"base: orbit\n",
+       "  law: [vnhc, vnhc-level, vnhc-attract, lee-se3, vnhc-station]\n"
+       "  initial.orbit.radius: {linear: [0.5, 1.5]}\n  initial.orbit.vertical_speed: {linear: [-0.3, 0.3]}\n"
+       "  initial.orbit.yaw_offset_deg: [0, 5]\n  gains.k_roll: {linear: [0, 3000]}\n"},
+      {"base: " + explicit_base + "\n",
+       "  initial.position[0]: {linear: [0.5, 1.2]}\n  initial.velocity[2]: [0, 0.1]\n  initial.omega[2]: [0, 0.3]\n"},
+      {"base: " + crazyflie_base + "\n",
+       "  actuators.time_constant: [0, 0.02, 0.072]\n  actuators.speed_max: {linear: [1500, 3000]}\n"
+       "  law_model.inertia[0]: [0, 1.5e-5]\n"},
+  };
+  int fast = 0, declined_invalid = 0;
+  for (const auto& [base, extra] : cases) {
+    const SweepSpec spec = parse_sweep_spec(base + common + extra, "spec.yaml");
+    const SweepBuilder builder(spec);
+    for (std::uint64_t i = 0; i < sweep_run_count(spec); ++i) {
+      const std::vector<std::string> values = sweep_run_values(spec, i);
+      std::optional<Scenario> reference;
+      try {
+        reference = builder.yaml_scenario(i, values);
+      } catch (const ConfigError&) {
+      }
+      const std::optional<Scenario> quick = builder.fast_scenario(values);
+      if (!reference) {  // invalid: the fast path must not accept it
+        EXPECT_FALSE(quick) << base << " run " << i;
+        ++declined_invalid;
+        continue;
+      }
+      ASSERT_TRUE(quick) << base << " run " << i << ": the fast path declined a valid run";
+      EXPECT_TRUE(*quick == *reference) << base << " run " << i;
+      ++fast;
+    }
+  }
+  EXPECT_GT(fast, 400);             // many runs are valid and fast ...
+  EXPECT_GT(declined_invalid, 10);  // ... and the wide ranges make some invalid
+}
+
+// Keys the fast path does not take (a preset, a seed, the quaternion) still fly, through YAML.
+TEST(Sweep, KeysWithoutAFastPathTakeTheYamlPath) {
+  const SweepSpec spec = parse_sweep_spec(
+      "base: orbit\naxes:\n  vehicle.preset: [paper, crazyflie]\n  estimate.seed: [1, 2]\n", "spec.yaml");
+  const SweepBuilder builder(spec);
+  const std::vector<std::string> values = sweep_run_values(spec, 3);
+  EXPECT_FALSE(builder.fast_scenario(values));
+  const Scenario s = builder.scenario(3, values);
+  EXPECT_EQ(s.vehicle_preset, "crazyflie");
+  EXPECT_EQ(s.estimate.seed, 2u);
+  EXPECT_EQ(s.vehicle.mass, 0.03);
+}
+
+// Random runs draw from a range itself, so [a, b] needs no point count there; a grid still does.
+TEST(Sweep, ARandomAxisRangeNeedsNoPointCount) {
+  const SweepSpec spec = parse_sweep_spec(
+      "base: orbit\nruns: {random: 50, seed: 3}\naxes:\n  gains.k_z: {linear: [1, 2]}\n"
+      "  gains.lambda_z: {log: [0.1, 10]}\n",
+      "spec.yaml");
+  for (std::uint64_t i = 0; i < 50; ++i) {
+    const std::vector<std::string> v = sweep_run_values(spec, i);
+    const double kz = std::strtod(v[0].c_str(), nullptr), lz = std::strtod(v[1].c_str(), nullptr);
+    EXPECT_GE(kz, 1);
+    EXPECT_LE(kz, 2);
+    EXPECT_GE(lz, 0.1);
+    EXPECT_LE(lz, 10);
+  }
+  EXPECT_NE(error_of("base: orbit\naxes:\n  gains.k_z: {linear: [1, 2]}\n").find("gains.k_z.linear: expected [a, b, n]"),
+            std::string::npos);
+  EXPECT_NE(error_of("base: orbit\nruns: {random: 5}\naxes:\n  gains.k_z: {log: [0, 2]}\n")
+                .find("gains.k_z.log: a log range needs a > 0 and b > 0, got [0, 2]"),
+            std::string::npos);
 }
 
 TEST(Sweep, RandomRunsAreReproducibleAndStayInTheirRanges) {

@@ -56,6 +56,10 @@ foreach(kind helper sim)
             $<TARGET_FILE:sightline-echo>)
   set_tests_properties(dds.e2e_echo_csv_${kind} dds.e2e_cmd_${kind} PROPERTIES LABELS "dds;e2e" TIMEOUT 90 RUN_SERIAL TRUE)
 endforeach()
+# A reader running before a batch sim starts gets every row; a late one says where it starts.
+add_test(NAME dds.e2e_batch_start
+  COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_batch_start.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-echo>)
+set_tests_properties(dds.e2e_batch_start PROPERTIES LABELS "dds;e2e" TIMEOUT 180)
 # Three sims on one domain: an echo of all, and commands that reach only the vehicle they name.
 add_test(NAME dds.e2e_fleet
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_fleet.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-cmd>
