@@ -21,7 +21,8 @@ add_library(sightline_warnings INTERFACE)
 target_compile_options(sightline_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 if(SIGHTLINE_SANITIZE)
-  add_compile_options(-fsanitize=${SIGHTLINE_SANITIZE} -fno-omit-frame-pointer -g)
+  # -g1: line tables, all a sanitizer's stack trace needs, at a fraction of -g's compile time.
+  add_compile_options(-fsanitize=${SIGHTLINE_SANITIZE} -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${SIGHTLINE_SANITIZE})
   if(SIGHTLINE_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)

@@ -5,7 +5,10 @@
 // (reliable flow control) instead of losing samples. By default it starts with each sim's
 // current state and goes on with the live stream; --history first replays the last second.
 // --count counts what is written: every line in the text mode, logged samples (Start and Step)
-// in the CSV, which has no status updates.
+// in the CSV, which has no status updates. When the first sample heard of a vehicle is not its
+// run's start, stderr says which step it is (the samples before were published before this
+// reader matched); with --csv, stderr also says when the reader exists (a batch sim started
+// after that loses it no row: the echo's participant announces itself as a recorder).
 // Exit: 0 ok (--count reached, or SIGINT/SIGTERM), 1 runtime error, 2 bad arguments, 5 --timeout
 // passed before --count samples arrived.
 #include <algorithm>

@@ -22,9 +22,13 @@ add_library(sightline_core STATIC
 # The rotor allocation's selects become blends only if GCC may compute both sides, a division
 # among them: -fno-trapping-math (no FP exception is ever enabled; every result rounds as before).
 # lee-se3's loop body holds its jets (9 doubles each) in registers only if GCC may scalarise
-# aggregates that large.
-set_source_files_properties(fleet.cpp PROPERTIES COMPILE_OPTIONS
-  "-fno-math-errno;-fno-trapping-math;$<$<CXX_COMPILER_ID:GNU>:--param=sra-max-scalarization-size-Ospeed=512>")
+# aggregates that large. Not in sanitizer builds: there, scalarised and instrumented, the file
+# took GCC 12 over 15 minutes and 7 GB (6 minutes and 2 GB without; speed is not their point).
+set(_fleet_options -fno-math-errno -fno-trapping-math)
+if(NOT SIGHTLINE_SANITIZE)
+  list(APPEND _fleet_options $<$<CXX_COMPILER_ID:GNU>:--param=sra-max-scalarization-size-Ospeed=512>)
+endif()
+set_source_files_properties(fleet.cpp PROPERTIES COMPILE_OPTIONS "${_fleet_options}")
 target_include_directories(sightline_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sightline_core
   PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads

@@ -8,8 +8,9 @@
 #   - soak_commander: a command every 100 ms (random valid gains, kicks, resets, pauses, speeds,
 #     and invalid ones), counting the answers.
 # Each minute it prints the RSS of every process, the samples lost by the lossless echo, the
-# commands sent and answered, and the sim's step lateness p99 (the largest it reported in that
-# minute). Exit 1 if a long-lived process's RSS grows by more than 2 MB after the first minute,
+# commands sent and answered, the sim's step lateness p99 (the largest it reported in that
+# minute), and what could have made it late that is not the sim's doing: the sim's major page
+# faults, the host's steal, the machine's kernel time and the kernel's own memory work. Exit 1 if a long-lived process's RSS grows by more than 2 MB after the first minute,
 # if a sample is lost, if a command is unanswered or if a process dies; 2 for bad arguments.
 # Usage: scripts/soak.sh MINUTES [BINDIR]   (BINDIR default: build/bin; docs/reliability.md)
 set -u
@@ -89,6 +90,23 @@ CHURN_PID=$!
 CMD=$!; PIDS+=("$CMD")
 
 rss() { awk '/^VmRSS/ { print $2 }' "/proc/$1/status" 2>/dev/null || echo 0; }
+# What can stall a real-time sim that is not the sim's doing, for the lateness column: the sim's
+# major page faults (code or data read back from disk: this machine's kernel pages out file
+# pages idle for about a second, DAMON's pageout) and the CPU time the host took (steal).
+majflt() { awk '{ print $12 }' "/proc/$1/stat" 2>/dev/null || echo 0; }
+# steal, kernel time (system, irq, softirq) and all time, in clock ticks of every CPU: a minute
+# in which some process worked hard in the kernel (writing gigabytes through the page cache, a
+# compiler faulting in its memory) is late even for a SCHED_FIFO sim, on a PREEMPT_NONE kernel.
+steal() { awk '/^cpu / { print $9, $4 + $7 + $8, $2 + $3 + $4 + $5 + $6 + $7 + $8 + $9 }' /proc/stat; }
+# And the kernel's own memory work (clock ticks): DAMON's pageout, kswapd, kcompactd. A kernel
+# without full preemption finishes such work before a woken real-time thread runs.
+kernel_mm_ticks() {
+  local f t=0 c
+  for f in /proc/[0-9]*/stat; do
+    c=$(awk '$2 ~ /^\((kdamond|kswapd|kcompactd)/ { print $14 + $15 }' "$f" 2>/dev/null) && t=$(( t + ${c:-0} ))
+  done
+  echo "$t"
+}
 churn_rss() { local p; p=$(cat "$WORK/churn.pid" 2>/dev/null); [ -n "$p" ] && [ -e "/proc/$p" ] && rss "$p" || echo -; }
 stat_of() { grep -oE "(^| )$1=[0-9.]+" "$2" 2>/dev/null | tail -1 | cut -d= -f2; }
 # The largest step lateness p99 the sim reported in the last minute (six 10 s report lines).
@@ -99,6 +117,7 @@ names=(sim echo commander); pids=("$SIM" "$ECHO" "$CMD")
 failed=0
 echo "soak: $MINUTES min on domain $DOMAIN, vehicle $VEHICLE${ros2:+ (with --ros2)}; RSS in kB"
 started=$(date +%s)
+last_majflt=$(majflt "$SIM"); read -r last_steal last_sys last_total < <(steal); last_kmm=$(kernel_mm_ticks)
 for minute in $(seq 1 "$MINUTES"); do
   # On the clock, not 60 s after the last report: the reports' own time would add up.
   sleep $(( started + minute * 60 - $(date +%s) )) & wait $!
@@ -116,6 +135,12 @@ for minute in $(seq 1 "$MINUTES"); do
   line+=" | lossless: $(cat "$WORK/echo.stats" 2>/dev/null || echo 'lines=0 lost=0')"
   line+=" | commands: sent=$(stat_of sent "$WORK/cmd.out") answered=$(stat_of answered "$WORK/cmd.out")"
   line+=" | lateness p99 $(lateness_of_minute "$WORK/cmd.out") ms"
+  m=$(majflt "$SIM"); read -r st sy tot < <(steal)
+  pct() { awk -v a="$1" -v b=$(( tot - last_total )) 'BEGIN { printf "%.2f", (b > 0 ? 100 * a / b : 0) }'; }
+  line+=" | sim major faults $(( m - last_majflt )), steal $(pct $(( st - last_steal ))) %, kernel time $(pct $(( sy - last_sys ))) %"
+  k=$(kernel_mm_ticks)
+  line+=", kernel memory work $(( (k - last_kmm) * 10 )) ms"
+  last_majflt=$m; last_steal=$st; last_sys=$sy; last_total=$tot; last_kmm=$k
   echo "$line"
 done
 

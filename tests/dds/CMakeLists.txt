@@ -38,6 +38,11 @@ target_link_libraries(dds_test_sim PRIVATE sightline_dds sightline_app_options s
 add_executable(soak_commander soak_commander.cpp ${_tsan_shim})
 target_link_libraries(soak_commander PRIVATE sightline_dds sightline_app_options sightline_warnings)
 
+# The end-to-end scripts run beside other tests: each has its own domain, waits for conditions,
+# and (as root) has a /dev/shm of its own (tests/dds/e2e_lib.sh). RUN_SERIAL only where a test
+# measures step lateness against its own quiet value (the storm, a killed reader's lateness:
+# label "timing", which scripts/test.sh runs with its background builds stopped).
+
 # End to end across processes: sim CSV == echo CSV, and sightline-cmd exit codes.
 # *_helper runs against dds_test_sim, *_sim against the real sightline-sim.
 find_program(BASH bash REQUIRED)
@@ -54,7 +59,7 @@ foreach(kind helper sim)
   add_test(NAME dds.e2e_cmd_${kind}
     COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_cmd.sh ${sim_cmd} $<TARGET_FILE:sightline-cmd>
             $<TARGET_FILE:sightline-echo>)
-  set_tests_properties(dds.e2e_echo_csv_${kind} dds.e2e_cmd_${kind} PROPERTIES LABELS "dds;e2e" TIMEOUT 90 RUN_SERIAL TRUE)
+  set_tests_properties(dds.e2e_echo_csv_${kind} dds.e2e_cmd_${kind} PROPERTIES LABELS "dds;e2e" TIMEOUT 90)
 endforeach()
 # A reader running before a batch sim starts gets every row; a late one says where it starts.
 add_test(NAME dds.e2e_batch_start
@@ -64,29 +69,29 @@ set_tests_properties(dds.e2e_batch_start PROPERTIES LABELS "dds;e2e" TIMEOUT 180
 add_test(NAME dds.e2e_fleet
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_fleet.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-cmd>
           $<TARGET_FILE:sightline-echo>)
-set_tests_properties(dds.e2e_fleet PROPERTIES LABELS "dds;e2e" TIMEOUT 120 RUN_SERIAL TRUE)
+set_tests_properties(dds.e2e_fleet PROPERTIES LABELS "dds;e2e" TIMEOUT 120)
 # A sim and an echo through a Fast DDS Discovery Server (fast-discovery-server, fastdds-tools).
 add_test(NAME dds.e2e_discovery_server
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_discovery_server.sh $<TARGET_FILE:sightline-sim>
           $<TARGET_FILE:sightline-echo>)
-set_tests_properties(dds.e2e_discovery_server PROPERTIES LABELS "dds;e2e" TIMEOUT 90 RUN_SERIAL TRUE)
+set_tests_properties(dds.e2e_discovery_server PROPERTIES LABELS "dds;e2e" TIMEOUT 90)
 # --ros2 with no reader: the bridge publishes at its rate and costs the sim next to nothing.
 add_test(NAME dds.e2e_ros2_cost COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_ros2_cost.sh $<TARGET_FILE:sightline-sim>)
-set_tests_properties(dds.e2e_ros2_cost PROPERTIES LABELS "dds;e2e" TIMEOUT 60 RUN_SERIAL TRUE)
+set_tests_properties(dds.e2e_ros2_cost PROPERTIES LABELS "dds;e2e" TIMEOUT 60)
 # DDS Security: a keystore from scripts/keystore.sh; who may command, who may read, and every
 # bad enclave refused at start (exit 2, naming the file).
 if(TARGET sightline)
   add_test(NAME dds.e2e_security
     COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_security.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-cmd>
             $<TARGET_FILE:sightline-echo> $<TARGET_FILE:sightline> ${PROJECT_SOURCE_DIR}/scripts/keystore.sh)
-  set_tests_properties(dds.e2e_security PROPERTIES LABELS "dds;e2e" TIMEOUT 120 RUN_SERIAL TRUE
+  set_tests_properties(dds.e2e_security PROPERTIES LABELS "dds;e2e" TIMEOUT 120
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_security.supp:print_suppressions=0")
 endif()
 # Faults on the wire: DATA dropped by Fast DDS's test UDP transport (--fault-drop-data).
 add_test(NAME dds.e2e_faults
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_faults.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-echo>
           $<TARGET_FILE:sightline-cmd>)
-set_tests_properties(dds.e2e_faults PROPERTIES LABELS "dds;e2e" TIMEOUT 180 RUN_SERIAL TRUE)
+set_tests_properties(dds.e2e_faults PROPERTIES LABELS "dds;e2e" TIMEOUT 180)
 if(SIGHTLINE_SANITIZE)
   set(_storm_sanitized sanitized)  # lateness bounds are not checked under a sanitizer
 endif()
@@ -100,13 +105,13 @@ endif()
 add_test(NAME dds.e2e_kill
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_kill.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-echo>
           $<TARGET_FILE:soak_commander> "${_kill_gui}" ${_storm_sanitized})
-set_tests_properties(dds.e2e_kill PROPERTIES LABELS "dds;e2e" TIMEOUT 240 RUN_SERIAL TRUE)
+set_tests_properties(dds.e2e_kill PROPERTIES LABELS "dds;e2e;timing" TIMEOUT 240 RUN_SERIAL TRUE)
 # A storm of 10 kHz commands from two processes (tests/dds/e2e_storm.sh). Not "e2e": its
 # lateness bound is a measurement against the quiet value, which a busy-loop pass would skew.
 add_test(NAME dds.e2e_storm
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_storm.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:soak_commander>
           ${_storm_sanitized})
-set_tests_properties(dds.e2e_storm PROPERTIES LABELS "dds;storm" TIMEOUT 180 RUN_SERIAL TRUE)
+set_tests_properties(dds.e2e_storm PROPERTIES LABELS "dds;storm;timing" TIMEOUT 180 RUN_SERIAL TRUE)
 # Two minutes of scripts/soak.sh (docs/reliability.md, "Soak").
 add_test(NAME soak.two_minutes COMMAND ${BASH} ${PROJECT_SOURCE_DIR}/scripts/soak.sh 2 $<TARGET_FILE_DIR:sightline-sim>)
-set_tests_properties(soak.two_minutes PROPERTIES LABELS "dds;soak" TIMEOUT 400 RUN_SERIAL TRUE)
+set_tests_properties(soak.two_minutes PROPERTIES LABELS "dds;soak" TIMEOUT 400)

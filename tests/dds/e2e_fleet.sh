@@ -22,7 +22,7 @@ for v in a b c; do
   [ -n "$(state $v)" ] || fail "no state from $VEHICLE-$v"
 done
 # An echo of all vehicles: lines from each of the three, each line naming its vehicle.
-"$ECHO" --domain "$DOMAIN" --vehicle "" >"$WORK/all.out" 2>&1 &
+"$ECHO" --domain "$DOMAIN" --vehicle "" >"$WORK/all.out" 2>"$WORK/all.err" &
 ALL_PID=$!; PIDS+=("$ALL_PID")
 for v in a b c; do wait_lines "$WORK/all.out" "^vehicle=$VEHICLE-$v t=" 100 30; done
 kill -TERM "$ALL_PID"; wait_pid "$ALL_PID" 20; PIDS=("${PIDS[@]:0:3}")  # the sims only

@@ -1,6 +1,15 @@
 # Shared by the end-to-end DDS scripts: a test-unique domain, a scratch dir, bounded waits and
 # the /dev/shm leftover check. Sourced, not run.
 set -u
+# As root, each script runs with a /dev/shm of its own (a private mount namespace and tmpfs): its
+# processes share Fast DDS's shared memory with each other and with no other test, so scripts
+# run side by side and check_shm sees only what this one left. (Side by side on one /dev/shm,
+# Fast DDS left other tests' port semaphores behind.) Without root: the machine's /dev/shm.
+if [ -z "${SIGHTLINE_E2E_OWN_SHM:-}" ] && [ "$(id -u)" = 0 ] && command -v unshare >/dev/null; then
+  export SIGHTLINE_E2E_OWN_SHM=1
+  exec unshare --mount --propagation private bash -c \
+    'mount -t tmpfs -o size=512m,mode=1777 sightline-e2e /dev/shm && exec bash "$0" "$@"' "$0" "$@"
+fi
 DOMAIN=$(( 10 + ( $$ * 7 + ${DOMAIN_OFFSET:-0} ) % 220 ))
 VEHICLE="e2e-$$"
 WORK=$(mktemp -d)
@@ -38,6 +47,8 @@ wait_lines() {
 # mapped), are that process's (a concurrent suite, another Fast DDS user): only the new files
 # no process uses any more count as ours, left behind.
 shm_in_use() { grep -qs "/dev/shm/$1" /proc/[0-9]*/maps || ls -l /proc/[0-9]*/fd 2>/dev/null | grep -qF "/dev/shm/$1"; }
+# Looked at twice, a second apart: a test running beside this one may be between unmapping a
+# segment and removing it (only a file still there and unused the second time is ours).
 check_shm() {
   local left="" f
   sleep 0.2
@@ -45,7 +56,13 @@ check_shm() {
     [ -e "/dev/shm/$f" ] || continue
     shm_in_use "$f" || left="$left $f"
   done
-  [ -z "$left" ] || fail "left in /dev/shm:$left"
+  [ -n "$left" ] || return 0
+  sleep 1
+  local still=""
+  for f in $left; do
+    [ -e "/dev/shm/$f" ] && ! shm_in_use "$f" && still="$still $f"
+  done
+  [ -z "$still" ] || fail "left in /dev/shm:$still"
 }
 
 # Step lateness, as soak_commander reports it (dds.e2e_storm, dds.e2e_kill).

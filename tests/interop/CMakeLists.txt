@@ -18,7 +18,7 @@ foreach(kind helper sim)
   endif()
   add_test(NAME interop.cyclone_${kind}
     COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/interop_cyclone.sh ${sim_cmd} $<TARGET_FILE:interop_cyclone>)
-  set_tests_properties(interop.cyclone_${kind} PROPERTIES LABELS "interop;dds" TIMEOUT 90 RUN_SERIAL TRUE)
+  set_tests_properties(interop.cyclone_${kind} PROPERTIES LABELS "interop;dds" TIMEOUT 90)
 endforeach()
 
 # ROS 2 interop (sightline-sim --ros2): a Cyclone DDS reader with the test's own IDL of the ROS 2
@@ -33,5 +33,5 @@ target_compile_options(interop_ros2 PRIVATE -Wall -Wextra -Wpedantic)
 foreach(variant default namespaced)
   add_test(NAME interop.ros2_${variant}
     COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/interop_ros2.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:interop_ros2> ${variant})
-  set_tests_properties(interop.ros2_${variant} PROPERTIES LABELS "interop;dds" TIMEOUT 120 RUN_SERIAL TRUE)
+  set_tests_properties(interop.ros2_${variant} PROPERTIES LABELS "interop;dds" TIMEOUT 120)
 endforeach()
