@@ -140,7 +140,9 @@ if [ "$quick" = 0 ] && [ "${SIGHTLINE_SKIP_SANITIZERS:-0}" != 1 ]; then
 fi
 
 stage "Release tests"
-(cd "$root/build" && ctest -j "$jobs" --timeout 300 -LE timing)
+# Twice as many tests as cores: most of them wait (the soak, two minutes, is the longest), and
+# the waits overlap (-j 4 on two cores: 154 s, -j 2: 283 s).
+(cd "$root/build" && ctest -j $(( 2 * jobs )) --timeout 300 -LE timing)
 # Label timing measures step lateness against its own quiet value: this kernel does not preempt
 # its own memory work (PREEMPT_NONE), so a compiler even at SCHED_IDLE delays a SCHED_FIFO sim by
 # milliseconds. The background builds stop meanwhile.

@@ -105,13 +105,17 @@ endif()
 add_test(NAME dds.e2e_kill
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_kill.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:sightline-echo>
           $<TARGET_FILE:soak_commander> "${_kill_gui}" ${_storm_sanitized})
-set_tests_properties(dds.e2e_kill PROPERTIES LABELS "dds;e2e;timing" TIMEOUT 240 RUN_SERIAL TRUE)
+set_tests_properties(dds.e2e_kill PROPERTIES LABELS "dds;e2e;timing" TIMEOUT 240)
 # A storm of 10 kHz commands from two processes (tests/dds/e2e_storm.sh). Not "e2e": its
 # lateness bound is a measurement against the quiet value, which a busy-loop pass would skew.
 add_test(NAME dds.e2e_storm
   COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_storm.sh $<TARGET_FILE:sightline-sim> $<TARGET_FILE:soak_commander>
           ${_storm_sanitized})
-set_tests_properties(dds.e2e_storm PROPERTIES LABELS "dds;storm;timing" TIMEOUT 180 RUN_SERIAL TRUE)
+set_tests_properties(dds.e2e_storm PROPERTIES LABELS "dds;storm;timing" TIMEOUT 180)
+# Alone, where they measure: under a sanitizer the lateness bounds are not checked.
+if(NOT SIGHTLINE_SANITIZE)
+  set_tests_properties(dds.e2e_kill dds.e2e_storm PROPERTIES RUN_SERIAL TRUE)
+endif()
 # Two minutes of scripts/soak.sh (docs/reliability.md, "Soak").
 add_test(NAME soak.two_minutes COMMAND ${BASH} ${PROJECT_SOURCE_DIR}/scripts/soak.sh 2 $<TARGET_FILE_DIR:sightline-sim>)
 set_tests_properties(soak.two_minutes PROPERTIES LABELS "dds;soak" TIMEOUT 400)
