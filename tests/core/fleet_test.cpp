@@ -10,6 +10,7 @@
 #include <regex>
 #include <vector>
 
+#include "tests/core/test_support.hpp"
 #include "core/fleet.hpp"
 #include "core/simulation.hpp"
 #include "core/vnhc_station.hpp"
@@ -119,17 +120,7 @@ constexpr double kMatch = 1e-12;
 // Under the sanitizers the tiles are neither cloned for AVX2 nor fast (the full fleet takes
 // 400 s under ASan, beside the GUI tests): there a fifth of it checks memory and the same
 // arithmetic; the Release build flies all of it.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr int kPerLaw = 14;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr int kPerLaw = 14;
-#else
-constexpr int kPerLaw = 70;
-#endif
-#else
-constexpr int kPerLaw = 70;
-#endif
+constexpr int kPerLaw = test::kUnderSanitizer ? 14 : 70;
 
 std::string without_numbers(const std::string& s) {
   static const std::regex number(R"([-+]?[0-9]+(\.[0-9]*)?(e[-+]?[0-9]+)?)");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "tests/core/test_support.hpp"
 #include "core/comparison.hpp"
 #include "core/lee_se3.hpp"
 #include "core/pointing_task.hpp"
@@ -174,12 +175,13 @@ TEST(AttractLaw, RecoversFromAYawOffsetWithin6Seconds) {
   EXPECT_TRUE(std::isinf(level.settle_time));
 }
 
-// Every new law, with its defaults, holds every built-in scenario for 600 s.
+// Every new law, with its defaults, holds every built-in scenario for 600 s (60 s under a
+// sanitizer, where the twelve flights took 500 s of the ASan pass).
 class NewLawHolds : public ::testing::TestWithParam<std::tuple<LawKind, std::string_view>> {};
 
 TEST_P(NewLawHolds, EveryBuiltinFor600Seconds) {
   const auto [law, name] = GetParam();
-  const RunSummary r = summarize_run(builtin_scenario(std::string(name)), law, 600.0);
+  const RunSummary r = summarize_run(builtin_scenario(std::string(name)), law, test::kUnderSanitizer ? 60.0 : 600.0);
   EXPECT_TRUE(r.stayed_regular) << law_name(law) << " on " << name << ": " << r.left_because << " at " << r.duration;
   EXPECT_GT(r.min_abs_s3, 0.5);
   EXPECT_LT(r.max_radius, 2.0);

@@ -8,6 +8,21 @@
 
 namespace sightline::test {
 
+// True in a sanitizer build (GCC's macros, clang's __has_feature): there a long flight checks
+// memory and the same arithmetic over a tenth of its length (a sanitizer runs it 50-100x slower);
+// the Release build flies it whole.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kUnderSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+inline constexpr bool kUnderSanitizer = true;
+#else
+inline constexpr bool kUnderSanitizer = false;
+#endif
+#else
+inline constexpr bool kUnderSanitizer = false;
+#endif
+
 // A random state well inside the regular set (|s3| > 0.3, rho > 0.3), arbitrary velocities.
 inline State random_regular_state(std::mt19937_64& rng, const Task& task) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
