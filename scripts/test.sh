@@ -142,12 +142,12 @@ fi
 stage "Release tests"
 # Twice as many tests as cores: most of them wait (the soak, two minutes, is the longest), and
 # the waits overlap (-j 4 on two cores: 154 s, -j 2: 283 s).
-(cd "$root/build" && ctest -j $(( 2 * jobs )) --timeout 300 -LE timing)
+(cd "$root/build" && ctest --output-on-failure -j $(( 2 * jobs )) --timeout 300 -LE timing)
 # Label timing measures step lateness against its own quiet value: this kernel does not preempt
 # its own memory work (PREEMPT_NONE), so a compiler even at SCHED_IDLE delays a SCHED_FIFO sim by
 # milliseconds. The background builds stop meanwhile.
 bg_pause
-(cd "$root/build" && ctest --timeout 300 -L timing)
+(cd "$root/build" && ctest --output-on-failure --timeout 300 -L timing)
 bg_resume
 check_leftovers "the Release tests"
 stage_done "Release tests"
@@ -159,9 +159,9 @@ stage_done "Release tests"
 stage "e2e and docs, three more passes, one core kept busy"
 bash -c 'while :; do :; done' &
 load_pid=$!
-(cd "$root/build" && ctest -j "$jobs" -L "e2e|docs" -LE timing --repeat until-fail:3 --timeout 300)
+(cd "$root/build" && ctest --output-on-failure -j "$jobs" -L "e2e|docs" -LE timing --repeat until-fail:3 --timeout 300)
 bg_pause
-(cd "$root/build" && ctest -L "e2e|docs" -L timing --repeat until-fail:3 --timeout 300)
+(cd "$root/build" && ctest --output-on-failure -L "e2e|docs" -L timing --repeat until-fail:3 --timeout 300)
 bg_resume
 kill "$load_pid"; wait "$load_pid" 2>/dev/null || true
 load_pid=""
@@ -181,7 +181,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$logs/ubsan"
 # four 600 s goal flights and the figures (which fly the same 600 s cases) take 5-20 minutes each
 # under ASan + UBSan (about 115x Release). The same code runs here in the shorter station tests.
 # And the soak: its promise is flat RSS, and under ASan RSS is the allocator's quarantine filling.
-(cd "$root/build-asan" && ctest -j "$jobs" --timeout 600 \
+(cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" --timeout 600 \
    -E '^(VnhcStation\.(HoldsPointingAltitudeAndRadiusInTheReadmesWind|HoldsThemInTwiceThatWind|RecoversFromTheVerticalKick|KeepsTheCalmOrbitToRoundOff)|docs\.figures_up_to_date|soak\.two_minutes)$')
 if compgen -G "$logs/*" >/dev/null; then echo "sanitizer reports:"; cat "$logs"/*; exit 1; fi
 unset ASAN_OPTIONS UBSAN_OPTIONS
@@ -198,7 +198,7 @@ have=$(cd "$root/build-tsan" && ctest -L tsan -N | grep -c 'Test *#') || true
 [ "$want" = "$have" ] || { echo "the TSan tree has $have tsan tests, the Release tree $want: add the missing target to tsan_targets"; exit 1; }
 tlogs="$root/build-tsan/sanitizer-logs"; rm -rf "$tlogs"; mkdir -p "$tlogs"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:log_path=$tlogs/tsan${SIGHTLINE_TSAN_SUPPRESSIONS:+:suppressions=$SIGHTLINE_TSAN_SUPPRESSIONS}"
-(cd "$root/build-tsan" && ctest -j "$jobs" -L tsan --timeout 600)
+(cd "$root/build-tsan" && ctest --output-on-failure -j "$jobs" -L tsan --timeout 600)
 if compgen -G "$tlogs/*" >/dev/null; then echo "sanitizer reports:"; cat "$tlogs"/*; exit 1; fi
 unset TSAN_OPTIONS
 check_leftovers "the TSan pass"
@@ -212,7 +212,7 @@ wait "$bg_pid" || true
 bg_pid=""
 export ASAN_OPTIONS="new_delete_type_mismatch=0:detect_leaks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-(cd "$fuzz" && ctest -L fuzz --timeout 120)   # the regression inputs, replayed
+(cd "$fuzz" && ctest --output-on-failure -L fuzz --timeout 120)   # the regression inputs, replayed
 scratch="$(mktemp -d)"
 mkdir -p "$scratch"/{seeds,corpus}/{scenario_yaml,command_cdr} "$scratch/cwd" "$fuzz/artifacts"
 cp "$root"/scenarios/*.yaml "$root"/tests/fuzz/seeds/scenario_yaml/* "$scratch/seeds/scenario_yaml/"

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Peers killed with SIGKILL (docs/reliability.md, "Faults"): no goodbye, so DDS learns of it only
 # when the peer's 10 s lease ends.
-#   A reader killed mid-stream: a real-time sim's step lateness p99 afterwards stays within 2x
-#   the value before (taken as at least 0.125 ms; the sim runs with --rt-priority where allowed).
+#   A reader killed mid-stream: a real-time sim's step lateness p99 afterwards (the median of its
+#   one-second values) stays within 2x the value before (taken as at least 0.125 ms; the sim runs
+#   with --rt-priority where allowed).
 #   A lossless reader of a batch sim (--wait-readers 1) killed mid-run: the sim waits for it until
 #   its lease ends, then goes on, writes its whole CSV, says a reader left early, and exits 0.
 #   The sim killed: `sightline --connect` prints that it is lost within 3 s, and that it is back
@@ -28,8 +29,11 @@ kill -KILL "$READER"; wait "$READER" 2>/dev/null
 # Within the dead reader's lease: the sim still sends to it.
 "$COMMANDER" "${common[@]}" --rate 0.2 --seconds 8 --report-every 1 --mix storm >"$WORK/after.out" 2>&1 \
   || { cat "$WORK/after.out"; fail "the sim stopped answering after the reader was killed"; }
-after=$(p99s "$WORK/after.out" 2 | sort -g | tail -1)
-echo "lateness p99: ${before} ms before, at most ${after} ms after a reader was killed"
+# The median of the seconds after, as before: a sim held up by the dead reader is late in every
+# second of its lease; one slow second is the host's (CI saw one on a shared machine).
+after=$(p99s "$WORK/after.out" 2 | median)
+echo "lateness p99: ${before} ms before, ${after} ms after a reader was killed" \
+  "(per second: $(p99s "$WORK/after.out" 2 | tr '\n' ' '))"
 check_lateness "$before" "$after" "after a reader was killed" "$WORK/sim.out" "$SANITIZED"
 kill -INT "$SIM_PID"; wait_pid "$SIM_PID" 20
 [ "$WAIT_RC" -eq 0 ] || { cat "$WORK/sim.out"; fail "real-time sim exit $WAIT_RC"; }

@@ -49,8 +49,10 @@ echo "sim RSS ${rss_before} kB before the storm, ${rss_after} kB after"
 [ -n "$SANITIZED" ] || [ $(( rss_after - rss_before )) -le 4096 ] \
   || fail "the sim's RSS grew by $(( rss_after - rss_before )) kB in the storm"
 
-storm=$(cat <(p99s "$WORK/storm1.out" 4) <(p99s "$WORK/storm2.out" 4) | sort -g | tail -1)
-echo "lateness p99: quiet ${quiet} ms, in the storm ${storm} ms"
+# The storm's value is the median of its seconds too: the storm lasts all of them.
+storm=$(cat <(p99s "$WORK/storm1.out" 4) <(p99s "$WORK/storm2.out" 4) | median)
+echo "lateness p99: quiet ${quiet} ms, in the storm ${storm} ms" \
+  "(per second: $(cat <(p99s "$WORK/storm1.out" 4) <(p99s "$WORK/storm2.out" 4) | tr '\n' ' '))"
 check_lateness "$quiet" "$storm" "in the storm" "$WORK/sim.out" "$SANITIZED"
 kill -INT "$SIM_PID"; wait_pid "$SIM_PID" 20
 [ "$WAIT_RC" -eq 0 ] || { cat "$WORK/sim.out"; fail "sim exit $WAIT_RC"; }
