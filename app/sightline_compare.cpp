@@ -17,7 +17,7 @@
 #include <fmt/format.h>
 
 #include "app/sim_options.hpp"
-#include "core/comparison.hpp"
+#include "core/batch/comparison.hpp"
 
 namespace {
 

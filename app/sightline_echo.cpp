@@ -1,6 +1,6 @@
 // sightline-echo: subscribes to sightline/state and prints the samples of one vehicle.
 //   human-readable lines by default; --csv PATH|- writes the columns of sightline-sim --csv
-//   (core/csv.hpp), so the two files compare row by row.
+//   (core/run/csv.hpp), so the two files compare row by row.
 // Every sample is kept: the echo reads with a lossless cursor, so a slow echo slows the stream
 // (reliable flow control) instead of losing samples. By default it starts with each sim's
 // current state and goes on with the live stream; --history first replays the last second.
@@ -21,7 +21,7 @@
 #include <fmt/format.h>
 
 #include "app/sim_options.hpp"
-#include "core/csv.hpp"
+#include "core/run/csv.hpp"
 #include "dds/remote_vehicle.hpp"
 #include "app/shutdown.hpp"
 

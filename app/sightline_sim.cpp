@@ -4,7 +4,7 @@
 //   batch (default): this thread steps the Session as fast as possible, a chunk at a time; with
 //                    --dds it also waits for the publisher and its reliable readers, so no row
 //                    or sample is lost;
-//   --realtime:      a Runner (core/runner.hpp) paces the Session against the wall clock on
+//   --realtime:      a Runner (core/run/runner.hpp) paces the Session against the wall clock on
 //                    the sim thread, which never waits for anyone.
 // Exit: 0 ok, 1 I/O failure, 2 bad arguments or scenario, 3 the run left the regular set.
 #include <unistd.h>
@@ -22,8 +22,8 @@
 
 #include "app/shutdown.hpp"
 #include "app/sim_options.hpp"
-#include "core/csv.hpp"
-#include "core/runner.hpp"
+#include "core/run/csv.hpp"
+#include "core/run/runner.hpp"
 #ifdef SIGHTLINE_HAVE_DDS
 #include "dds/ros2_bridge.hpp"
 #include "dds/sim_bridge.hpp"

@@ -23,8 +23,8 @@
 #include "app/exit_codes.hpp"
 #include "app/shutdown.hpp"
 #include "app/sim_options.hpp"
-#include "core/fleet.hpp"
-#include "core/sweep.hpp"
+#include "core/batch/fleet.hpp"
+#include "core/batch/sweep.hpp"
 
 namespace {
 
@@ -191,7 +191,7 @@ int sweep(const std::string& spec_path, const fs::path& out_dir, unsigned thread
                              shard.count == 1 ? "" : fmt::format(" (shard {}/{} of {})", shard.index, shard.count, total),
                              duration, spec.base, threads, threads == 1 ? "" : "s");
 
-  // The fleet (core/fleet.hpp) flies chunks of runs on every thread, tiles of the closed-form
+  // The fleet (core/batch/fleet.hpp) flies chunks of runs on every thread, tiles of the closed-form
   // laws vectorised; a chunk's scenarios are built when it flies, so memory holds one chunk.
   std::vector<std::optional<RunSummary>> results(index.size());
   constexpr std::size_t kChunk = 64 * kFleetTile;

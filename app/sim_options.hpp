@@ -12,7 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/scenario.hpp"
+#include "core/run/scenario.hpp"
 #include "dds/dds_options.hpp"
 #include "dds/ros2_options.hpp"
 

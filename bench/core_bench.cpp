@@ -8,18 +8,18 @@
 
 #include <benchmark/benchmark.h>
 
-#include "core/csv.hpp"
-#include "core/fleet.hpp"
-#include "core/lee_se3.hpp"
-#include "core/session.hpp"
-#include "core/simulation.hpp"
-#include "core/sweep.hpp"
-#include "core/vc_solver.hpp"
+#include "core/run/csv.hpp"
+#include "core/batch/fleet.hpp"
+#include "core/laws/lee_se3.hpp"
+#include "core/run/session.hpp"
+#include "core/run/simulation.hpp"
+#include "core/batch/sweep.hpp"
+#include "core/laws/vc_solver.hpp"
 
 namespace sightline {
 namespace {
 
-// The fleet (core/fleet.hpp) on 2 threads: N vehicles of the vertical kick, each with its own
+// The fleet (core/batch/fleet.hpp) on 2 threads: N vehicles of the vertical kick, each with its own
 // kick and k_z, every law; N x steps = 2^20 vehicle-steps per iteration at most. Reported as
 // vehicle_steps: steps flown per second of wall time. Budgets (issue 18) at N = 1024: vnhc and vnhc-level >= 5e7,
 // vnhc-attract and lee-se3 >= 1e7. The scalar Simulation::step of the same law is

@@ -38,8 +38,8 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include "core/runner.hpp"
-#include "core/scenario.hpp"
+#include "core/run/runner.hpp"
+#include "core/run/scenario.hpp"
 #include "dds/participant.hpp"
 #include "dds/remote_vehicle.hpp"
 #include "dds/security.hpp"

@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "core/command.hpp"
-#include "core/sample.hpp"
+#include "core/run/command.hpp"
+#include "core/run/sample.hpp"
 #include "sightline.h"
 
 namespace sightline::net {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "core/command.hpp"
-#include "core/sample_ring.hpp"
+#include "core/run/command.hpp"
+#include "core/run/sample_ring.hpp"
 #include "dds/dds_options.hpp"
 
 namespace sightline::net {

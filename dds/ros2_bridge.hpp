@@ -17,7 +17,7 @@
 #include <memory>
 #include <string>
 
-#include "core/sample_ring.hpp"
+#include "core/run/sample_ring.hpp"
 #include "dds/dds_options.hpp"
 #include "dds/ros2_options.hpp"
 

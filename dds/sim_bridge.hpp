@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "core/runner.hpp"
+#include "core/run/runner.hpp"
 #include "dds/dds_options.hpp"
 
 namespace sightline::net {

@@ -6,7 +6,7 @@ For README.md and every docs/*.md:
   the page), and its `#anchor`, when the target is Markdown, is one of that page's headings (as
   GitHub spells heading anchors);
 * a path in backticks that starts with one of the repository's top-level folders
-  (`core/fleet.cpp`, `tests/dds/e2e_kill.sh`, ...) exists, relative to the repository root;
+  (`core/batch/fleet.cpp`, `tests/dds/e2e_kill.sh`, ...) exists, relative to the repository root;
 * a source file named bare in backticks (`fleet_test.cpp`) exists somewhere in the repository;
 * any `NAME.md` mentioned in the text exists (beside the page or at the root): a page that
   cites a document the repository does not hold sends its reader nowhere.

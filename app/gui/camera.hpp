@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "core/types.hpp"
+#include "core/vehicle/types.hpp"
 
 namespace sightline::gui {
 

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/sample.hpp"
+#include "core/run/sample.hpp"
 
 namespace sightline::gui {
 

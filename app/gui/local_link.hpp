@@ -1,5 +1,5 @@
 // In-process vehicle links (see vehicle_link.hpp). Both drive the one Session of
-// core/session.hpp; they differ only in their clock.
+// core/run/session.hpp; they differ only in their clock.
 #pragma once
 
 #include <optional>
@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "app/gui/vehicle_link.hpp"
-#include "core/runner.hpp"
+#include "core/run/runner.hpp"
 
 namespace sightline::gui {
 

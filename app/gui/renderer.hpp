@@ -12,7 +12,7 @@
 
 #include "app/gui/camera.hpp"
 #include "core/scene_colours.hpp"
-#include "core/simulation.hpp"
+#include "core/run/simulation.hpp"
 
 namespace sightline::gui {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/sweep.hpp"
+#include "core/batch/sweep.hpp"
 
 namespace sightline::gui {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "app/gui/camera.hpp"
-#include "core/sample.hpp"
+#include "core/run/sample.hpp"
 
 namespace sightline::gui {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "core/command.hpp"
-#include "core/sample.hpp"
+#include "core/run/command.hpp"
+#include "core/run/sample.hpp"
 
 namespace sightline::gui {
 

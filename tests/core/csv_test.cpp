@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/csv.hpp"
-#include "core/simulation.hpp"
+#include "core/run/csv.hpp"
+#include "core/run/simulation.hpp"
 
 namespace sightline {
 namespace {

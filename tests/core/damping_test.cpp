@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/scenario.hpp"
+#include "core/run/scenario.hpp"
 #include "tests/core/test_support.hpp"
 
 namespace sightline {

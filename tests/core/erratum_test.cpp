@@ -4,10 +4,10 @@
 // corrected law keeps it locked.
 #include <gtest/gtest.h>
 
-#include "core/integrator.hpp"
-#include "core/laws.hpp"
-#include "core/metrics.hpp"
-#include "core/scenario.hpp"
+#include "core/vehicle/integrator.hpp"
+#include "core/laws/laws.hpp"
+#include "core/laws/metrics.hpp"
+#include "core/run/scenario.hpp"
 
 namespace sightline {
 namespace {

@@ -1,12 +1,12 @@
-// What the law sees (core/estimate.hpp): the generator's numbers and statistics, the delay
+// What the law sees (core/vehicle/estimate.hpp): the generator's numbers and statistics, the delay
 // line, and a Simulation whose law computes from a noisy, delayed state.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "core/estimate.hpp"
-#include "core/simulation.hpp"
+#include "core/vehicle/estimate.hpp"
+#include "core/run/simulation.hpp"
 #include "tests/core/test_support.hpp"
 
 namespace sightline {

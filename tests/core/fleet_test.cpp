@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "tests/core/test_support.hpp"
-#include "core/fleet.hpp"
-#include "core/simulation.hpp"
-#include "core/vnhc_station.hpp"
+#include "core/batch/fleet.hpp"
+#include "core/run/simulation.hpp"
+#include "core/laws/vnhc_station.hpp"
 
 namespace sightline {
 namespace {

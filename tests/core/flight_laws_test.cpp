@@ -7,11 +7,11 @@
 #include <random>
 
 #include "tests/core/test_support.hpp"
-#include "core/comparison.hpp"
-#include "core/lee_se3.hpp"
-#include "core/pointing_task.hpp"
-#include "core/simulation.hpp"
-#include "core/vc_solver.hpp"
+#include "core/batch/comparison.hpp"
+#include "core/laws/lee_se3.hpp"
+#include "core/laws/pointing_task.hpp"
+#include "core/run/simulation.hpp"
+#include "core/laws/vc_solver.hpp"
 
 namespace sightline {
 namespace {

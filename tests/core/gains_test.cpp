@@ -1,4 +1,4 @@
-// The gain table (core/gains.hpp): per-law defaults, the YAML and the stiff limit of each gain,
+// The gain table (core/laws/gains.hpp): per-law defaults, the YAML and the stiff limit of each gain,
 // and the law switch that a gain too stiff for the new law refuses.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <set>
 #include <string>
 
-#include "core/session.hpp"
+#include "core/run/session.hpp"
 #include "tests/core/scenario_error.hpp"
 
 namespace sightline {

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "core/laws.hpp"
-#include "core/metrics.hpp"
-#include "core/pointing_task.hpp"
-#include "core/vc_solver.hpp"
+#include "core/laws/laws.hpp"
+#include "core/laws/metrics.hpp"
+#include "core/laws/pointing_task.hpp"
+#include "core/laws/vc_solver.hpp"
 #include "tests/core/test_support.hpp"
 
 namespace sightline {

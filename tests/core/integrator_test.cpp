@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "core/integrator.hpp"
-#include "core/scenario.hpp"
-#include "core/simulation.hpp"
+#include "core/vehicle/integrator.hpp"
+#include "core/run/scenario.hpp"
+#include "core/run/simulation.hpp"
 
 namespace sightline {
 namespace {

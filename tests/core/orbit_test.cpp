@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "core/metrics.hpp"
-#include "core/scenario.hpp"
+#include "core/laws/metrics.hpp"
+#include "core/run/scenario.hpp"
 #include "tests/core/test_support.hpp"
 
 namespace sightline {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/simulation.hpp"
+#include "core/run/simulation.hpp"
 #include "tests/core/scenario_error.hpp"
 #include "tests/core/test_support.hpp"
 

@@ -1,8 +1,8 @@
-// The rotors (core/actuators.hpp): the mixing matrix's geometry, the exact inverse, and the
+// The rotors (core/vehicle/actuators.hpp): the mixing matrix's geometry, the exact inverse, and the
 // saturating allocation's priority (roll and pitch, then yaw, then collective thrust).
 #include <gtest/gtest.h>
 
-#include "core/actuators.hpp"
+#include "core/vehicle/actuators.hpp"
 
 namespace sightline {
 namespace {

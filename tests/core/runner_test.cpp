@@ -7,7 +7,7 @@
 #include <cmath>
 #include <thread>
 
-#include "core/runner.hpp"
+#include "core/run/runner.hpp"
 
 namespace sightline {
 namespace {

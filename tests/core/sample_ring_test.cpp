@@ -4,7 +4,7 @@
 #include <atomic>
 #include <thread>
 
-#include "core/sample_ring.hpp"
+#include "core/run/sample_ring.hpp"
 
 namespace sightline {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "core/scenario.hpp"
+#include "core/run/scenario.hpp"
 
 namespace sightline {
 

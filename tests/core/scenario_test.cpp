@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "core/laws.hpp"
-#include "core/scenario.hpp"
+#include "core/laws/laws.hpp"
+#include "core/run/scenario.hpp"
 #include "tests/core/scenario_error.hpp"
 
 namespace sightline {

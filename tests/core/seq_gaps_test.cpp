@@ -1,7 +1,7 @@
 // SeqGaps: the holes a viewer draws and counts are exactly the steps that never arrived.
 #include <gtest/gtest.h>
 
-#include "core/sample.hpp"
+#include "core/run/sample.hpp"
 
 using namespace sightline;
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "core/csv.hpp"
+#include "core/run/csv.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// vnhc-station (core/vnhc_station.hpp): the goals of its issue over 600 s at dt = 1 ms, the
+// vnhc-station (core/laws/vnhc_station.hpp): the goals of its issue over 600 s at dt = 1 ms, the
 // observer's estimate against the true wind, the roll command's exact derivatives, its limits,
 // and the law state's life cycle in Simulation.
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <cmath>
 #include <string>
 
-#include "core/lee_se3.hpp"
-#include "core/simulation.hpp"
-#include "core/vnhc_station.hpp"
+#include "core/laws/lee_se3.hpp"
+#include "core/run/simulation.hpp"
+#include "core/laws/vnhc_station.hpp"
 #include "tests/core/test_support.hpp"
 
 namespace sightline {

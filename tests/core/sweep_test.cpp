@@ -9,8 +9,8 @@
 #include <set>
 #include <sstream>
 
-#include "core/simulation.hpp"
-#include "core/sweep.hpp"
+#include "core/run/simulation.hpp"
+#include "core/batch/sweep.hpp"
 
 namespace sightline {
 namespace {

@@ -4,7 +4,7 @@
 #include <functional>
 #include <random>
 
-#include "core/simulation.hpp"
+#include "core/run/simulation.hpp"
 
 namespace sightline::test {
 

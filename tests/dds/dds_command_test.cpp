@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/runner.hpp"
+#include "core/run/runner.hpp"
 #include "dds/remote_vehicle.hpp"
 #include "dds/sim_bridge.hpp"
 #include "dds_test_util.hpp"

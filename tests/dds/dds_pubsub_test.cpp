@@ -9,8 +9,8 @@
 #include <thread>
 #include <vector>
 
-#include "core/runner.hpp"
-#include "core/scenario.hpp"
+#include "core/run/runner.hpp"
+#include "core/run/scenario.hpp"
 #include "dds/convert.hpp"
 #include "dds/participant.hpp"
 #include "dds/remote_vehicle.hpp"

@@ -11,8 +11,8 @@
 #include <CLI/CLI.hpp>
 
 #include "app/sim_options.hpp"
-#include "core/csv.hpp"
-#include "core/runner.hpp"
+#include "core/run/csv.hpp"
+#include "core/run/runner.hpp"
 #include "app/shutdown.hpp"
 #include "dds/sim_bridge.hpp"
 

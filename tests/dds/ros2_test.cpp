@@ -16,7 +16,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
-#include "core/sample_ring.hpp"
+#include "core/run/sample_ring.hpp"
 #include "dds/participant.hpp"
 #include "dds/ros2_bridge.hpp"
 #include "dds_test_util.hpp"

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <string>
 
-#include "core/command.hpp"
+#include "core/run/command.hpp"
 #include "dds/convert.hpp"
 #include "dds/hardened_type.hpp"
 #include "sightlinePubSubTypes.h"

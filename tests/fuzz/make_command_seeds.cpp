@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/command.hpp"
+#include "core/run/command.hpp"
 #include "dds/convert.hpp"
 #include "sightlinePubSubTypes.h"
 

@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "core/scenario.hpp"
-#include "core/simulation.hpp"
+#include "core/run/scenario.hpp"
+#include "core/run/simulation.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace sightline;

@@ -7,7 +7,7 @@
 
 #include "app/gui/app.hpp"
 #include "app/gui/controls.hpp"
-#include "core/simulation.hpp"
+#include "core/run/simulation.hpp"
 #include "app/gui/history.hpp"
 #include "app/gui/local_link.hpp"
 #include "app/gui/ui_context.hpp"

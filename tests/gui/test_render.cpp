@@ -23,7 +23,7 @@
 #include "app/gui/local_link.hpp"
 #include "app/gui/plot.hpp"
 #include "app/gui/trail.hpp"
-#include "core/sweep.hpp"
+#include "core/batch/sweep.hpp"
 
 #include <backends/imgui_impl_opengl3.h>
 

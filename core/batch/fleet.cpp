@@ -1,0 +1,1281 @@
+#include "core/batch/fleet.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cfloat>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <thread>
+#include <tuple>
+
+#include "core/vehicle/actuators.hpp"
+#include "core/vehicle/estimate.hpp"
+#include "core/laws/lee_se3.hpp"
+#include "core/run/simulation.hpp"
+#include "core/laws/vnhc_station.hpp"
+
+namespace sightline {
+
+bool tiled_law(LawKind law) {
+  return law == LawKind::Vnhc || law == LawKind::VnhcLevel || law == LawKind::VnhcAttract || law == LawKind::LeeSe3 ||
+         law == LawKind::VnhcStation;
+}
+
+std::string fleet_scalar_reason(const Scenario& s) {
+  if (!tiled_law(s.sim.law)) return std::string(law_name(s.sim.law)) + " has no closed form written over a tile";
+  if (delay_steps(s.estimate, s.sim.dt) > kFleetMaxDelaySteps)
+    return "the estimate's delay is more than " + std::to_string(kFleetMaxDelaySteps) + " steps";
+  if (s.sim.control_period > 0) return "the input is held (sim.control_period)";
+  return "";
+}
+
+namespace {
+
+// --- the tiled path ---------------------------------------------------------------------------
+// A tile is a structure of arrays. Each kernel below is one loop over its lanes whose body is the
+// scalar path's arithmetic for one vehicle: straight-line code that GCC vectorises across
+// vehicles. For vnhc and vnhc-level it is operation for operation and in Eigen's order
+// (Simulation, rk4_step, vnhc_closed_form, vnhc_level_closed_form, evaluate_metrics,
+// Disturbance::at), so each lane rounds exactly as the scalar path does; lee-se3's products are
+// summed in an order of their own (within 1e-14 of lee_se3()). Lanes past a tile's vehicles
+// repeat its last one and are ignored.
+
+constexpr std::size_t L = kFleetTile;
+using Lane = std::array<double, L>;
+
+struct TileState {
+  Lane px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz;
+};
+using TileDerivative = TileState;  // the same 13 components
+struct TileInputs {
+  Lane f, t1, t2, t3;
+};
+struct TileMetrics {
+  Lane e_pt, e_z, mu_z, mu_yaw, mu_pitch, rho, s3, cond;
+  Lane norm_a, norm_inv;  // cond's factors (scratch)
+};
+// Per vehicle: the plant, what the law believes of it, the task, the gains and the wind.
+struct TileParams {
+  Lane mass, gravity, j1, j2, j3;          // the plant
+  Lane law_mass, law_j1, law_j2, law_j3;   // law_vehicle(): what the law believes
+  Lane tx, ty, tz, altitude;               // the task
+  Lane k_z, k_yaw, k_pitch, k_roll, lambda_roll;
+  Lane lambda_z, lambda_yaw, lambda_pitch;          // vnhc-attract (with lambda_roll)
+  std::array<Lane, 5> observer;                     // vnhc-station: its observer's gains l0..l4
+  Lane kp_z, kd_z, k_radius1, k_radius0, k_radius_i, k_momentum, direction;  // and its radius loop
+  Lane k_position, k_velocity, k_attitude, k_rate;  // lee-se3
+  Lane ref_radius, ref_phase, ref_rate;              // lee-se3's orbit (orbit_reference_through)
+  Lane wind_x, wind_y, wind_z, gust_x, gust_y, gust_z, gust_period;
+  bool gusts = false;  // any lane's gust amplitude non-zero
+};
+
+// How a tile's rotors deliver the command (one per tile): exactly (Ideal), by RotorSet's
+// allocation at every stage (Rotors), or through motors that lag it (Lagging: four speeds more
+// per vehicle in the RK4 state).
+enum class TileRotors { Ideal, Rotors, Lagging };
+
+// Per vehicle: its RotorSet. mix[r][i]: row r of [f; tau] = mix T; unmix_k[i]: unmix's column k.
+struct TileRotorParams {
+  std::array<std::array<Lane, 4>, 4> mix;
+  std::array<Lane, 4> unmix1, unmix2, unmix3;
+  Lane t_min, t_max, k_thrust, rate;  // rate: 1 / time_constant
+};
+// What a tile's laws see (one per tile): the true state; the state with the step's measurement
+// error (Noisy); or the delayed state, with the error if there is one (Delayed).
+enum class TileSeen { Truth, Noisy, Delayed };
+
+// p, v, Omega and R of every vehicle: the step's measurement error (Noisy: offsets, and the
+// rotation R_seen = R E as E), or what the law sees at a stage (Delayed).
+struct TileKinematic {
+  Lane px, py, pz, vx, vy, vz, wx, wy, wz;
+  Lane r00, r01, r02, r10, r11, r12, r20, r21, r22;
+};
+
+// vnhc-station's 16 states of every vehicle (core/laws/vnhc_station.hpp's layout), or their rates.
+struct TileLawState {
+  Lane vhx, vhy, vhz, w0x, w0y, w0z, w1x, w1y, w1z, w2x, w2y, w2z, w3x, w3y, w3z, xi;
+};
+
+// The four rotor speeds of every vehicle, or their rates.
+struct TileSpeeds {
+  std::array<Lane, 4> w;
+};
+
+// The law a tile flies (one per tile).
+enum class TileLaw { Vnhc, VnhcLevel, VnhcAttract, LeeSe3, VnhcStation };
+
+// lee-se3's reference angle at a stage: cos and sin of phase + rate t, per lane (libm, outside
+// the vector loops, as the scalar path calls it).
+struct TileTrig {
+  Lane c, s;
+};
+
+// One vehicle's values inside a loop body (scalar replacement keeps them in registers).
+struct One {
+  double px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz;
+};
+struct Rot {
+  double r00, r01, r02, r10, r11, r12, r20, r21, r22;
+};
+struct Wrench {
+  double f, t1, t2, t3;
+};
+
+[[gnu::always_inline]] inline One lane(const TileState& x, std::size_t l) {
+  return {x.px[l], x.py[l], x.pz[l], x.vx[l], x.vy[l], x.vz[l], x.qw[l], x.qx[l], x.qy[l], x.qz[l],
+          x.wx[l], x.wy[l], x.wz[l]};
+}
+// advance(): x + h k, component by component.
+[[gnu::always_inline]] inline One advanced(const TileState& x, const TileDerivative& k, double h, std::size_t l) {
+  return {x.px[l] + h * k.px[l], x.py[l] + h * k.py[l], x.pz[l] + h * k.pz[l], x.vx[l] + h * k.vx[l],
+          x.vy[l] + h * k.vy[l], x.vz[l] + h * k.vz[l], x.qw[l] + h * k.qw[l], x.qx[l] + h * k.qx[l],
+          x.qy[l] + h * k.qy[l], x.qz[l] + h * k.qz[l], x.wx[l] + h * k.wx[l], x.wy[l] + h * k.wy[l],
+          x.wz[l] + h * k.wz[l]};
+}
+inline void put(TileState& x, std::size_t l, const One& s) {
+  x.px[l] = s.px, x.py[l] = s.py, x.pz[l] = s.pz, x.vx[l] = s.vx, x.vy[l] = s.vy, x.vz[l] = s.vz;
+  x.qw[l] = s.qw, x.qx[l] = s.qx, x.qy[l] = s.qy, x.qz[l] = s.qz, x.wx[l] = s.wx, x.wy[l] = s.wy, x.wz[l] = s.wz;
+}
+
+// Eigen's squaredNorm of (x, y, z, w) in two-wide packets: (x^2 + z^2) + (y^2 + w^2).
+inline double quat_squared_norm(const One& s) {
+  return (s.qx * s.qx + s.qz * s.qz) + (s.qy * s.qy + s.qw * s.qw);
+}
+
+// R of the normalised quaternion (Quaternion::normalized().toRotationMatrix()).
+[[gnu::always_inline]] inline Rot rotation(const One& s) {
+  const double n = std::sqrt(quat_squared_norm(s));
+  const double qw = s.qw / n, qx = s.qx / n, qy = s.qy / n, qz = s.qz / n;
+  const double tx = 2.0 * qx, ty = 2.0 * qy, tz = 2.0 * qz;
+  const double twx = tx * qw, twy = ty * qw, twz = tz * qw;
+  const double txx = tx * qx, txy = ty * qx, txz = tz * qx;
+  const double tyy = ty * qy, tyz = tz * qy, tzz = tz * qz;
+  return {1.0 - (tyy + tzz), txy - twz, txz + twy, txy + twz, 1.0 - (txx + tzz),
+          tyz - twx,         txz - twy, tyz + twx, 1.0 - (txx + tyy)};
+}
+
+// vnhc_closed_form, and with Level vnhc_level_closed_form's tau1.
+template <bool Level>
+[[gnu::always_inline]] inline Wrench vnhc(const One& x, const Rot& R, const TileParams& P, std::size_t l) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double J1 = P.law_j1[l], J2 = P.law_j2[l], J3 = P.law_j3[l];
+  const double dx = x.px - P.tx[l], dy = x.py - P.ty[l], dz = x.pz - P.tz[l];
+  const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double inv_rho = 1.0 / rho;
+  const double rho_dot_over_rho2 = (dx * x.vx + dy * x.vy + dz * x.vz) * inv_rho * inv_rho * inv_rho;
+  const double v1 = R.r00 * x.vx + R.r10 * x.vy + R.r20 * x.vz;
+  const double v2 = R.r01 * x.vx + R.r11 * x.vy + R.r21 * x.vz;
+  const double v3 = R.r02 * x.vx + R.r12 * x.vy + R.r22 * x.vz;
+  const double s2 = R.r21, s3 = R.r22;
+  const double w1 = x.wx, w2 = x.wy, w3 = x.wz;
+  const double mu_z = x.vz, mu_yaw = w3 + v2 / rho, mu_pitch = w2 - v3 / rho;
+  Wrench u;
+  u.f = m * (g - P.k_z[l] * mu_z) / s3;
+  u.t1 = 0.0;
+  u.t2 = (J1 - J3) * w1 * w3 +
+         J2 * (-P.k_pitch[l] * mu_pitch + (w2 * v1 - w1 * v2 + u.f / m - g * s3) * inv_rho - v3 * rho_dot_over_rho2);
+  u.t3 = (J2 - J1) * w1 * w2 +
+         J3 * (-P.k_yaw[l] * mu_yaw - (w1 * v3 - w3 * v1 - g * s2) * inv_rho + v2 * rho_dot_over_rho2);
+  if constexpr (Level) {  // mu_roll' = -k_roll mu_roll solved for tau1
+    const double s1 = R.r20;
+    const double s1_dot = w3 * s2 - w2 * s3, s2_dot = w1 * s3 - w3 * s1, s3_dot = w2 * s1 - w1 * s2;
+    const double w3_dot = (u.t3 - (J2 - J1) * w1 * w2) / J3;
+    const double mu_roll = s2_dot + P.lambda_roll[l] * s2;
+    const double w1_dot =
+        (-P.k_roll[l] * mu_roll - w1 * s3_dot + w3_dot * s1 + w3 * s1_dot - P.lambda_roll[l] * s2_dot) / s3;
+    u.t1 = J1 * w1_dot + (J3 - J2) * w2 * w3;
+  }
+  return u;
+}
+
+// A 3-vector in a loop body: plain doubles, so the loop vectorises across vehicles.
+struct V3 {
+  double x, y, z;
+};
+inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline V3 operator-(const V3& a) { return {-a.x, -a.y, -a.z}; }
+inline V3 operator*(double k, const V3& a) { return {k * a.x, k * a.y, k * a.z}; }
+inline V3 operator/(const V3& a, double k) { return {a.x / k, a.y / k, a.z / k}; }
+inline double dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline V3 cross(const V3& a, const V3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline V3 times(const V3& a, const V3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }  // cwiseProduct
+
+// A vector and its first two time derivatives (core/laws/lee_se3.cpp's Jet).
+struct Jet3 {
+  V3 x, d1, d2;
+};
+[[gnu::always_inline]] inline Jet3 normalized(const Jet3& j) {
+  const double n = std::sqrt(dot(j.x, j.x));
+  const V3 u = j.x / n;
+  const double n_dot = dot(u, j.d1);
+  const V3 u_dot = (j.d1 - n_dot * u) / n;
+  const double n_ddot = dot(u_dot, j.d1) + dot(u, j.d2);
+  const V3 u_ddot = (j.d2 - (2.0 * n_dot) * u_dot - n_ddot * u) / n;
+  Jet3 out;  // member by member: GCC keeps scalars of it in registers, not an aggregate copy
+  out.x.x = u.x, out.x.y = u.y, out.x.z = u.z;
+  out.d1.x = u_dot.x, out.d1.y = u_dot.y, out.d1.z = u_dot.z;
+  out.d2.x = u_ddot.x, out.d2.y = u_ddot.y, out.d2.z = u_ddot.z;
+  return out;
+}
+[[gnu::always_inline]] inline Jet3 cross(const Jet3& a, const Jet3& b) {
+  return {cross(a.x, b.x), cross(a.d1, b.x) + cross(a.x, b.d1),
+          cross(a.d2, b.x) + 2.0 * cross(a.d1, b.d1) + cross(a.x, b.d2)};
+}
+
+// lee_se3 (core/laws/lee_se3.cpp) at stage time t, whose reference angle's cos and sin are c, s.
+// Always inlined: the kernels vectorise only a loop with no call in it.
+[[gnu::always_inline]] inline Wrench lee(const One& x, const Rot& R, const TileParams& P, std::size_t l, double c, double s) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double kp = P.k_position[l], kv = P.k_velocity[l], ka = P.k_attitude[l], kr = P.k_rate[l];
+  const V3 p{x.px, x.py, x.pz}, v{x.vx, x.vy, x.vz}, w{x.wx, x.wy, x.wz};
+  const V3 e3{0.0, 0.0, 1.0};
+  const V3 b3{R.r02, R.r12, R.r22};
+  // orbit_reference_at
+  const double radius = P.ref_radius[l], rate = P.ref_rate[l];
+  const V3 e{c, s, 0.0}, n{-s, c, 0.0};
+  const V3 centre{P.tx[l], P.ty[l], P.altitude[l]};
+  const V3 rp = centre + radius * e, rv = (radius * rate) * n, ra = (-radius * rate * rate) * e;
+  const V3 rjerk = (-radius * rate * rate * rate) * n, rsnap = (radius * rate * rate * rate * rate) * e;
+
+  const V3 e_x = p - rp, e_v = v - rv;
+  Jet3 A;
+  A.x = ((-kp) * e_x - kv * e_v + g * e3) + ra;
+  Wrench u;
+  u.f = m * dot(A.x, b3);
+  const V3 wxe3 = cross(w, e3);
+  const V3 b3_dot{R.r00 * wxe3.x + R.r01 * wxe3.y + R.r02 * wxe3.z, R.r10 * wxe3.x + R.r11 * wxe3.y + R.r12 * wxe3.z,
+                  R.r20 * wxe3.x + R.r21 * wxe3.y + R.r22 * wxe3.z};
+  const V3 acc = (u.f / m) * b3 - g * e3;
+  A.d1 = ((-kp) * e_v - kv * (acc - ra)) + rjerk;
+  const double f_dot_over_m = dot(A.d1, b3) + dot(A.x, b3_dot);
+  const V3 jerk = f_dot_over_m * b3 + (u.f / m) * b3_dot;
+  A.d2 = ((-kp) * (acc - ra) - kv * (jerk - rjerk)) + rsnap;
+
+  const V3 target{P.tx[l], P.ty[l], P.tz[l]};
+  const Jet3 b3d = normalized(A);
+  const Jet3 los = normalized(Jet3{target - p, -v, -acc});
+  const Jet3 b2d = normalized(cross(b3d, los));
+  const Jet3 b1d = cross(b2d, b3d);
+  // wd = vee(Rd' Rd'), wd' = vee(Rd' (Rd'' - Rd' hat(wd))), Rd = [b1d b2d b3d]
+  const V3 wd{dot(b3d.x, b2d.d1), dot(b1d.x, b3d.d1), dot(b2d.x, b1d.d1)};
+  const V3 m0 = b1d.d2 - (wd.z * b2d.d1 - wd.y * b3d.d1);  // columns of Rd'' - Rd' hat(wd)
+  const V3 m1 = b2d.d2 - (wd.x * b3d.d1 - wd.z * b1d.d1);
+  const V3 m2 = b3d.d2 - (wd.y * b1d.d1 - wd.x * b2d.d1);
+  const V3 wd_dot{dot(b3d.x, m1), dot(b1d.x, m2), dot(b2d.x, m0)};
+  // R'Rd, column by column: (R'Rd)(i, j) = b_i . bd_j
+  const V3 r0{R.r00, R.r10, R.r20}, r1{R.r01, R.r11, R.r21}, r2{R.r02, R.r12, R.r22};
+  const V3 q1 = wd.x * b1d.x + wd.y * b2d.x + wd.z * b3d.x;  // Rd wd, then R' of it
+  const V3 q2 = wd_dot.x * b1d.x + wd_dot.y * b2d.x + wd_dot.z * b3d.x;
+  const V3 e_R = 0.5 * V3{dot(r1, b3d.x) - dot(r2, b2d.x), dot(r2, b1d.x) - dot(r0, b3d.x),
+                          dot(r0, b2d.x) - dot(r1, b1d.x)};
+  const V3 RtRd_wd{dot(r0, q1), dot(r1, q1), dot(r2, q1)};
+  const V3 e_w = w - RtRd_wd;
+  const V3 feedforward = cross(w, RtRd_wd) - V3{dot(r0, q2), dot(r1, q2), dot(r2, q2)};
+  const V3 J{P.law_j1[l], P.law_j2[l], P.law_j3[l]};
+  const V3 tau = times(J, (-ka) * e_R - kr * e_w - feedforward) + cross(w, times(J, w));
+  u.t1 = tau.x, u.t2 = tau.y, u.t3 = tau.z;
+  return u;
+}
+
+// A value and its derivative along the drift (the vector field with zero inputs): forward-mode
+// differentiation with one tangent, in plain doubles so a loop of them vectorises.
+struct Dual {
+  double v, d;
+};
+inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
+inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
+inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
+inline Dual operator*(double k, Dual a) { return {k * a.v, k * a.d}; }
+inline Dual inverse(Dual a) {
+  const double i = 1.0 / a.v;
+  return {i, -a.d * i * i};
+}
+inline Dual sqrt(Dual a) {
+  const double r = std::sqrt(a.v);
+  return {r, a.d / (2.0 * r)};
+}
+inline Dual dot3(Dual a0, Dual a1, Dual a2, Dual b0, Dual b1, Dual b2) { return a0 * b0 + a1 * b1 + a2 * b2; }
+
+// vnhc_attract (AttractivePointingTask with the generic solver), solved in closed form. Its
+// residuals mu = y' + lambda y are linear in v and Omega, so A's columns are their gradients
+// along the input directions (b3/m for thrust, e_i/J_i for tau_i); in natural units (f/m,
+// tau_i/J_i), with c_i = b_i . p_hat and s_i = e3 . b_i, rows (z, yaw, pitch, roll):
+//   S = [[s3, 0, 0, 0], [-c2 c3/rho, c3, 0, -c1], [-(1 - c3^2)/rho, c2, -c1, 0], [0, s3, 0, -s1]]
+// G = mu' along the drift comes from forward-mode differentiation of mu. S z = -G - k mu is
+// solved by substitution (z0 from row z; z1, z3 from rows yaw and roll; z2 from pitch), and the
+// solver's own regularity test (cond_1(S) finite and at most 1/epsilon, else NaN inputs) is kept.
+//
+// vnhc-station adds (Station) the estimated force per unit mass a_est to the drift's v', and
+// subtracts its roll command's terms from the roll residual (d_mu) and its rate (d_rate).
+struct StationTerms {
+  double ax, ay, az, d_mu, d_rate;
+};
+template <bool Station>
+[[gnu::always_inline]] inline Wrench attract_law(const One& x, const Rot& R, const TileParams& P, std::size_t l,
+                                                 const StationTerms& st) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double J1 = P.law_j1[l], J2 = P.law_j2[l], J3 = P.law_j3[l];
+  const double w1 = x.wx, w2 = x.wy, w3 = x.wz;
+  // The state with its drift: p' = v, v' = -g e3, R' = R hat(Omega), J Omega' = -Omega x J Omega.
+  const Dual px{x.px, x.vx}, py{x.py, x.vy}, pz{x.pz, x.vz};
+  const Dual vx{x.vx, Station ? 0.0 + st.ax : 0.0}, vy{x.vy, Station ? 0.0 + st.ay : 0.0};
+  const Dual vz{x.vz, Station ? -g + st.az : -g};
+  // Columns b_i of R and b_i' = R (Omega x e_i): b1' = w3 b2 - w2 b3, b2' = w1 b3 - w3 b1, b3' = w2 b1 - w1 b2.
+  const Dual b1x{R.r00, w3 * R.r01 - w2 * R.r02}, b1y{R.r10, w3 * R.r11 - w2 * R.r12}, b1z{R.r20, w3 * R.r21 - w2 * R.r22};
+  const Dual b2x{R.r01, w1 * R.r02 - w3 * R.r00}, b2y{R.r11, w1 * R.r12 - w3 * R.r10}, b2z{R.r21, w1 * R.r22 - w3 * R.r20};
+  const Dual b3x{R.r02, w2 * R.r00 - w1 * R.r01}, b3y{R.r12, w2 * R.r10 - w1 * R.r11}, b3z{R.r22, w2 * R.r20 - w1 * R.r21};
+  const Dual o1{w1, -(w2 * (J3 * w3) - w3 * (J2 * w2)) / J1};
+  const Dual o2{w2, -(w3 * (J1 * w1) - w1 * (J3 * w3)) / J2};
+  const Dual o3{w3, -(w1 * (J2 * w2) - w2 * (J1 * w1)) / J3};
+
+  const Dual dx = px - Dual{P.tx[l], 0.0}, dy = py - Dual{P.ty[l], 0.0}, dz = pz - Dual{P.tz[l], 0.0};
+  const Dual inv_rho = inverse(sqrt(dot3(dx, dy, dz, dx, dy, dz)));
+  const Dual hx = dx * inv_rho, hy = dy * inv_rho, hz = dz * inv_rho;  // p_hat
+  const Dual hv = dot3(hx, hy, hz, vx, vy, vz);
+  const Dual hdx = (vx - hx * hv) * inv_rho, hdy = (vy - hy * hv) * inv_rho, hdz = (vz - hz * hv) * inv_rho;
+  const Dual c1 = dot3(b1x, b1y, b1z, hx, hy, hz), c2 = dot3(b2x, b2y, b2z, hx, hy, hz);
+  const Dual c3 = dot3(b3x, b3y, b3z, hx, hy, hz);
+  const Dual mu_z = vz + P.lambda_z[l] * (pz - Dual{P.altitude[l], 0.0});
+  const Dual mu_yaw = (o1 * c3 - o3 * c1) + dot3(b2x, b2y, b2z, hdx, hdy, hdz) + P.lambda_yaw[l] * c2;
+  const Dual mu_pitch = (o1 * c2 - o2 * c1) - dot3(b3x, b3y, b3z, hdx, hdy, hdz) - P.lambda_pitch[l] * c3;
+  Dual mu_roll = (o1 * b3z - o3 * b1z) + P.lambda_roll[l] * b2z;
+  if constexpr (Station) mu_roll = {mu_roll.v - st.d_mu, mu_roll.d - st.d_rate};
+
+  // S in natural units and its inverse by the same substitution, for cond_1(S).
+  const double C1 = c1.v, C2 = c2.v, C3 = c3.v, s1 = R.r20, s3 = R.r22, ir = inv_rho.v;
+  const double alpha = C2 * C3 * ir, beta = (1.0 - C3 * C3) * ir;  // -S(1,0), -S(2,0)
+  const double i3 = 1.0 / s3, iD = 1.0 / (C1 * s3 - C3 * s1), i1 = 1.0 / C1;
+  // max(a, b) in arithmetic: a select feeding a product stops GCC 12 vectorising the loop. It
+  // rounds, but only decides cond against 1/epsilon; NaN and inf propagate to an unsolvable S.
+  const auto max2 = [](double a, double b) { return 0.5 * ((a + b) + std::abs(a - b)); };
+  const auto max4 = [&](double a, double b, double c, double d) { return max2(max2(a, b), max2(c, d)); };
+  const double norm_s = max4(std::abs(s3) + std::abs(alpha) + std::abs(beta), std::abs(C3) + std::abs(C2) + std::abs(s3),
+                             std::abs(C1), std::abs(C1) + std::abs(s1));
+  // Columns of S^-1: S^-1 e_j.
+  const double e0z1 = -s1 * alpha * i3 * iD, e0z3 = -s3 * alpha * i3 * iD, e0z2 = (C2 * e0z1 - beta * i3) * i1;
+  const double e1z1 = -s1 * iD, e1z3 = -s3 * iD, e1z2 = C2 * e1z1 * i1;
+  const double e3z1 = C1 * iD, e3z3 = C3 * iD, e3z2 = C2 * e3z1 * i1;
+  const double norm_inv = max4(std::abs(i3) + std::abs(e0z1) + std::abs(e0z2) + std::abs(e0z3),
+                               std::abs(e1z1) + std::abs(e1z2) + std::abs(e1z3), std::abs(i1),
+                               std::abs(e3z1) + std::abs(e3z2) + std::abs(e3z3));
+  // 0 if cond <= 1/epsilon, else NaN (cond NaN or inf too): added to each input, as a branch-free
+  // form of the solver's NaN inputs on an unsolvable S.
+  const double unsolvable = 0.0 * std::sqrt(1.0 / DBL_EPSILON - norm_s * norm_inv);
+
+  // S z = r, r = -G - k mu
+  const double r0 = -mu_z.d - P.k_z[l] * mu_z.v, r1 = -mu_yaw.d - P.k_yaw[l] * mu_yaw.v;
+  const double r2 = -mu_pitch.d - P.k_pitch[l] * mu_pitch.v, r3 = -mu_roll.d - P.k_roll[l] * mu_roll.v;
+  const double z0 = r0 * i3;
+  const double a = r1 + alpha * z0, c = r2 + beta * z0;
+  const double z1 = (C1 * r3 - s1 * a) * iD, z3 = (C3 * r3 - s3 * a) * iD;
+  const double z2 = (C2 * z1 - c) * i1;
+  return {m * z0 + unsolvable, J1 * z1 + unsolvable, J2 * z2 + unsolvable, J3 * z3 + unsolvable};
+}
+
+[[gnu::always_inline]] inline Wrench attract(const One& x, const Rot& R, const TileParams& P, std::size_t l) {
+  return attract_law<false>(x, R, P, l, StationTerms{});
+}
+
+// --- vnhc-station (core/laws/vnhc_station.cpp) over a tile ---
+const double kTanRollLimit = std::tan(kRollLimit), kSinRollLimit = std::sin(kRollLimit);
+// Its 16 states for one vehicle: the observer's v_hat and w0..w3, the radius integral xi.
+struct Z {
+  double vhx, vhy, vhz, w0x, w0y, w0z, w1x, w1y, w1z, w2x, w2y, w2z, w3x, w3y, w3z, xi;
+};
+
+[[gnu::always_inline]] inline Z lane_z(const TileLawState& z, std::size_t l) { return {z.vhx[l], z.vhy[l], z.vhz[l], z.w0x[l], z.w0y[l], z.w0z[l], z.w1x[l], z.w1y[l], z.w1z[l], z.w2x[l], z.w2y[l], z.w2z[l], z.w3x[l], z.w3y[l], z.w3z[l], z.xi[l]}; }
+[[gnu::always_inline]] inline Z advanced_z(const TileLawState& z, const TileLawState& k, double h, std::size_t l) {
+  return {z.vhx[l] + h * k.vhx[l], z.vhy[l] + h * k.vhy[l], z.vhz[l] + h * k.vhz[l], z.w0x[l] + h * k.w0x[l], z.w0y[l] + h * k.w0y[l], z.w0z[l] + h * k.w0z[l], z.w1x[l] + h * k.w1x[l], z.w1y[l] + h * k.w1y[l], z.w1z[l] + h * k.w1z[l], z.w2x[l] + h * k.w2x[l], z.w2y[l] + h * k.w2y[l], z.w2z[l] + h * k.w2z[l], z.w3x[l] + h * k.w3x[l], z.w3y[l] + h * k.w3y[l], z.w3z[l] + h * k.w3z[l], z.xi[l] + h * k.xi[l]};
+}
+[[gnu::always_inline]] inline void put_z(TileLawState& z, std::size_t l, const Z& v) {
+  z.vhx[l] = v.vhx;
+  z.vhy[l] = v.vhy;
+  z.vhz[l] = v.vhz;
+  z.w0x[l] = v.w0x;
+  z.w0y[l] = v.w0y;
+  z.w0z[l] = v.w0z;
+  z.w1x[l] = v.w1x;
+  z.w1y[l] = v.w1y;
+  z.w1z[l] = v.w1z;
+  z.w2x[l] = v.w2x;
+  z.w2y[l] = v.w2y;
+  z.w2z[l] = v.w2z;
+  z.w3x[l] = v.w3x;
+  z.w3y[l] = v.w3y;
+  z.w3z[l] = v.w3z;
+  z.xi[l] = v.xi;
+}
+
+// A value and its first two time derivatives (the station's AD2), in plain doubles.
+struct Jet2 {
+  double v, d, dd;
+};
+inline Jet2 operator+(Jet2 a, Jet2 b) { return {a.v + b.v, a.d + b.d, a.dd + b.dd}; }
+inline Jet2 operator-(Jet2 a, Jet2 b) { return {a.v - b.v, a.d - b.d, a.dd - b.dd}; }
+inline Jet2 operator+(double k, Jet2 a) { return {k + a.v, a.d, a.dd}; }
+inline Jet2 operator-(Jet2 a, double k) { return {a.v - k, a.d, a.dd}; }
+inline Jet2 operator*(double k, Jet2 a) { return {k * a.v, k * a.d, k * a.dd}; }
+inline Jet2 operator*(Jet2 a, Jet2 b) {
+  return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * (a.d * b.d) + a.v * b.dd};
+}
+inline Jet2 inverse(Jet2 a) {
+  const double i = 1.0 / a.v, d = -a.d * i * i;
+  return {i, d, -(a.dd * i + 2.0 * a.d * d) * i};  // (1/a)'' from a (1/a) = 1
+}
+inline Jet2 operator/(Jet2 a, Jet2 b) { return a * inverse(b); }
+inline Jet2 sqrt(Jet2 a) {
+  const double r = std::sqrt(a.v), d = a.d / (2.0 * r);
+  return {r, d, (a.dd - 2.0 * d * d) / (2.0 * r)};
+}
+inline Jet2 pick(bool take, Jet2 a, Jet2 b) { return {take ? a.v : b.v, take ? a.d : b.d, take ? a.dd : b.dd}; }
+
+inline double clip(double v, double bound) {  // cwiseMax(-bound).cwiseMin(bound)
+  const double lo = v < -bound ? -bound : v;
+  return bound < lo ? bound : lo;
+}
+
+// station_roll_command's sigma_c and its two derivatives, then vnhc_station's solve: the inputs.
+[[gnu::always_inline]] inline Wrench station(const One& x, const Rot& R, const TileParams& P, const Z& z, std::size_t l) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double l0 = P.observer[0][l], l1 = P.observer[1][l], l2 = P.observer[2][l], l3 = P.observer[3][l];
+  // force_jet: the estimate and its derivatives along the observer's flow, clipped.
+  const double ex = m * (x.vx - z.vhx), ey = m * (x.vy - z.vhy), ez = m * (x.vz - z.vhz);
+  const double c2 = l2 - l1 * l0, c3 = l3 - l2 * l0 + l1 * l0 * l0;
+  const double j0x = clip(z.w0x, kForceBound[0]), j0y = clip(z.w0y, kForceBound[0]), j0z = clip(z.w0z, kForceBound[0]);
+  const double j1x = clip(z.w1x + l1 * ex, kForceBound[1]), j1y = clip(z.w1y + l1 * ey, kForceBound[1]);
+  const double j1z = clip(z.w1z + l1 * ez, kForceBound[1]);
+  const double j2x = clip(z.w2x + c2 * ex, kForceBound[2]), j2y = clip(z.w2y + c2 * ey, kForceBound[2]);
+  const double j2z = clip(z.w2z + c2 * ez, kForceBound[2]);
+  const double j3x = clip(z.w3x + c3 * ex, kForceBound[3]), j3y = clip(z.w3y + c3 * ey, kForceBound[3]);
+  const double j3z = clip(z.w3z + c3 * ez, kForceBound[3]);
+
+  // roll_command_jet: the estimated flow (thrust from the altitude row, the estimate as the force).
+  const double kp = P.kp_z[l], kd = P.kd_z[l], z0 = P.altitude[l];
+  const double b3x = R.r02, b3y = R.r12, b3z = R.r22;
+  const double b3dx = (R.r00 * x.wy + R.r01 * -x.wx) + R.r02 * 0.0;  // R (Omega x e3)
+  const double b3dy = (R.r10 * x.wy + R.r11 * -x.wx) + R.r12 * 0.0;
+  const double b3dz = R.r20 * x.wy + (R.r21 * -x.wx + R.r22 * 0.0);
+  const double nu_z = -kd * x.vz - kp * (x.pz - z0);
+  const double nu_z_dot = -kd * nu_z - kp * x.vz;
+  const double f = (m * (g + nu_z) - j0z) / b3z;
+  const double f_dot = (m * nu_z_dot - j1z - f * b3dz) / b3z;
+  const double ax = (f * b3x + j0x) / m, ay = (f * b3y + j0y) / m, az = (f * b3z + j0z) / m - g;
+  const double adx = (f_dot * b3x + f * b3dx + j1x) / m, ady = (f_dot * b3y + f * b3dy + j1y) / m;
+  const double adz = (f_dot * b3z + f * b3dz + j1z) / m;
+  const double hx = x.px - P.tx[l], hy = x.py - P.ty[l];
+  const double r_now = std::sqrt(hx * hx + hy * hy);
+  const double r_dot_now = (hx * x.vx + hy * x.vy) / r_now;
+  const double r0 = P.ref_radius[l];
+  const Jet2 p0{x.px, x.vx, ax}, p1{x.py, x.vy, ay}, p2{x.pz, x.vz, az};
+  const Jet2 v0{x.vx, ax, adx}, v1{x.vy, ay, ady}, v2{x.vz, az, adz};
+  const Jet2 w0{j0x, j1x, j2x}, w1{j0y, j1y, j2y}, w2{j0z, j1z, j2z};
+  const Jet2 wd0{j1x, j2x, j3x}, wd1{j1y, j2y, j3y}, wd2{j1z, j2z, j3z};
+  const Jet2 xi{z.xi, r_now - r0, r_dot_now};
+
+  // roll_command over the jets.
+  const Jet2 dx = p0 - P.tx[l], dy = p1 - P.ty[l], zr = p2 - P.tz[l];
+  const Jet2 r2 = dx * dx + dy * dy;
+  const Jet2 r = sqrt(r2), r3 = r2 * r;
+  const Jet2 inv_r = inverse(r);
+  const Jet2 rx = dx * inv_r, ry = dy * inv_r;
+  const Jet2 r_dot = rx * v0 + ry * v1;
+  const Jet2 v_theta = rx * v1 - ry * v0;
+  const Jet2 L = r * v_theta;
+  const Jet2 nz = (-kd) * v2 - kp * (p2 - z0);
+  const Jet2 nz_dot = (-kd) * nz - kp * v2;
+  const double inv_m = 1.0 / m;
+  const Jet2 g_eff = (g + nz) - inv_m * w2;
+  const Jet2 g_eff_dot = nz_dot - inv_m * wd2;
+  const Jet2 w_r = w0 * rx + w1 * ry, w_theta = w1 * rx - w0 * ry;
+  const Jet2 w_r_dot = wd0 * rx + wd1 * ry + w_theta * v_theta * inv_r;
+  const Jet2 r_ddot = (v_theta * v_theta - g_eff * zr) * inv_r + inv_m * w_r;
+  const double k1 = P.k_radius1[l], k0 = P.k_radius0[l], ki = P.k_radius_i[l];
+  const Jet2 r_ddot_cmd = (-k1) * r_dot - k0 * (r - r0) - ki * xi;
+  const Jet2 r_ddot_cmd_dot = (-k1) * r_ddot - k0 * r_dot - ki * (r - r0);
+  const Jet2 excess = r_ddot_cmd - inv_m * w_r;
+  Jet2 q = r3 * excess + r2 * zr * g_eff;
+  Jet2 q_dot = r2 * ((3.0 * r_dot) * excess + zr * g_eff_dot + v2 * g_eff) + r3 * (r_ddot_cmd_dot - inv_m * w_r_dot) +
+               (2.0 * r) * r_dot * zr * g_eff;
+  const bool floor = q.v < kMinMomentumSquared;
+  q = pick(floor, Jet2{kMinMomentumSquared, 0.0, 0.0}, q);
+  q_dot = pick(floor, Jet2{0.0, 0.0, 0.0}, q_dot);
+  const Jet2 sqrt_q = sqrt(q);
+  const double dir = P.direction[l];
+  const Jet2 L_d = dir * sqrt_q;
+  const Jet2 L_d_dot = (0.5 * dir) * q_dot / sqrt_q;
+  const Jet2 u_roll = (L_d_dot - P.k_momentum[l] * (L - L_d)) * inv_r - inv_m * w_theta;
+  const Jet2 cos_el = r / sqrt(r2 + zr * zr);
+  const Jet2 tan_phi = u_roll * cos_el / g_eff;
+  const bool saturated = std::abs(tan_phi.v) > kTanRollLimit;
+  const double edge = tan_phi.v < 0 ? -kSinRollLimit : kSinRollLimit;
+  const Jet2 sigma = pick(saturated, edge * cos_el, tan_phi * cos_el / sqrt(1.0 + tan_phi * tan_phi));
+
+  const double lr = P.lambda_roll[l];
+  const StationTerms st{j0x / m, j0y / m, j0z / m, sigma.d + lr * sigma.v, sigma.dd + lr * sigma.d};
+  return attract_law<true>(x, R, P, l, st);
+}
+
+// station_state_rate: the observer and the radius integral along the command u.
+[[gnu::always_inline]] inline Z station_rate(const One& x, const Rot& R, const Wrench& u, const TileParams& P,
+                                             const Z& z, std::size_t l) {
+  const double m = P.law_mass[l], g = P.gravity[l];
+  const double l0 = P.observer[0][l], l1 = P.observer[1][l], l2 = P.observer[2][l], l3 = P.observer[3][l];
+  const double l4 = P.observer[4][l];
+  const double dvx = x.vx - z.vhx, dvy = x.vy - z.vhy, dvz = x.vz - z.vhz;
+  const double ex = m * dvx, ey = m * dvy, ez = m * dvz;
+  const double hx = x.px - P.tx[l], hy = x.py - P.ty[l];
+  Z d;
+  d.vhx = ((u.f * R.r02 + z.w0x) / m - 0.0) + l0 * dvx;
+  d.vhy = ((u.f * R.r12 + z.w0y) / m - 0.0) + l0 * dvy;
+  d.vhz = ((u.f * R.r22 + z.w0z) / m - g) + l0 * dvz;
+  d.w0x = z.w1x + l1 * ex, d.w0y = z.w1y + l1 * ey, d.w0z = z.w1z + l1 * ez;
+  d.w1x = z.w2x + l2 * ex, d.w1y = z.w2y + l2 * ey, d.w1z = z.w2z + l2 * ez;
+  d.w2x = z.w3x + l3 * ex, d.w2y = z.w3y + l3 * ey, d.w2z = z.w3z + l3 * ez;
+  d.w3x = l4 * ex, d.w3y = l4 * ey, d.w3z = l4 * ez;
+  d.xi = std::sqrt(hx * hx + hy * hy) - P.ref_radius[l];
+  return d;
+}
+
+template <TileLaw Law>
+[[gnu::always_inline]] inline Wrench law(const One& x, const Rot& R, const TileParams& P, const TileTrig& trig,
+                                         std::size_t l) {
+  if constexpr (Law == TileLaw::LeeSe3)
+    return lee(x, R, P, l, trig.c[l], trig.s[l]);
+  else if constexpr (Law == TileLaw::VnhcAttract)
+    return attract(x, R, P, l);
+  else
+    return vnhc<Law == TileLaw::VnhcLevel>(x, R, P, l);
+}
+
+// plant_derivative with Disturbance::at(t) (gust_sin[l]: its sine at this stage, with Gusts).
+template <bool Gusts>
+[[gnu::always_inline]] inline void derivative(const One& x, const Rot& R, const Wrench& u, const TileParams& P, const Lane& gust_sin,
+                       std::size_t l, TileDerivative& d) {
+  const double m = P.mass[l];
+  double fx = P.wind_x[l], fy = P.wind_y[l], fz = P.wind_z[l];
+  if constexpr (Gusts) {
+    fx = P.wind_x[l] + P.gust_x[l] * gust_sin[l];
+    fy = P.wind_y[l] + P.gust_y[l] * gust_sin[l];
+    fz = P.wind_z[l] + P.gust_z[l] * gust_sin[l];
+  }
+  const double fm = u.f / m;
+  d.px[l] = x.vx, d.py[l] = x.vy, d.pz[l] = x.vz;
+  d.vx[l] = (R.r02 * fm - 0.0) + fx / m;
+  d.vy[l] = (R.r12 * fm - 0.0) + fy / m;
+  d.vz[l] = (R.r22 * fm - P.gravity[l]) + fz / m;
+  // q' = q (x) (0, Omega) / 2, with the stage's quaternion as it is (not normalised), summed in
+  // the order of Eigen's two-wide quaternion product (Geometry_SIMD.h) with its zero terms.
+  const double w = x.qw, a = x.qx, b = x.qy, c = x.qz;
+  const double o1 = x.wx, o2 = x.wy, o3 = x.wz;
+  d.qw[l] = 0.5 * (-(b * o2) - (c * o3 + a * o1));
+  d.qx[l] = 0.5 * ((w * o1 + b * o3) - c * o2);
+  d.qy[l] = 0.5 * (w * o2 + (c * o1 - a * o3));
+  d.qz[l] = 0.5 * ((w * o3 - b * o1) + a * o2);
+  // J Omega' = tau - Omega x J Omega
+  const double J1 = P.j1[l], J2 = P.j2[l], J3 = P.j3[l];
+  const double h1 = J1 * o1, h2 = J2 * o2, h3 = J3 * o3;
+  d.wx[l] = (u.t1 - (o2 * h3 - o3 * h2)) / J1;
+  d.wy[l] = (u.t2 - (o3 * h1 - o1 * h3)) / J2;
+  d.wz[l] = (u.t3 - (o1 * h2 - o2 * h1)) / J3;
+}
+
+// Four values, one per rotor, in plain doubles (an array indexed in a loop would reach the
+// vectoriser as memory, and its selects as control flow).
+struct Q4 {
+  double a, b, c, d;
+};
+inline Q4 operator+(const Q4& x, const Q4& y) { return {x.a + y.a, x.b + y.b, x.c + y.c, x.d + y.d}; }
+inline Q4 operator*(double k, const Q4& x) { return {x.a * k, x.b * k, x.c * k, x.d * k}; }  // Eigen's vector * scalar
+inline double pick(bool take, double a, double b) { return take ? a : b; }
+inline double max_of(const Q4& x) {  // Eigen's maxCoeff (exact for numbers, whatever the order)
+  const double p = pick(x.a < x.b, x.b, x.a), q = pick(x.c < x.d, x.d, x.c);
+  return pick(p < q, q, p);
+}
+inline double min_of(const Q4& x) {
+  const double p = pick(x.b < x.a, x.b, x.a), q = pick(x.d < x.c, x.d, x.c);
+  return pick(q < p, q, p);
+}
+inline Q4 lane4(const std::array<Lane, 4>& v, std::size_t l) { return {v[0][l], v[1][l], v[2][l], v[3][l]}; }
+
+// RotorSet::allocate, in selects: the tilt torques first (scaled down to fit the thrust range),
+// then the share s of the yaw torque that still fits, then the collective thrust clamped.
+struct Allocation {
+  Q4 thrust;
+  bool saturated;
+};
+[[gnu::always_inline]] inline Allocation allocate(const Wrench& u, const TileRotorParams& P, std::size_t l) {
+  const double range = P.t_max[l] - P.t_min[l];
+  const Q4 u1 = lane4(P.unmix1, l), u2 = lane4(P.unmix2, l), u3 = lane4(P.unmix3, l);
+  Q4 tilt = {u1.a * u.t1 + u2.a * u.t2, u1.b * u.t1 + u2.b * u.t2, u1.c * u.t1 + u2.c * u.t2, u1.d * u.t1 + u2.d * u.t2};
+  const double spread = max_of(tilt) - min_of(tilt);
+  const bool tilt_saturated = spread > range;
+  const Q4 shrunk = (range / spread) * tilt;
+  tilt = {pick(tilt_saturated, shrunk.a, tilt.a), pick(tilt_saturated, shrunk.b, tilt.b),
+          pick(tilt_saturated, shrunk.c, tilt.c), pick(tilt_saturated, shrunk.d, tilt.d)};
+  const Q4 yaw = {u3.a * u.t3, u3.b * u.t3, u3.c * u.t3, u3.d * u.t3};
+  // s = min over the pairs with yaw_i > yaw_j of (range - (tilt_i - tilt_j)) / (yaw_i - yaw_j),
+  // in RotorSet's order of pairs (i, then j).
+  double s = 1.0;
+  const auto fit = [&](double yi, double yj, double ti, double tj) {
+    const double dy = yi - yj, share = (range - (ti - tj)) / dy;
+    s = pick((dy > 0) & (share < s), share, s);
+  };
+  fit(yaw.a, yaw.b, tilt.a, tilt.b), fit(yaw.a, yaw.c, tilt.a, tilt.c), fit(yaw.a, yaw.d, tilt.a, tilt.d);
+  fit(yaw.b, yaw.a, tilt.b, tilt.a), fit(yaw.b, yaw.c, tilt.b, tilt.c), fit(yaw.b, yaw.d, tilt.b, tilt.d);
+  fit(yaw.c, yaw.a, tilt.c, tilt.a), fit(yaw.c, yaw.b, tilt.c, tilt.b), fit(yaw.c, yaw.d, tilt.c, tilt.d);
+  fit(yaw.d, yaw.a, tilt.d, tilt.a), fit(yaw.d, yaw.b, tilt.d, tilt.b), fit(yaw.d, yaw.c, tilt.d, tilt.c);
+  const bool yaw_saturated = s < 1.0;
+  s = pick(s < 0.0, 0.0, s);
+  const Q4 torques = tilt + s * yaw;
+  const double lo = P.t_min[l] - min_of(torques), hi = P.t_max[l] - max_of(torques);
+  const double wanted = 0.25 * u.f;
+  const double collective = pick(wanted < lo, lo, pick(wanted > hi, hi, wanted));
+  const Q4 all{collective, collective, collective, collective};
+  return {torques + all, bool(tilt_saturated | yaw_saturated | (wanted < lo) | (wanted > hi))};
+}
+
+// RotorSet::wrench: [f; tau] = mix T, summed as Eigen's 4 x 4 product does.
+[[gnu::always_inline]] inline Wrench rotor_wrench(const Q4& t, const TileRotorParams& P, std::size_t l) {
+  const auto row = [&](int r) {
+    return ((P.mix[r][0][l] * t.a + P.mix[r][1][l] * t.b) + P.mix[r][2][l] * t.c) + P.mix[r][3][l] * t.d;
+  };
+  return {row(0), row(1), row(2), row(3)};
+}
+
+// What the airframe feels of command u at a stage whose rotor speeds are `speed` (Lagging), and
+// the speeds' rates into w_dot: Simulation::integrate's deliver.
+template <TileRotors Rotors>
+[[gnu::always_inline]] inline Wrench deliver(const Wrench& u, const TileRotorParams& P, const Q4& speed, Q4& w_dot,
+                                             std::size_t l) {
+  if constexpr (Rotors == TileRotors::Ideal) {
+    return u;
+  } else if constexpr (Rotors == TileRotors::Rotors) {
+    return rotor_wrench(allocate(u, P, l).thrust, P, l);
+  } else {
+    const Q4 t = allocate(u, P, l).thrust;
+    const double k = P.k_thrust[l], rate = P.rate[l];
+    const auto rate_of = [&](double thrust, double w) {  // speeds_of, then the lag
+      return rate * (std::sqrt(pick(thrust < 0.0, 0.0, thrust) / k) - w);
+    };
+    w_dot = {rate_of(t.a, speed.a), rate_of(t.b, speed.b), rate_of(t.c, speed.c), rate_of(t.d, speed.d)};
+    const Q4 felt{k * (speed.a * speed.a), k * (speed.b * speed.b), k * (speed.c * speed.c), k * (speed.d * speed.d)};
+    return rotor_wrench(felt, P, l);
+  }
+}
+
+inline bool finite(double v) { return std::abs(v) <= DBL_MAX; }  // false for inf and NaN; vectorises
+
+// The working set of one tile (heap: too large for a thread's stack to hold comfortably).
+struct Tile {
+  TileParams P;
+  TileState x, y;
+  TileInputs u_now;  // the inputs at the current state (the sample's; RK4's stage 1)
+  TileDerivative k1, k2, k3, k4;
+  TileMetrics m;
+  Lane gust_sin{};
+  TileTrig trig{};  // lee-se3's reference angle at the stage (or sample) being computed
+  // The lanes the loops run over: the tile's vehicles rounded up to 8 (two AVX2 vectors), so a
+  // group of a few vehicles does not pay for 64.
+  std::size_t lanes = L;
+  Lane commit{};  // 1: the lane takes y as its new state
+  Lane saturated{};  // 1: the sample's command did not fit the rotors
+  TileRotorParams rotors;
+  TileSpeeds w, w_y, wk1, wk2, wk3, wk4;  // the speeds, as x, y, k1..k4 (Lagging)
+  TileLawState z, z_y, zk1, zk2, zk3, zk4;  // vnhc-station's states, as x, y, k1..k4
+  TileKinematic error;                    // Noisy
+  std::array<TileKinematic, 3> seen;      // Delayed: at the step's start, middle and end
+  std::array<std::uint32_t, L> flags{};
+};
+
+// The kernels. With GCC each is cloned for AVX2 (four lanes a vector, picked at load time) and
+// for the baseline; neither uses FMA, so a lane rounds as the scalar path does on either. Not
+// under the sanitizers (their runtimes start after ifunc resolvers run) nor with clang (the
+// fuzz build), which compile the baseline alone.
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#define SIGHTLINE_FLEET_KERNEL [[gnu::target_clones("avx2", "default")]]
+#else
+#define SIGHTLINE_FLEET_KERNEL
+#endif
+// The lanes of a tile never alias: let GCC vectorise without runtime alias checks.
+#if defined(__GNUC__) && !defined(__clang__)
+#define SIGHTLINE_IVDEP _Pragma("GCC ivdep")
+#else
+#define SIGHTLINE_IVDEP
+#endif
+
+// What the law sees of stage state (y, R) at stage point `point` (0, 1, 2: the step's start,
+// middle, end): Simulation::seen_at.
+struct Seen {
+  One x;  // p, v and Omega (q unused)
+  Rot R;
+};
+template <TileSeen S>
+[[gnu::always_inline]] inline Seen seen_by_law(const Tile& T, int point, const One& y, const Rot& R, std::size_t l) {
+  static_assert(S != TileSeen::Truth, "the truth is (y, R) itself: no copy (an aggregate copy stops vectorising)");
+  if constexpr (S == TileSeen::Noisy) {
+    const TileKinematic& e = T.error;
+    // (R E)(i, j) as Eigen's 3 x 3 product sums it: rows 0 and 1 in a packet, left to right; row 2
+    // on its own, the last two terms first.
+    const auto row01 = [&](double a0, double a1, double a2, const Lane& b0, const Lane& b1, const Lane& b2) {
+      return (a0 * b0[l] + a1 * b1[l]) + a2 * b2[l];
+    };
+    const auto row2 = [&](double a0, double a1, double a2, const Lane& b0, const Lane& b1, const Lane& b2) {
+      return a0 * b0[l] + (a1 * b1[l] + a2 * b2[l]);
+    };
+    Seen s;  // member by member: an aggregate copy would keep the loop from vectorising
+    s.x.px = y.px + e.px[l], s.x.py = y.py + e.py[l], s.x.pz = y.pz + e.pz[l];
+    s.x.vx = y.vx + e.vx[l], s.x.vy = y.vy + e.vy[l], s.x.vz = y.vz + e.vz[l];
+    s.x.qw = y.qw, s.x.qx = y.qx, s.x.qy = y.qy, s.x.qz = y.qz;
+    s.x.wx = y.wx + e.wx[l], s.x.wy = y.wy + e.wy[l], s.x.wz = y.wz + e.wz[l];
+    s.R = {row01(R.r00, R.r01, R.r02, e.r00, e.r10, e.r20), row01(R.r00, R.r01, R.r02, e.r01, e.r11, e.r21),
+           row01(R.r00, R.r01, R.r02, e.r02, e.r12, e.r22), row01(R.r10, R.r11, R.r12, e.r00, e.r10, e.r20),
+           row01(R.r10, R.r11, R.r12, e.r01, e.r11, e.r21), row01(R.r10, R.r11, R.r12, e.r02, e.r12, e.r22),
+           row2(R.r20, R.r21, R.r22, e.r00, e.r10, e.r20),  row2(R.r20, R.r21, R.r22, e.r01, e.r11, e.r21),
+           row2(R.r20, R.r21, R.r22, e.r02, e.r12, e.r22)};
+    return s;
+  } else {
+    const TileKinematic& k = T.seen[std::size_t(point)];
+    Seen s;
+    s.x.px = k.px[l], s.x.py = k.py[l], s.x.pz = k.pz[l], s.x.vx = k.vx[l], s.x.vy = k.vy[l], s.x.vz = k.vz[l];
+    s.x.qw = y.qw, s.x.qx = y.qx, s.x.qy = y.qy, s.x.qz = y.qz;
+    s.x.wx = k.wx[l], s.x.wy = k.wy[l], s.x.wz = k.wz[l];
+    s.R = {k.r00[l], k.r01[l], k.r02[l], k.r10[l], k.r11[l], k.r12[l], k.r20[l], k.r21[l], k.r22[l]};
+    return s;
+  }
+}
+
+// The sample at the current state: the law's inputs (stage 1 of the next step) and the metrics.
+template <TileLaw Law, TileRotors Rotors, TileSeen S>
+SIGHTLINE_FLEET_KERNEL void sample_kernel(Tile& T) {
+SIGHTLINE_IVDEP
+  for (std::size_t l = 0; l < T.lanes; ++l) {
+    const One x = lane(T.x, l);
+    const Rot R = rotation(x);
+    Wrench u;
+    if constexpr (Law == TileLaw::VnhcStation) {
+      if constexpr (S == TileSeen::Truth) {
+        u = station(x, R, T.P, lane_z(T.z, l), l);
+      } else {
+        const Seen seen = seen_by_law<S>(T, 0, x, R, l);
+        u = station(seen.x, seen.R, T.P, lane_z(T.z, l), l);
+      }
+    } else if constexpr (S == TileSeen::Truth) {
+      u = law<Law>(x, R, T.P, T.trig, l);
+    } else {
+      const Seen seen = seen_by_law<S>(T, 0, x, R, l);
+      u = law<Law>(seen.x, seen.R, T.P, T.trig, l);
+    }
+    T.u_now.f[l] = u.f, T.u_now.t1[l] = u.t1, T.u_now.t2[l] = u.t2, T.u_now.t3[l] = u.t3;
+    if constexpr (Rotors != TileRotors::Ideal) T.saturated[l] = allocate(u, T.rotors, l).saturated ? 1.0 : 0.0;
+    // evaluate_metrics
+    const double dx = x.px - T.P.tx[l], dy = x.py - T.P.ty[l], dz = x.pz - T.P.tz[l];
+    const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double v2 = R.r01 * x.vx + R.r11 * x.vy + R.r21 * x.vz;
+    const double v3 = R.r02 * x.vx + R.r12 * x.vy + R.r22 * x.vz;
+    const double ex = R.r00 + dx / rho, ey = R.r10 + dy / rho, ez = R.r20 + dz / rho;
+    TileMetrics& m = T.m;
+    m.mu_z[l] = x.vz, m.mu_yaw[l] = x.wz + v2 / rho, m.mu_pitch[l] = x.wy - v3 / rho;
+    m.e_pt[l] = std::sqrt(ex * ex + ey * ey + ez * ez);
+    m.e_z[l] = std::abs(x.pz - T.P.altitude[l]);
+    m.rho[l] = rho, m.s3[l] = R.r22;
+    const double inv_rho = 1.0 / rho, inv_s3 = 1.0 / R.r22;
+    // std::max(a, 1.0) is (a < 1.0 ? 1.0 : a), NaN kept. GCC 12 vectorises such a select when
+    // it is stored, not when it is multiplied: the product has a loop of its own.
+    const double a = std::abs(R.r22) + inv_rho, b = std::abs(inv_s3) * (1.0 + inv_rho);
+    m.norm_a[l] = a < 1.0 ? 1.0 : a;
+    m.norm_inv[l] = b < 1.0 ? 1.0 : b;
+  }
+  for (std::size_t l = 0; l < T.lanes; ++l) T.m.cond[l] = T.m.norm_a[l] * T.m.norm_inv[l];
+}
+
+// One RK4 stage: its state x + h k_prev (or x itself, First), its inputs (the sample's, First,
+// or the law's) and the derivative into k.
+template <TileLaw Law, TileRotors Rotors, TileSeen S, bool Gusts, bool First>
+SIGHTLINE_FLEET_KERNEL void stage_kernel(Tile& T, const TileDerivative& k_prev, const TileSpeeds& wk_prev,
+                                         const TileLawState& zk_prev, double h, int point, TileDerivative& k,
+                                         TileSpeeds& wk, TileLawState& zk) {
+SIGHTLINE_IVDEP
+  for (std::size_t l = 0; l < T.lanes; ++l) {
+    const One y = First ? lane(T.x, l) : advanced(T.x, k_prev, h, l);
+    const Rot R = rotation(y);
+    Wrench u;
+    if constexpr (Law == TileLaw::VnhcStation) {  // the law and its state's rate, at what it sees
+      const Z zs = First ? lane_z(T.z, l) : advanced_z(T.z, zk_prev, h, l);
+      if constexpr (S == TileSeen::Truth) {
+        u = First ? Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]} : station(y, R, T.P, zs, l);
+        put_z(zk, l, station_rate(y, R, u, T.P, zs, l));
+      } else {
+        const Seen seen = seen_by_law<S>(T, point, y, R, l);
+        u = First ? Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]}
+                  : station(seen.x, seen.R, T.P, zs, l);
+        put_z(zk, l, station_rate(seen.x, seen.R, u, T.P, zs, l));
+      }
+    } else if constexpr (First) {
+      u = Wrench{T.u_now.f[l], T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l]};
+    } else if constexpr (S == TileSeen::Truth) {
+      u = law<Law>(y, R, T.P, T.trig, l);
+    } else {
+      const Seen seen = seen_by_law<S>(T, point, y, R, l);
+      u = law<Law>(seen.x, seen.R, T.P, T.trig, l);
+    }
+    Q4 speed{}, w_dot{};
+    if constexpr (Rotors == TileRotors::Lagging) {
+      const Q4 w = lane4(T.w.w, l);
+      speed = First ? w : w + h * lane4(wk_prev.w, l);
+    }
+    derivative<Gusts>(y, R, deliver<Rotors>(u, T.rotors, speed, w_dot, l), T.P, T.gust_sin, l, k);
+    if constexpr (Rotors == TileRotors::Lagging)
+      wk.w[0][l] = w_dot.a, wk.w[1][l] = w_dot.b, wk.w[2][l] = w_dot.c, wk.w[3][l] = w_dot.d;
+  }
+}
+
+// The rotor speeds' end of step (Lagging): w + dt/6 (k1 + 2 k2 + 2 k3 + k4); a lane whose speeds
+// are not finite does not commit.
+SIGHTLINE_FLEET_KERNEL void speeds_end_kernel(Tile& T, double dt) {
+  const double h = dt / 6.0;
+SIGHTLINE_IVDEP
+  for (std::size_t l = 0; l < T.lanes; ++l) {
+    double zero = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const double w = T.w.w[i][l] + h * (T.wk1.w[i][l] + 2 * T.wk2.w[i][l] + 2 * T.wk3.w[i][l] + T.wk4.w[i][l]);
+      T.w_y.w[i][l] = w;
+      zero += w * 0.0;
+    }
+    T.commit[l] = zero == 0.0 ? T.commit[l] : 0.0;
+  }
+}
+
+// The step's end: y = x + dt/6 (k1 + 2 k2 + 2 k3 + k4), normalised; commit[l] = 0 where it is
+// not finite (the scalar path then refuses the step).
+SIGHTLINE_FLEET_KERNEL void end_kernel(Tile& T, double dt) {
+  const double h = dt / 6.0;
+SIGHTLINE_IVDEP
+  for (std::size_t l = 0; l < T.lanes; ++l) {
+    const auto sum = [&](const Lane& a, const Lane& b, const Lane& c, const Lane& d) {
+      return a[l] + 2 * b[l] + 2 * c[l] + d[l];
+    };
+    One y;  // x + (dt / 6) sum, as rk4_step adds it
+    y.px = T.x.px[l] + h * sum(T.k1.px, T.k2.px, T.k3.px, T.k4.px);
+    y.py = T.x.py[l] + h * sum(T.k1.py, T.k2.py, T.k3.py, T.k4.py);
+    y.pz = T.x.pz[l] + h * sum(T.k1.pz, T.k2.pz, T.k3.pz, T.k4.pz);
+    y.vx = T.x.vx[l] + h * sum(T.k1.vx, T.k2.vx, T.k3.vx, T.k4.vx);
+    y.vy = T.x.vy[l] + h * sum(T.k1.vy, T.k2.vy, T.k3.vy, T.k4.vy);
+    y.vz = T.x.vz[l] + h * sum(T.k1.vz, T.k2.vz, T.k3.vz, T.k4.vz);
+    y.qw = T.x.qw[l] + h * sum(T.k1.qw, T.k2.qw, T.k3.qw, T.k4.qw);
+    y.qx = T.x.qx[l] + h * sum(T.k1.qx, T.k2.qx, T.k3.qx, T.k4.qx);
+    y.qy = T.x.qy[l] + h * sum(T.k1.qy, T.k2.qy, T.k3.qy, T.k4.qy);
+    y.qz = T.x.qz[l] + h * sum(T.k1.qz, T.k2.qz, T.k3.qz, T.k4.qz);
+    y.wx = T.x.wx[l] + h * sum(T.k1.wx, T.k2.wx, T.k3.wx, T.k4.wx);
+    y.wy = T.x.wy[l] + h * sum(T.k1.wy, T.k2.wy, T.k3.wy, T.k4.wy);
+    y.wz = T.x.wz[l] + h * sum(T.k1.wz, T.k2.wz, T.k3.wz, T.k4.wz);
+    const double q2 = quat_squared_norm(y);
+    // Finite iff every component times zero is zero (inf and NaN give NaN): no branch.
+    const double zero = (y.px * 0.0 + y.py * 0.0 + y.pz * 0.0) + (y.vx * 0.0 + y.vy * 0.0 + y.vz * 0.0) +
+                        (y.qw * 0.0 + y.qx * 0.0 + y.qy * 0.0 + y.qz * 0.0) + (y.wx * 0.0 + y.wy * 0.0 + y.wz * 0.0);
+    const bool ok = zero == 0.0 && q2 > 0.0 && q2 <= DBL_MAX;  // as rk4_step refuses a zero or overflowing q
+    const double n = std::sqrt(q2);  // Quaternion::normalize()
+    y.qw = y.qw / n, y.qx = y.qx / n, y.qy = y.qy / n, y.qz = y.qz / n;
+    put(T.y, l, y);
+    T.commit[l] = ok ? 1.0 : 0.0;
+  }
+}
+
+// vnhc-station's states at the step's end: z + dt/6 (k1 + 2 k2 + 2 k3 + k4); a lane whose states are
+// not finite does not commit.
+SIGHTLINE_FLEET_KERNEL void law_state_end_kernel(Tile& T, double dt) {
+  const double h = dt / 6.0;
+SIGHTLINE_IVDEP
+  for (std::size_t l = 0; l < T.lanes; ++l) {
+    const double vhx = T.z.vhx[l] + h * (T.zk1.vhx[l] + 2 * T.zk2.vhx[l] + 2 * T.zk3.vhx[l] + T.zk4.vhx[l]);
+    const double vhy = T.z.vhy[l] + h * (T.zk1.vhy[l] + 2 * T.zk2.vhy[l] + 2 * T.zk3.vhy[l] + T.zk4.vhy[l]);
+    const double vhz = T.z.vhz[l] + h * (T.zk1.vhz[l] + 2 * T.zk2.vhz[l] + 2 * T.zk3.vhz[l] + T.zk4.vhz[l]);
+    const double w0x = T.z.w0x[l] + h * (T.zk1.w0x[l] + 2 * T.zk2.w0x[l] + 2 * T.zk3.w0x[l] + T.zk4.w0x[l]);
+    const double w0y = T.z.w0y[l] + h * (T.zk1.w0y[l] + 2 * T.zk2.w0y[l] + 2 * T.zk3.w0y[l] + T.zk4.w0y[l]);
+    const double w0z = T.z.w0z[l] + h * (T.zk1.w0z[l] + 2 * T.zk2.w0z[l] + 2 * T.zk3.w0z[l] + T.zk4.w0z[l]);
+    const double w1x = T.z.w1x[l] + h * (T.zk1.w1x[l] + 2 * T.zk2.w1x[l] + 2 * T.zk3.w1x[l] + T.zk4.w1x[l]);
+    const double w1y = T.z.w1y[l] + h * (T.zk1.w1y[l] + 2 * T.zk2.w1y[l] + 2 * T.zk3.w1y[l] + T.zk4.w1y[l]);
+    const double w1z = T.z.w1z[l] + h * (T.zk1.w1z[l] + 2 * T.zk2.w1z[l] + 2 * T.zk3.w1z[l] + T.zk4.w1z[l]);
+    const double w2x = T.z.w2x[l] + h * (T.zk1.w2x[l] + 2 * T.zk2.w2x[l] + 2 * T.zk3.w2x[l] + T.zk4.w2x[l]);
+    const double w2y = T.z.w2y[l] + h * (T.zk1.w2y[l] + 2 * T.zk2.w2y[l] + 2 * T.zk3.w2y[l] + T.zk4.w2y[l]);
+    const double w2z = T.z.w2z[l] + h * (T.zk1.w2z[l] + 2 * T.zk2.w2z[l] + 2 * T.zk3.w2z[l] + T.zk4.w2z[l]);
+    const double w3x = T.z.w3x[l] + h * (T.zk1.w3x[l] + 2 * T.zk2.w3x[l] + 2 * T.zk3.w3x[l] + T.zk4.w3x[l]);
+    const double w3y = T.z.w3y[l] + h * (T.zk1.w3y[l] + 2 * T.zk2.w3y[l] + 2 * T.zk3.w3y[l] + T.zk4.w3y[l]);
+    const double w3z = T.z.w3z[l] + h * (T.zk1.w3z[l] + 2 * T.zk2.w3z[l] + 2 * T.zk3.w3z[l] + T.zk4.w3z[l]);
+    const double xi = T.z.xi[l] + h * (T.zk1.xi[l] + 2 * T.zk2.xi[l] + 2 * T.zk3.xi[l] + T.zk4.xi[l]);
+    T.z_y.vhx[l] = vhx; T.z_y.vhy[l] = vhy; T.z_y.vhz[l] = vhz; T.z_y.w0x[l] = w0x; T.z_y.w0y[l] = w0y; T.z_y.w0z[l] = w0z; T.z_y.w1x[l] = w1x; T.z_y.w1y[l] = w1y; T.z_y.w1z[l] = w1z; T.z_y.w2x[l] = w2x; T.z_y.w2y[l] = w2y; T.z_y.w2z[l] = w2z; T.z_y.w3x[l] = w3x; T.z_y.w3y[l] = w3y; T.z_y.w3z[l] = w3z; T.z_y.xi[l] = xi;
+    const double zero = vhx * 0.0 + vhy * 0.0 + vhz * 0.0 + w0x * 0.0 + w0y * 0.0 + w0z * 0.0 + w1x * 0.0 + w1y * 0.0 + w1z * 0.0 + w2x * 0.0 + w2y * 0.0 + w2z * 0.0 + w3x * 0.0 + w3y * 0.0 + w3z * 0.0 + xi * 0.0;
+    T.commit[l] = zero == 0.0 ? T.commit[l] : 0.0;
+  }
+}
+
+// x = y on the lanes that commit.
+SIGHTLINE_FLEET_KERNEL void commit_kernel(Tile& T) {
+  const auto one = [&](Lane& x, const Lane& y) {
+    for (std::size_t l = 0; l < T.lanes; ++l) x[l] = T.commit[l] != 0.0 ? y[l] : x[l];
+  };
+  one(T.x.px, T.y.px), one(T.x.py, T.y.py), one(T.x.pz, T.y.pz), one(T.x.vx, T.y.vx), one(T.x.vy, T.y.vy);
+  one(T.x.vz, T.y.vz), one(T.x.qw, T.y.qw), one(T.x.qx, T.y.qx), one(T.x.qy, T.y.qy), one(T.x.qz, T.y.qz);
+  one(T.x.wx, T.y.wx), one(T.x.wy, T.y.wy), one(T.x.wz, T.y.wz);
+}
+
+// vnhc-station's states too.
+SIGHTLINE_FLEET_KERNEL void commit_law_state_kernel(Tile& T) {
+  const auto one = [&](Lane& x, const Lane& y) {
+    for (std::size_t l = 0; l < T.lanes; ++l) x[l] = T.commit[l] != 0.0 ? y[l] : x[l];
+  };
+  one(T.z.vhx, T.z_y.vhx);
+  one(T.z.vhy, T.z_y.vhy);
+  one(T.z.vhz, T.z_y.vhz);
+  one(T.z.w0x, T.z_y.w0x);
+  one(T.z.w0y, T.z_y.w0y);
+  one(T.z.w0z, T.z_y.w0z);
+  one(T.z.w1x, T.z_y.w1x);
+  one(T.z.w1y, T.z_y.w1y);
+  one(T.z.w1z, T.z_y.w1z);
+  one(T.z.w2x, T.z_y.w2x);
+  one(T.z.w2y, T.z_y.w2y);
+  one(T.z.w2z, T.z_y.w2z);
+  one(T.z.w3x, T.z_y.w3x);
+  one(T.z.w3y, T.z_y.w3y);
+  one(T.z.w3z, T.z_y.w3z);
+  one(T.z.xi, T.z_y.xi);
+}
+
+// The speeds too (Lagging).
+SIGHTLINE_FLEET_KERNEL void commit_speeds_kernel(Tile& T) {
+  for (int i = 0; i < 4; ++i)
+    for (std::size_t l = 0; l < T.lanes; ++l) T.w.w[i][l] = T.commit[l] != 0.0 ? T.w_y.w[i][l] : T.w.w[i][l];
+}
+
+// regularity_flags, with Simulation's non-finite input check (integer flags: a loop of their own).
+void regularity(Tile& T, const RegularityLimits& lim) {
+  const TileMetrics& m = T.m;
+  const TileInputs& u = T.u_now;
+  for (std::size_t l = 0; l < T.lanes; ++l) {
+    const bool all_finite = finite(m.e_pt[l]) && finite(m.e_z[l]) && finite(m.mu_z[l]) && finite(m.mu_yaw[l]) &&
+                            finite(m.mu_pitch[l]) && finite(m.rho[l]) && finite(m.s3[l]) && finite(u.f[l]) &&
+                            finite(u.t1[l]) && finite(u.t2[l]) && finite(u.t3[l]);
+    std::uint32_t f = all_finite ? 0u : std::uint32_t(kNonFinite);
+    if (!(std::abs(m.s3[l]) >= lim.min_abs_s3)) f |= kS3Low;
+    if (!(m.rho[l] >= lim.min_rho)) f |= kRhoLow;
+    if (!(m.cond[l] <= lim.max_cond)) f |= kCondHigh;
+    T.flags[l] = f;
+  }
+}
+
+Metrics lane_metrics(const TileMetrics& m, std::size_t l) {
+  return {m.e_pt[l], m.e_z[l], m.mu_z[l], m.mu_yaw[l], m.mu_pitch[l], m.rho[l], m.s3[l], m.cond[l]};
+}
+
+void store(TileState& x, std::size_t l, const State& s) {
+  x.px[l] = s.p.x(), x.py[l] = s.p.y(), x.pz[l] = s.p.z();
+  x.vx[l] = s.v.x(), x.vy[l] = s.v.y(), x.vz[l] = s.v.z();
+  x.qw[l] = s.q.w(), x.qx[l] = s.q.x(), x.qy[l] = s.q.y(), x.qz[l] = s.q.z();
+  x.wx[l] = s.omega.x(), x.wy[l] = s.omega.y(), x.wz[l] = s.omega.z();
+}
+
+State load(const TileState& x, std::size_t l) {
+  State s;
+  s.p = Vec3(x.px[l], x.py[l], x.pz[l]);
+  s.v = Vec3(x.vx[l], x.vy[l], x.vz[l]);
+  s.q = Quat(x.qw[l], x.qx[l], x.qy[l], x.qz[l]);
+  s.omega = Vec3(x.wx[l], x.wy[l], x.wz[l]);
+  return s;
+}
+
+void set_params(TileParams& P, std::size_t l, const Scenario& s) {
+  const VehicleParams lv = law_vehicle(s.vehicle, s.law_model);
+  P.mass[l] = s.vehicle.mass, P.gravity[l] = s.vehicle.gravity;
+  P.j1[l] = s.vehicle.inertia.x(), P.j2[l] = s.vehicle.inertia.y(), P.j3[l] = s.vehicle.inertia.z();
+  P.law_mass[l] = lv.mass, P.law_j1[l] = lv.inertia.x(), P.law_j2[l] = lv.inertia.y(), P.law_j3[l] = lv.inertia.z();
+  P.tx[l] = s.task.target.x(), P.ty[l] = s.task.target.y(), P.tz[l] = s.task.target.z();
+  P.altitude[l] = s.task.altitude;
+  P.k_z[l] = s.gains.k_z, P.k_yaw[l] = s.gains.k_yaw, P.k_pitch[l] = s.gains.k_pitch;
+  P.k_roll[l] = s.gains.k_roll, P.lambda_roll[l] = s.gains.lambda_roll;
+  P.lambda_z[l] = s.gains.lambda_z, P.lambda_yaw[l] = s.gains.lambda_yaw, P.lambda_pitch[l] = s.gains.lambda_pitch;
+  // vnhc-station's ObserverGains and RadiusLoop, computed as they compute them.
+  const double binom[5] = {5, 10, 10, 5, 1};
+  double power = 1;
+  for (int k = 0; k < 5; ++k) P.observer[std::size_t(k)][l] = binom[k] * (power *= s.gains.observer_bandwidth);
+  const double w = s.gains.radius_bandwidth;
+  P.kp_z[l] = s.gains.k_z * s.gains.lambda_z, P.kd_z[l] = s.gains.k_z + s.gains.lambda_z;
+  P.k_radius1[l] = 3 * w, P.k_radius0[l] = 3 * w * w, P.k_radius_i[l] = w * w * w;
+  P.k_momentum[l] = s.gains.momentum_rate;
+  P.k_position[l] = s.gains.k_position, P.k_velocity[l] = s.gains.k_velocity;
+  P.k_attitude[l] = s.gains.k_attitude, P.k_rate[l] = s.gains.k_rate;
+  const OrbitReference ref = orbit_reference_through(initial_state(s), s.task);  // as Simulation::reset
+  P.ref_radius[l] = ref.radius, P.ref_phase[l] = ref.phase, P.ref_rate[l] = ref.rate;
+  P.direction[l] = ref.rate < 0 ? -1.0 : 1.0;
+  const Disturbance& d = s.disturbance;
+  P.wind_x[l] = d.wind.x(), P.wind_y[l] = d.wind.y(), P.wind_z[l] = d.wind.z();
+  P.gust_x[l] = d.gust_amplitude.x(), P.gust_y[l] = d.gust_amplitude.y(), P.gust_z[l] = d.gust_amplitude.z();
+  P.gust_period[l] = d.gust_period;
+}
+
+void set_rotors(TileRotorParams& P, std::size_t l, const Scenario& s) {
+  const RotorSet r(s.actuators);
+  for (int row = 0; row < 4; ++row)
+    for (int i = 0; i < 4; ++i) P.mix[row][i][l] = r.mix()(row, i);
+  for (int i = 0; i < 4; ++i)
+    P.unmix1[i][l] = r.unmix()(i, 1), P.unmix2[i][l] = r.unmix()(i, 2), P.unmix3[i][l] = r.unmix()(i, 3);
+  P.t_min[l] = min_rotor_thrust(s.actuators), P.t_max[l] = max_rotor_thrust(s.actuators);
+  P.k_thrust[l] = s.actuators.k_thrust;
+  P.rate[l] = r.lagging() ? 1.0 / s.actuators.time_constant : 0.0;
+}
+
+TileSeen tile_seen(const Scenario& s) {
+  return delay_steps(s.estimate, s.sim.dt) > 0 ? TileSeen::Delayed
+         : s.estimate.noisy()                  ? TileSeen::Noisy
+                                               : TileSeen::Truth;
+}
+
+void store_kinematic(TileKinematic& k, std::size_t l, const Vec3& p, const Vec3& v, const Mat3& R, const Vec3& w) {
+  k.px[l] = p.x(), k.py[l] = p.y(), k.pz[l] = p.z(), k.vx[l] = v.x(), k.vy[l] = v.y(), k.vz[l] = v.z();
+  k.wx[l] = w.x(), k.wy[l] = w.y(), k.wz[l] = w.z();
+  k.r00[l] = R(0, 0), k.r01[l] = R(0, 1), k.r02[l] = R(0, 2), k.r10[l] = R(1, 0), k.r11[l] = R(1, 1);
+  k.r12[l] = R(1, 2), k.r20[l] = R(2, 0), k.r21[l] = R(2, 1), k.r22[l] = R(2, 2);
+}
+
+// What each vehicle's law sees over the step from sample `step`, as Simulation::draw_estimate and
+// seen_at compute it: the step's error, and (Delayed) the delayed states at the step's start,
+// middle and end with the error applied. Scalar: libm and the delay lines, once a step.
+template <TileSeen S>
+void draw_seen(Tile& T, std::span<const EstimateModel> est, std::span<const DelayLine> delay, std::uint64_t step) {
+  if constexpr (S != TileSeen::Truth)
+    for (std::size_t l = 0; l < T.lanes; ++l) {
+      const MeasurementError e = est[l].noisy() ? draw_error(est[l], step) : MeasurementError{};
+      const Mat3 E = e.q.toRotationMatrix();
+      if constexpr (S == TileSeen::Noisy) {
+        store_kinematic(T.error, l, e.p, e.v, E, e.omega);
+      } else {
+        for (int i = 0; i < 3; ++i) {
+          KinematicState<double> k = to_kinematic(delay[l].at(0.5 * i));
+          if (est[l].noisy()) k = {k.p + e.p, k.v + e.v, k.R * E, k.omega + e.omega};
+          store_kinematic(T.seen[std::size_t(i)], l, k.p, k.v, k.R, k.omega);
+        }
+      }
+    }
+}
+
+TileRotors tile_rotors(const Scenario& s) {
+  const RotorSet r(s.actuators);
+  return r.ideal() ? TileRotors::Ideal : r.lagging() ? TileRotors::Lagging : TileRotors::Rotors;
+}
+
+// Flies the vehicles `lanes` (indices into runs, at most L, sharing law, rotor kind, dt, duration,
+// limits).
+template <TileLaw Law, TileRotors Rotors, TileSeen S>
+void fly_tile(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
+              std::vector<FleetResult>& out) {
+  auto t = std::make_unique<Tile>();
+  Tile& T = *t;
+  const Scenario& first = runs[lanes[0]];
+  const std::size_t n = lanes.size();
+  T.lanes = std::min(L, (n + 7) / 8 * 8);
+  std::vector<EstimateModel> est(S == TileSeen::Truth ? 0 : L);
+  std::vector<DelayLine> delay(S == TileSeen::Delayed ? L : 0);
+  for (std::size_t l = 0; l < L; ++l) {
+    const Scenario& s = runs[lanes[std::min(l, n - 1)]];  // padding repeats the last vehicle
+    if constexpr (S != TileSeen::Truth) est[l] = s.estimate;
+    if constexpr (S == TileSeen::Delayed) delay[l].reset(initial_state(s), delay_steps(s.estimate, s.sim.dt));
+    set_params(T.P, l, s);
+    if constexpr (Rotors != TileRotors::Ideal) set_rotors(T.rotors, l, s);
+    store(T.x, l, initial_state(s));
+    if constexpr (Law == TileLaw::VnhcStation) {  // station_initial_state: v_hat = v, the rest zero
+      const State x0 = initial_state(s);
+      T.z.vhx[l] = x0.v.x(), T.z.vhy[l] = x0.v.y(), T.z.vhz[l] = x0.v.z();
+    }
+    T.P.gusts = T.P.gusts || !s.disturbance.gust_amplitude.isZero(0);
+  }
+  const double dt = first.sim.dt;
+  const std::uint64_t total = std::uint64_t(std::llround(first.sim.duration / dt));
+  const RegularityLimits lim = first.limits;
+  std::vector<SummaryAccumulator> acc;
+  acc.reserve(n);
+  for (std::size_t l = 0; l < n; ++l) acc.emplace_back(first.sim.law, dt, o.settle_threshold);
+  std::array<bool, L> alive{};
+  std::array<std::uint64_t, L> steps{};
+  std::array<std::uint32_t, L> exit_flags{};
+  std::fill(alive.begin(), alive.begin() + std::ptrdiff_t(n), true);
+
+  const bool gusts = T.P.gusts;
+  const auto trig_at = [&](double ts) {  // Simulation's lee-se3 calls cos and sin per stage
+    if constexpr (Law == TileLaw::LeeSe3)
+      for (std::size_t l = 0; l < T.lanes; ++l) {
+        const double th = T.P.ref_phase[l] + T.P.ref_rate[l] * ts;
+        T.trig.c[l] = std::cos(th), T.trig.s[l] = std::sin(th);
+      }
+  };
+  // The sample at the current state: its inputs and metrics, added to the summaries.
+  const auto sample = [&](std::uint64_t k) {
+    trig_at(double(k) * dt);
+    draw_seen<S>(T, est, delay, k);
+    sample_kernel<Law, Rotors, S>(T);
+    regularity(T, lim);
+    for (std::size_t l = 0; l < n; ++l) {
+      if (!alive[l]) continue;
+      acc[l].add(double(k) * dt, lane_metrics(T.m, l), Vec3(T.x.px[l], T.x.py[l], T.x.pz[l]), runs[lanes[l]].task.target,
+                 Inputs{T.u_now.f[l], Vec3(T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l])}, T.saturated[l] != 0.0);
+    }
+  };
+  const auto gusts_at = [&](double ts) {
+    if (!gusts) return;
+    for (std::size_t l = 0; l < T.lanes; ++l) T.gust_sin[l] = std::sin(2.0 * std::numbers::pi * ts / T.P.gust_period[l]);
+  };
+  // One RK4 stage at x + h k_prev (speeds w + h wk_prev) and time ts: its derivatives into k, wk.
+  const auto stage = [&]<bool First>(const TileDerivative& k_prev, const TileSpeeds& wk_prev,
+                                     const TileLawState& zk_prev, double h, double ts, int point, TileDerivative& k,
+                                     TileSpeeds& wk, TileLawState& zk) {
+    gusts_at(ts);
+    if (!First) trig_at(ts);
+    gusts ? stage_kernel<Law, Rotors, S, true, First>(T, k_prev, wk_prev, zk_prev, h, point, k, wk, zk)
+          : stage_kernel<Law, Rotors, S, false, First>(T, k_prev, wk_prev, zk_prev, h, point, k, wk, zk);
+  };
+
+  sample(0);
+  if constexpr (Rotors == TileRotors::Lagging)  // Simulation::configure_plant: the first command's speeds
+    for (std::size_t l = 0; l < L; ++l) {
+      const RotorSet r(runs[lanes[std::min(l, n - 1)]].actuators);
+      const Vec4 speed =
+          r.speeds_of(r.allocate(Inputs{T.u_now.f[l], Vec3(T.u_now.t1[l], T.u_now.t2[l], T.u_now.t3[l])}).thrust);
+      for (int i = 0; i < 4; ++i) T.w.w[i][l] = speed(i);
+    }
+  std::size_t running = n;
+  bool cancelled = false;
+  for (std::uint64_t k = 0; k < total && running > 0; ++k) {
+    // A vehicle whose sample left the regular set stops here, as Simulation::step refuses it.
+    for (std::size_t l = 0; l < n; ++l)
+      if (alive[l] && T.flags[l] != 0) {
+        alive[l] = false, exit_flags[l] = T.flags[l], --running;
+      }
+    if (running == 0) break;
+    const double t0 = double(k) * dt, h = 0.5 * dt;
+    stage.template operator()<true>(T.k1, T.wk1, T.zk1, 0.0, t0, 0, T.k1, T.wk1, T.zk1);  // the sample's inputs
+    stage.template operator()<false>(T.k1, T.wk1, T.zk1, h, t0 + h, 1, T.k2, T.wk2, T.zk2);
+    stage.template operator()<false>(T.k2, T.wk2, T.zk2, h, t0 + h, 1, T.k3, T.wk3, T.zk3);
+    stage.template operator()<false>(T.k3, T.wk3, T.zk3, dt, t0 + dt, 2, T.k4, T.wk4, T.zk4);
+    end_kernel(T, dt);
+    if constexpr (Rotors == TileRotors::Lagging) speeds_end_kernel(T, dt);
+    if constexpr (Law == TileLaw::VnhcStation) law_state_end_kernel(T, dt);
+    // The vehicles still flying whose step stayed finite take it; the rest keep their state.
+    for (std::size_t l = 0; l < n; ++l) {
+      if (!alive[l]) {
+        T.commit[l] = 0.0;
+      } else if (T.commit[l] == 0.0) {
+        alive[l] = false, exit_flags[l] = kNonFinite, --running;
+      } else {
+        steps[l] = k + 1;
+      }
+    }
+    commit_kernel(T);
+    if constexpr (Rotors == TileRotors::Lagging) commit_speeds_kernel(T);
+    if constexpr (Law == TileLaw::VnhcStation) commit_law_state_kernel(T);
+    if constexpr (S == TileSeen::Delayed)  // Simulation::step: the state after a step
+      for (std::size_t l = 0; l < T.lanes; ++l)
+        if (T.commit[l] != 0.0) delay[l].push(load(T.x, l));
+    sample(k + 1);
+    if (o.cancel && (k + 1) % 1024 == 0 && o.cancel->load(std::memory_order_relaxed)) {
+      cancelled = true;
+      break;
+    }
+  }
+  for (std::size_t l = 0; l < n; ++l) {
+    FleetResult& r = out[lanes[l]];
+    const Scenario& s = runs[lanes[l]];
+    const bool stopped = cancelled && alive[l] && steps[l] < total;
+    // A frozen vehicle's metrics are recomputed at its unchanged state: those of its last sample.
+    r.summary = acc[l].finish(
+        double(steps[l]) * dt, exit_flags[l],
+        exit_flags[l] ? describe_regularity(exit_flags[l], lane_metrics(T.m, l), s.limits) : std::string(), stopped);
+    r.final_state = load(T.x, l);
+    r.steps = steps[l];
+    r.tiled = true;
+  }
+}
+
+template <TileRotors Rotors, TileSeen S>
+void fly_tile_with(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
+                   std::vector<FleetResult>& out) {
+  switch (runs[lanes[0]].sim.law) {
+    case LawKind::VnhcLevel: return fly_tile<TileLaw::VnhcLevel, Rotors, S>(runs, lanes, o, out);
+    case LawKind::LeeSe3: return fly_tile<TileLaw::LeeSe3, Rotors, S>(runs, lanes, o, out);
+    case LawKind::VnhcAttract: return fly_tile<TileLaw::VnhcAttract, Rotors, S>(runs, lanes, o, out);
+    case LawKind::VnhcStation: return fly_tile<TileLaw::VnhcStation, Rotors, S>(runs, lanes, o, out);
+    default: return fly_tile<TileLaw::Vnhc, Rotors, S>(runs, lanes, o, out);
+  }
+}
+
+template <TileSeen S>
+void fly_tile_seeing(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
+                     std::vector<FleetResult>& out) {
+  switch (tile_rotors(runs[lanes[0]])) {
+    case TileRotors::Ideal: return fly_tile_with<TileRotors::Ideal, S>(runs, lanes, o, out);
+    case TileRotors::Rotors: return fly_tile_with<TileRotors::Rotors, S>(runs, lanes, o, out);
+    case TileRotors::Lagging: return fly_tile_with<TileRotors::Lagging, S>(runs, lanes, o, out);
+  }
+}
+
+// The tile's law, rotors and estimate as template arguments.
+void fly_tile_of(std::span<const Scenario> runs, std::span<const std::size_t> lanes, const FleetOptions& o,
+                 std::vector<FleetResult>& out) {
+  switch (tile_seen(runs[lanes[0]])) {
+    case TileSeen::Truth: return fly_tile_seeing<TileSeen::Truth>(runs, lanes, o, out);
+    case TileSeen::Noisy: return fly_tile_seeing<TileSeen::Noisy>(runs, lanes, o, out);
+    case TileSeen::Delayed: return fly_tile_seeing<TileSeen::Delayed>(runs, lanes, o, out);
+  }
+}
+
+FleetResult fly_scalar(const Scenario& s, const FleetOptions& o) {
+  FleetResult r;
+  r.summary = summarize_scenario(s, RunOptions{o.settle_threshold, o.cancel}, &r.final_state, &r.steps);
+  return r;
+}
+
+}  // namespace
+
+std::vector<FleetResult> fly_fleet(std::span<const Scenario> runs, const FleetOptions& options) {
+  std::vector<FleetResult> out(runs.size());
+  // Work items: tiles of vehicles that share what a tile shares, then every other vehicle alone.
+  std::vector<std::vector<std::size_t>> items;
+  using Key = std::tuple<int, int, int, double, double, double, double, double>;
+  std::map<Key, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Scenario& s = runs[i];
+    if (!fleet_scalar_reason(s).empty()) continue;
+    groups[Key{int(s.sim.law), int(tile_rotors(s)), int(tile_seen(s)), s.sim.dt, s.sim.duration, s.limits.min_abs_s3, s.limits.min_rho,
+               s.limits.max_cond}]
+        .push_back(i);
+  }
+  for (const auto& [key, members] : groups)
+    for (std::size_t b = 0; b < members.size(); b += L)
+      items.emplace_back(members.begin() + std::ptrdiff_t(b),
+                         members.begin() + std::ptrdiff_t(std::min(members.size(), b + L)));
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (!fleet_scalar_reason(runs[i]).empty()) items.push_back({i});
+
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < items.size();) {
+      const std::vector<std::size_t>& lanes = items[k];
+      if (items[k].size() == 1 && !fleet_scalar_reason(runs[lanes[0]]).empty())
+        out[lanes[0]] = fly_scalar(runs[lanes[0]], options);
+      else
+        fly_tile_of(runs, lanes, options, out);
+      if (options.on_done) options.on_done(lanes);
+    }
+  };
+  const unsigned threads = std::min<std::size_t>(
+      items.size(), options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::jthread> pool;
+  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work);
+  work();
+  pool.clear();  // joined: every result is written
+  return out;
+}
+
+}  // namespace sightline
