@@ -13,6 +13,7 @@
 #include "core/vehicle/actuators.hpp"
 #include "core/vehicle/estimate.hpp"
 #include "core/laws/lee_se3.hpp"
+#include "core/laws/vnhc.hpp"
 #include "core/run/simulation.hpp"
 #include "core/laws/vnhc_station.hpp"
 
@@ -116,12 +117,11 @@ struct TileTrig {
 struct One {
   double px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz;
 };
-struct Rot {
-  double r00, r01, r02, r10, r11, r12, r20, r21, r22;
-};
-struct Wrench {
-  double f, t1, t2, t3;
-};
+using Rot = law::Rot<double>;
+using Wrench = law::Wrench<double>;
+[[gnu::always_inline]] inline law::Body<double> body(const One& s) {
+  return {s.px, s.py, s.pz, s.vx, s.vy, s.vz, s.wx, s.wy, s.wz};
+}
 
 [[gnu::always_inline]] inline One lane(const TileState& x, std::size_t l) {
   return {x.px[l], x.py[l], x.pz[l], x.vx[l], x.vy[l], x.vz[l], x.qw[l], x.qx[l], x.qy[l], x.qz[l],
@@ -156,38 +156,13 @@ inline double quat_squared_norm(const One& s) {
           tyz - twx,         txz - twy, tyz + twx, 1.0 - (txx + tyy)};
 }
 
-// vnhc_closed_form, and with Level vnhc_level_closed_form's tau1.
+// vnhc and vnhc-level (core/laws/vnhc.hpp) for lane l.
 template <bool Level>
 [[gnu::always_inline]] inline Wrench vnhc(const One& x, const Rot& R, const TileParams& P, std::size_t l) {
-  const double m = P.law_mass[l], g = P.gravity[l];
-  const double J1 = P.law_j1[l], J2 = P.law_j2[l], J3 = P.law_j3[l];
-  const double dx = x.px - P.tx[l], dy = x.py - P.ty[l], dz = x.pz - P.tz[l];
-  const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
-  const double inv_rho = 1.0 / rho;
-  const double rho_dot_over_rho2 = (dx * x.vx + dy * x.vy + dz * x.vz) * inv_rho * inv_rho * inv_rho;
-  const double v1 = R.r00 * x.vx + R.r10 * x.vy + R.r20 * x.vz;
-  const double v2 = R.r01 * x.vx + R.r11 * x.vy + R.r21 * x.vz;
-  const double v3 = R.r02 * x.vx + R.r12 * x.vy + R.r22 * x.vz;
-  const double s2 = R.r21, s3 = R.r22;
-  const double w1 = x.wx, w2 = x.wy, w3 = x.wz;
-  const double mu_z = x.vz, mu_yaw = w3 + v2 / rho, mu_pitch = w2 - v3 / rho;
-  Wrench u;
-  u.f = m * (g - P.k_z[l] * mu_z) / s3;
-  u.t1 = 0.0;
-  u.t2 = (J1 - J3) * w1 * w3 +
-         J2 * (-P.k_pitch[l] * mu_pitch + (w2 * v1 - w1 * v2 + u.f / m - g * s3) * inv_rho - v3 * rho_dot_over_rho2);
-  u.t3 = (J2 - J1) * w1 * w2 +
-         J3 * (-P.k_yaw[l] * mu_yaw - (w1 * v3 - w3 * v1 - g * s2) * inv_rho + v2 * rho_dot_over_rho2);
-  if constexpr (Level) {  // mu_roll' = -k_roll mu_roll solved for tau1
-    const double s1 = R.r20;
-    const double s1_dot = w3 * s2 - w2 * s3, s2_dot = w1 * s3 - w3 * s1, s3_dot = w2 * s1 - w1 * s2;
-    const double w3_dot = (u.t3 - (J2 - J1) * w1 * w2) / J3;
-    const double mu_roll = s2_dot + P.lambda_roll[l] * s2;
-    const double w1_dot =
-        (-P.k_roll[l] * mu_roll - w1 * s3_dot + w3_dot * s1 + w3 * s1_dot - P.lambda_roll[l] * s2_dot) / s3;
-    u.t1 = J1 * w1_dot + (J3 - J2) * w2 * w3;
-  }
-  return u;
+  const law::VnhcParams<double> vp{P.law_mass[l], P.gravity[l], P.law_j1[l], P.law_j2[l], P.law_j3[l],
+                                   P.tx[l],       P.ty[l],      P.tz[l],     P.k_z[l],    P.k_yaw[l],
+                                   P.k_pitch[l],  P.k_roll[l],  P.lambda_roll[l]};
+  return law::vnhc_wrench<Level>(body(x), R, vp);
 }
 
 // A 3-vector in a loop body: plain doubles, so the loop vectorises across vehicles.

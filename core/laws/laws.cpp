@@ -3,45 +3,17 @@
 #include "core/laws/lee_se3.hpp"
 #include "core/laws/pointing_task.hpp"
 #include "core/laws/vc_solver.hpp"
+#include "core/laws/vnhc.hpp"
 #include "core/laws/vnhc_station.hpp"
 
 #include <algorithm>
 
 namespace sightline {
 
-// Derivation (v_i = b_i'v, s_i = e3'b_i, rho = |p - p*|, rho' = p_hat'v, b_i' = (R Omega) x b_i):
-//   v2' = Omega1 v3 - Omega3 v1 - g s2
-//   v3' = Omega2 v1 - Omega1 v2 + f/m - g s3
-//   J2 Omega2' = tau2 - (J1 - J3) Omega1 Omega3,  J3 Omega3' = tau3 - (J2 - J1) Omega1 Omega2
-//   mu_z'     = f s3 / m - g
-//   mu_yaw'   = Omega3' + v2'/rho - v2 rho'/rho^2
-//   mu_pitch' = Omega2' - v3'/rho + v3 rho'/rho^2
-// Setting each to -k mu and solving for (f, tau2, tau3) gives the law below. The paper's
-// printed torques have the opposite sign on every 1/rho term (they hold b1 = +p_hat).
+// The closed forms are written once, in core/laws/vnhc.hpp, for this path and the fleet's tiles.
 Inputs vnhc_closed_form(const KinematicState<double>& x, const LawContext& c) {
-  const VehicleParams& vp = c.vehicle;
-  const double m = vp.mass, g = vp.gravity;
-  const double J1 = vp.inertia.x(), J2 = vp.inertia.y(), J3 = vp.inertia.z();
-  const Vec3 d = x.p - c.task.target;
-  const double inv_rho = 1.0 / d.norm();                  // one division, reused below
-  const double rho_dot_over_rho2 = d.dot(x.v) * inv_rho * inv_rho * inv_rho;  // rho'/rho^2
-  const double v1 = x.R.col(0).dot(x.v), v2 = x.R.col(1).dot(x.v), v3 = x.R.col(2).dot(x.v);
-  const double s2 = x.R(2, 1), s3 = x.R(2, 2);
-  const double w1 = x.omega.x(), w2 = x.omega.y(), w3 = x.omega.z();
-
-  const Vec3 mu = PointingAltitudeTask{c.task}.residuals(x);  // (mu_z, mu_yaw, mu_pitch)
-  const double mu_z = mu(0), mu_yaw = mu(1), mu_pitch = mu(2);
-
-  Inputs u;
-  u.f = m * (g - c.gains.k_z * mu_z) / s3;
-  u.tau.x() = 0.0;
-  u.tau.y() = (J1 - J3) * w1 * w3 +
-              J2 * (-c.gains.k_pitch * mu_pitch + (w2 * v1 - w1 * v2 + u.f / m - g * s3) * inv_rho -
-                    v3 * rho_dot_over_rho2);
-  u.tau.z() = (J2 - J1) * w1 * w2 +
-              J3 * (-c.gains.k_yaw * mu_yaw - (w1 * v3 - w3 * v1 - g * s2) * inv_rho +
-                    v2 * rho_dot_over_rho2);
-  return u;
+  return law::inputs_of(law::vnhc_wrench<false>(law::body_of(x), law::rot_of(x.R),
+                                                law::vnhc_params(c.vehicle, c.task, c.gains)));
 }
 
 Inputs vnhc_generic(const KinematicState<double>& x, const LawContext& c, double* cond) {
@@ -52,25 +24,9 @@ Inputs vnhc_generic(const KinematicState<double>& x, const LawContext& c, double
   return s.u;
 }
 
-// tau1 from the roll residual mu_roll = s2' + lambda_roll s2 (core/laws/pointing_task.hpp). The
-// paper's three residuals do not involve tau1 (their rows of A have a zero tau1 column), so
-// (f, tau2, tau3) are the paper's; then, with s_i' = e3'b_i',
-//   s1' = Omega3 s2 - Omega2 s3,  s2' = Omega1 s3 - Omega3 s1,  s3' = Omega2 s1 - Omega1 s2,
-//   mu_roll' = Omega1' s3 + Omega1 s3' - Omega3' s1 - Omega3 s1' + lambda_roll s2'
-// with J1 Omega1' = tau1 - (J3 - J2) Omega2 Omega3 and Omega3' from the tau3 just found.
-// Setting mu_roll' = -k_roll mu_roll and solving for tau1 (s3 != 0 on the regular set):
 Inputs vnhc_level_closed_form(const KinematicState<double>& x, const LawContext& c) {
-  Inputs u = vnhc_closed_form(x, c);
-  const Vec3& J = c.vehicle.inertia;
-  const double s1 = x.R(2, 0), s2 = x.R(2, 1), s3 = x.R(2, 2);
-  const double w1 = x.omega.x(), w2 = x.omega.y(), w3 = x.omega.z();
-  const double s1_dot = w3 * s2 - w2 * s3, s2_dot = w1 * s3 - w3 * s1, s3_dot = w2 * s1 - w1 * s2;
-  const double w3_dot = (u.tau.z() - (J.y() - J.x()) * w1 * w2) / J.z();
-  const double mu_roll = s2_dot + c.gains.lambda_roll * s2;
-  const double w1_dot = (-c.gains.k_roll * mu_roll - w1 * s3_dot + w3_dot * s1 + w3 * s1_dot -
-                         c.gains.lambda_roll * s2_dot) / s3;
-  u.tau.x() = J.x() * w1_dot + (J.z() - J.y()) * w2 * w3;
-  return u;
+  return law::inputs_of(law::vnhc_wrench<true>(law::body_of(x), law::rot_of(x.R),
+                                               law::vnhc_params(c.vehicle, c.task, c.gains)));
 }
 
 Inputs vnhc_level_generic(const KinematicState<double>& x, const LawContext& c, double* cond) {
