@@ -1,6 +1,6 @@
 // The exit codes of each Sightline executable: one table per program, printed by its --help
-// (exit_status_help) and listed in README.md, "Exit codes" (tests/docs/exit_codes_test checks
-// the two agree; each code is reached by a test named in that section).
+// (exit_status_help) and listed in docs/cli.md, "Exit codes" (docs.exit_codes,
+// scripts/doc_exit_codes.py, checks the two agree; the sessions in that section reach each code).
 #pragma once
 
 #include <span>

@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   // A real vehicle.
   std::optional<std::string> act_model, act_layout;
   std::optional<double> act_arm, act_k_thrust, act_k_drag, act_speed_min, act_speed_max, act_tau;
-  auto* act = app.add_subcommand("actuators", "set the rotors (omitted settings: keep current); README 'Scenario files'");
+  auto* act = app.add_subcommand("actuators", "set the rotors (omitted settings: keep current); docs/formats.md, 'Scenario files'");
   act->add_option("--model", act_model, "ideal (the command is delivered exactly) | rotors");
   act->add_option("--layout", act_layout, "x | plus");
   act->add_option("--arm", act_arm, "centre to rotor axis [m], > 0");

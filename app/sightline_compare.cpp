@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
   app.remove_option(app.get_option("--scenario"));
   app.add_option("--scenario", scenarios, "scenario(s) to fly: a built-in name or PATH.yaml (default: orbit)");
   app.add_option("--laws", laws, "laws to compare (default: all: " + law_list() + ")")->delimiter(',');
-  app.add_flag("--markdown", markdown, "print Markdown tables (as in the README)");
+  app.add_flag("--markdown", markdown, "print Markdown tables (as in docs/cli.md)");
   app.add_flag("--robustness", robustness,
                "after each scenario's table, the same flights on a less ideal vehicle: the law seeing a noisy "
                "state, the Crazyflie preset (rotors, 72 ms motor lag), the law believing the mass 10 % high "

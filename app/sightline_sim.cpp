@@ -262,7 +262,7 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(34);
   app.footer(app::exit_status_help(app::kSimExitCodes));
   app::add_scenario_options(app, o.scenario);
-  app.add_option("--csv", o.csv, "write the CSV here ('-' for stdout); columns: README, 'CSV'");
+  app.add_option("--csv", o.csv, "write the CSV here ('-' for stdout); columns: docs/formats.md, 'CSV'");
   app.add_option("--csv-every", o.csv_every, "log every N-th step (the first and last state are always logged)")
       ->check(CLI::Range(1u, 1000000000u))
       ->capture_default_str();

@@ -10,7 +10,7 @@ namespace sightline::app {
 void add_scenario_options(CLI::App& app, ScenarioOptions& o) {
   std::string builtins;
   for (std::string_view b : kBuiltinScenarios) builtins += std::string(b) + " | ";
-  app.add_option("--scenario", o.scenario, builtins + "PATH.yaml (schema: README, 'Scenario files')")
+  app.add_option("--scenario", o.scenario, builtins + "PATH.yaml (schema: docs/formats.md, 'Scenario files')")
       ->capture_default_str();
   app.add_option("--law", o.law,
                  fmt::format("control law: {} (default: the scenario's sim.law; a built-in scenario "

@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Checks that README.md's "Exit codes" tables say what each executable's --help says.
+"""Checks that docs/cli.md's "Exit codes" tables say what each executable's --help says.
 
-For every executable, the rows `| N | meaning |` under its bold name in README.md's "Exit codes"
-section must equal, in order, the "Exit status:" lines at the end of its --help output.
-Usage: doc_exit_codes.py --bin BUILD/bin README.md      (exit 0: all agree; 1: the differences)
+For every executable, the rows `| N | meaning |` under its bold name **`tool`** in the
+"## Exit codes" section of docs/cli.md (the command-line reference, where the tables moved from
+the README) must equal, in order, the "Exit status:" lines at the end of its --help output.
+Usage: doc_exit_codes.py --bin BUILD/bin docs/cli.md    (exit 0: all agree; 1: the differences)
 """
 import argparse
+import os
 import re
 import subprocess
 import sys
@@ -13,9 +15,10 @@ import sys
 TOOLS = ["sightline-sim", "sightline-echo", "sightline-cmd", "sightline", "sightline-compare", "sightline-sweep"]
 
 
-def readme_tables(path):
+def doc_tables(path):
     text = open(path, encoding="utf-8").read()
-    m = re.search(r"^## Exit codes\n(.*?)^## ", text, re.S | re.M)
+    # The section runs to the next "## " heading or, as the last section of its page, to the end.
+    m = re.search(r"^## Exit codes\n(.*?)(?=^## |\Z)", text, re.S | re.M)
     if not m:
         raise SystemExit(f"{path}: no '## Exit codes' section")
     tables, current = {}, None
@@ -41,9 +44,10 @@ def help_table(binary):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--bin", required=True)
-    ap.add_argument("readme")
+    ap.add_argument("page", help="the Markdown page with the '## Exit codes' section (docs/cli.md)")
     a = ap.parse_args()
-    docs, bad = readme_tables(a.readme), 0
+    docs, bad = doc_tables(a.page), 0
+    name = os.path.basename(a.page)
     for tool in TOOLS:
         got = help_table(f"{a.bin}/{tool}")
         want = docs.get(tool)
@@ -51,10 +55,10 @@ def main():
             print(f"FAIL {tool} --help has no 'Exit status:' table")
             bad += 1
         elif want is None:
-            print(f"FAIL README.md has no exit-code table for {tool}")
+            print(f"FAIL {name} has no exit-code table for {tool}")
             bad += 1
         elif got != want:
-            print(f"FAIL {tool}: --help says {got}\n     README.md says {want}")
+            print(f"FAIL {tool}: --help says {got}\n     {name} says {want}")
             bad += 1
         else:
             print(f"ok   {tool}: exit codes {[c for c, _ in got]}")

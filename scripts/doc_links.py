@@ -32,7 +32,10 @@ PLACEHOLDER = re.compile(r"[<>*{}$]|(^|/)(DIR|NAME|PATH|FILE|ID|N|I|K)(/|$|[-.])
 
 
 def tracked_files(repo):
-    out = subprocess.run(["git", "-C", repo, "ls-files"], capture_output=True, text=True, check=True).stdout
+    # Tracked files and the new ones git does not ignore: a page written but not yet committed (a
+    # new docs/*.md) is checked, and the links to it resolve, before the commit that adds it.
+    out = subprocess.run(["git", "-C", repo, "ls-files", "--cached", "--others", "--exclude-standard"],
+                         capture_output=True, text=True, check=True).stdout
     return set(out.splitlines())
 
 

@@ -34,7 +34,7 @@ plt.rcParams.update({
     "lines.linewidth": 1.6,
 })
 
-# The regular set (README, "Regular set"): the defaults of every built-in scenario.
+# The regular set (docs/laws.md, "Regular set"): the defaults of every built-in scenario.
 MIN_S3 = 0.05
 MIN_RHO = 0.05
 # Paper, Sec. IV (Fig. 1).

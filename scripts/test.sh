@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs every test (README, "Tests"):
+# Sets up, builds and runs every test (docs/testing.md; README, "Tests"):
 #   1. Release: build, then every test;
 #   2. the e2e and docs labels three more times, with one core kept busy by a busy loop this
 #      script starts and stops;

@@ -20,10 +20,10 @@ if(SIGHTLINE_WITH_DDS AND SIGHTLINE_WITH_GUI)
     COMMAND ${PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/doc_sessions.py --bin $<TARGET_FILE_DIR:sightline-sim>
             --repo ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/README.md ${_doc_pages})
   set_tests_properties(docs.sessions PROPERTIES LABELS "docs;dds;e2e" TIMEOUT 600)
-  # The README's exit-code tables are the ones each executable's --help prints.
+  # The exit-code tables of docs/cli.md are the ones each executable's --help prints.
   add_test(NAME docs.exit_codes
     COMMAND ${PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/doc_exit_codes.py --bin $<TARGET_FILE_DIR:sightline-sim>
-            ${PROJECT_SOURCE_DIR}/README.md)
+            ${PROJECT_SOURCE_DIR}/docs/cli.md)
   set_tests_properties(docs.exit_codes PROPERTIES LABELS "docs" TIMEOUT 60)
 endif()
 # The README's dependency table is scripts/packages.txt, package for package.

@@ -14,6 +14,7 @@
 #include "core/vehicle/estimate.hpp"
 #include "core/laws/lee_se3.hpp"
 #include "core/laws/vnhc.hpp"
+#include "core/laws/vnhc_attract.hpp"
 #include "core/run/simulation.hpp"
 #include "core/laws/vnhc_station.hpp"
 
@@ -37,11 +38,10 @@ namespace {
 // --- the tiled path ---------------------------------------------------------------------------
 // A tile is a structure of arrays. Each kernel below is one loop over its lanes whose body is the
 // scalar path's arithmetic for one vehicle: straight-line code that GCC vectorises across
-// vehicles. For vnhc and vnhc-level it is operation for operation and in Eigen's order
-// (Simulation, rk4_step, vnhc_closed_form, vnhc_level_closed_form, evaluate_metrics,
-// Disturbance::at), so each lane rounds exactly as the scalar path does; lee-se3's products are
-// summed in an order of their own (within 1e-14 of lee_se3()). Lanes past a tile's vehicles
-// repeat its last one and are ignored.
+// vehicles. vnhc, vnhc-level and lee-se3 are the scalar path's own functions (core/laws/vnhc.hpp,
+// lee_se3.hpp), called per lane; the rest is operation for operation in Eigen's order
+// (Simulation, rk4_step, evaluate_metrics, Disturbance::at), so each lane rounds exactly as the
+// scalar path does. Lanes past a tile's vehicles repeat its last one and are ignored.
 
 constexpr std::size_t L = kFleetTile;
 using Lane = std::array<double, L>;
@@ -165,191 +165,27 @@ template <bool Level>
   return law::vnhc_wrench<Level>(body(x), R, vp);
 }
 
-// A 3-vector in a loop body: plain doubles, so the loop vectorises across vehicles.
-struct V3 {
-  double x, y, z;
-};
-inline V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline V3 operator-(const V3& a) { return {-a.x, -a.y, -a.z}; }
-inline V3 operator*(double k, const V3& a) { return {k * a.x, k * a.y, k * a.z}; }
-inline V3 operator/(const V3& a, double k) { return {a.x / k, a.y / k, a.z / k}; }
-inline double dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline V3 cross(const V3& a, const V3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline V3 times(const V3& a, const V3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }  // cwiseProduct
+using V3 = law::V3<double>;
 
-// A vector and its first two time derivatives (core/laws/lee_se3.cpp's Jet).
-struct Jet3 {
-  V3 x, d1, d2;
-};
-[[gnu::always_inline]] inline Jet3 normalized(const Jet3& j) {
-  const double n = std::sqrt(dot(j.x, j.x));
-  const V3 u = j.x / n;
-  const double n_dot = dot(u, j.d1);
-  const V3 u_dot = (j.d1 - n_dot * u) / n;
-  const double n_ddot = dot(u_dot, j.d1) + dot(u, j.d2);
-  const V3 u_ddot = (j.d2 - (2.0 * n_dot) * u_dot - n_ddot * u) / n;
-  Jet3 out;  // member by member: GCC keeps scalars of it in registers, not an aggregate copy
-  out.x.x = u.x, out.x.y = u.y, out.x.z = u.z;
-  out.d1.x = u_dot.x, out.d1.y = u_dot.y, out.d1.z = u_dot.z;
-  out.d2.x = u_ddot.x, out.d2.y = u_ddot.y, out.d2.z = u_ddot.z;
-  return out;
-}
-[[gnu::always_inline]] inline Jet3 cross(const Jet3& a, const Jet3& b) {
-  return {cross(a.x, b.x), cross(a.d1, b.x) + cross(a.x, b.d1),
-          cross(a.d2, b.x) + 2.0 * cross(a.d1, b.d1) + cross(a.x, b.d2)};
-}
-
-// lee_se3 (core/laws/lee_se3.cpp) at stage time t, whose reference angle's cos and sin are c, s.
-// Always inlined: the kernels vectorise only a loop with no call in it.
+// lee_se3 (core/laws/lee_se3.hpp) for lane l, whose reference angle's cos and sin are c, s.
 [[gnu::always_inline]] inline Wrench lee(const One& x, const Rot& R, const TileParams& P, std::size_t l, double c, double s) {
-  const double m = P.law_mass[l], g = P.gravity[l];
-  const double kp = P.k_position[l], kv = P.k_velocity[l], ka = P.k_attitude[l], kr = P.k_rate[l];
-  const V3 p{x.px, x.py, x.pz}, v{x.vx, x.vy, x.vz}, w{x.wx, x.wy, x.wz};
-  const V3 e3{0.0, 0.0, 1.0};
-  const V3 b3{R.r02, R.r12, R.r22};
-  // orbit_reference_at
-  const double radius = P.ref_radius[l], rate = P.ref_rate[l];
-  const V3 e{c, s, 0.0}, n{-s, c, 0.0};
-  const V3 centre{P.tx[l], P.ty[l], P.altitude[l]};
-  const V3 rp = centre + radius * e, rv = (radius * rate) * n, ra = (-radius * rate * rate) * e;
-  const V3 rjerk = (-radius * rate * rate * rate) * n, rsnap = (radius * rate * rate * rate * rate) * e;
-
-  const V3 e_x = p - rp, e_v = v - rv;
-  Jet3 A;
-  A.x = ((-kp) * e_x - kv * e_v + g * e3) + ra;
-  Wrench u;
-  u.f = m * dot(A.x, b3);
-  const V3 wxe3 = cross(w, e3);
-  const V3 b3_dot{R.r00 * wxe3.x + R.r01 * wxe3.y + R.r02 * wxe3.z, R.r10 * wxe3.x + R.r11 * wxe3.y + R.r12 * wxe3.z,
-                  R.r20 * wxe3.x + R.r21 * wxe3.y + R.r22 * wxe3.z};
-  const V3 acc = (u.f / m) * b3 - g * e3;
-  A.d1 = ((-kp) * e_v - kv * (acc - ra)) + rjerk;
-  const double f_dot_over_m = dot(A.d1, b3) + dot(A.x, b3_dot);
-  const V3 jerk = f_dot_over_m * b3 + (u.f / m) * b3_dot;
-  A.d2 = ((-kp) * (acc - ra) - kv * (jerk - rjerk)) + rsnap;
-
-  const V3 target{P.tx[l], P.ty[l], P.tz[l]};
-  const Jet3 b3d = normalized(A);
-  const Jet3 los = normalized(Jet3{target - p, -v, -acc});
-  const Jet3 b2d = normalized(cross(b3d, los));
-  const Jet3 b1d = cross(b2d, b3d);
-  // wd = vee(Rd' Rd'), wd' = vee(Rd' (Rd'' - Rd' hat(wd))), Rd = [b1d b2d b3d]
-  const V3 wd{dot(b3d.x, b2d.d1), dot(b1d.x, b3d.d1), dot(b2d.x, b1d.d1)};
-  const V3 m0 = b1d.d2 - (wd.z * b2d.d1 - wd.y * b3d.d1);  // columns of Rd'' - Rd' hat(wd)
-  const V3 m1 = b2d.d2 - (wd.x * b3d.d1 - wd.z * b1d.d1);
-  const V3 m2 = b3d.d2 - (wd.y * b1d.d1 - wd.x * b2d.d1);
-  const V3 wd_dot{dot(b3d.x, m1), dot(b1d.x, m2), dot(b2d.x, m0)};
-  // R'Rd, column by column: (R'Rd)(i, j) = b_i . bd_j
-  const V3 r0{R.r00, R.r10, R.r20}, r1{R.r01, R.r11, R.r21}, r2{R.r02, R.r12, R.r22};
-  const V3 q1 = wd.x * b1d.x + wd.y * b2d.x + wd.z * b3d.x;  // Rd wd, then R' of it
-  const V3 q2 = wd_dot.x * b1d.x + wd_dot.y * b2d.x + wd_dot.z * b3d.x;
-  const V3 e_R = 0.5 * V3{dot(r1, b3d.x) - dot(r2, b2d.x), dot(r2, b1d.x) - dot(r0, b3d.x),
-                          dot(r0, b2d.x) - dot(r1, b1d.x)};
-  const V3 RtRd_wd{dot(r0, q1), dot(r1, q1), dot(r2, q1)};
-  const V3 e_w = w - RtRd_wd;
-  const V3 feedforward = cross(w, RtRd_wd) - V3{dot(r0, q2), dot(r1, q2), dot(r2, q2)};
-  const V3 J{P.law_j1[l], P.law_j2[l], P.law_j3[l]};
-  const V3 tau = times(J, (-ka) * e_R - kr * e_w - feedforward) + cross(w, times(J, w));
-  u.t1 = tau.x, u.t2 = tau.y, u.t3 = tau.z;
-  return u;
+  const law::LeeParams<double> lp{P.law_mass[l],  P.gravity[l],    P.law_j1[l],     P.law_j2[l],     P.law_j3[l],
+                                  P.tx[l],        P.ty[l],         P.tz[l],         P.altitude[l],   P.k_position[l],
+                                  P.k_velocity[l], P.k_attitude[l], P.k_rate[l],    P.ref_radius[l], P.ref_rate[l]};
+  return law::lee_wrench(body(x), R, lp, c, s);
 }
 
-// A value and its derivative along the drift (the vector field with zero inputs): forward-mode
-// differentiation with one tangent, in plain doubles so a loop of them vectorises.
-struct Dual {
-  double v, d;
-};
-inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
-inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
-inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
-inline Dual operator*(double k, Dual a) { return {k * a.v, k * a.d}; }
-inline Dual inverse(Dual a) {
-  const double i = 1.0 / a.v;
-  return {i, -a.d * i * i};
-}
-inline Dual sqrt(Dual a) {
-  const double r = std::sqrt(a.v);
-  return {r, a.d / (2.0 * r)};
-}
-inline Dual dot3(Dual a0, Dual a1, Dual a2, Dual b0, Dual b1, Dual b2) { return a0 * b0 + a1 * b1 + a2 * b2; }
-
-// vnhc_attract (AttractivePointingTask with the generic solver), solved in closed form. Its
-// residuals mu = y' + lambda y are linear in v and Omega, so A's columns are their gradients
-// along the input directions (b3/m for thrust, e_i/J_i for tau_i); in natural units (f/m,
-// tau_i/J_i), with c_i = b_i . p_hat and s_i = e3 . b_i, rows (z, yaw, pitch, roll):
-//   S = [[s3, 0, 0, 0], [-c2 c3/rho, c3, 0, -c1], [-(1 - c3^2)/rho, c2, -c1, 0], [0, s3, 0, -s1]]
-// G = mu' along the drift comes from forward-mode differentiation of mu. S z = -G - k mu is
-// solved by substitution (z0 from row z; z1, z3 from rows yaw and roll; z2 from pitch), and the
-// solver's own regularity test (cond_1(S) finite and at most 1/epsilon, else NaN inputs) is kept.
-//
-// vnhc-station adds (Station) the estimated force per unit mass a_est to the drift's v', and
-// subtracts its roll command's terms from the roll residual (d_mu) and its rate (d_rate).
-struct StationTerms {
-  double ax, ay, az, d_mu, d_rate;
-};
+// vnhc-attract (core/laws/vnhc_attract.hpp) for lane l; with Station, vnhc-station's inner loop.
+using StationTerms = law::StationTerms<double>;
 template <bool Station>
 [[gnu::always_inline]] inline Wrench attract_law(const One& x, const Rot& R, const TileParams& P, std::size_t l,
                                                  const StationTerms& st) {
-  const double m = P.law_mass[l], g = P.gravity[l];
-  const double J1 = P.law_j1[l], J2 = P.law_j2[l], J3 = P.law_j3[l];
-  const double w1 = x.wx, w2 = x.wy, w3 = x.wz;
-  // The state with its drift: p' = v, v' = -g e3, R' = R hat(Omega), J Omega' = -Omega x J Omega.
-  const Dual px{x.px, x.vx}, py{x.py, x.vy}, pz{x.pz, x.vz};
-  const Dual vx{x.vx, Station ? 0.0 + st.ax : 0.0}, vy{x.vy, Station ? 0.0 + st.ay : 0.0};
-  const Dual vz{x.vz, Station ? -g + st.az : -g};
-  // Columns b_i of R and b_i' = R (Omega x e_i): b1' = w3 b2 - w2 b3, b2' = w1 b3 - w3 b1, b3' = w2 b1 - w1 b2.
-  const Dual b1x{R.r00, w3 * R.r01 - w2 * R.r02}, b1y{R.r10, w3 * R.r11 - w2 * R.r12}, b1z{R.r20, w3 * R.r21 - w2 * R.r22};
-  const Dual b2x{R.r01, w1 * R.r02 - w3 * R.r00}, b2y{R.r11, w1 * R.r12 - w3 * R.r10}, b2z{R.r21, w1 * R.r22 - w3 * R.r20};
-  const Dual b3x{R.r02, w2 * R.r00 - w1 * R.r01}, b3y{R.r12, w2 * R.r10 - w1 * R.r11}, b3z{R.r22, w2 * R.r20 - w1 * R.r21};
-  const Dual o1{w1, -(w2 * (J3 * w3) - w3 * (J2 * w2)) / J1};
-  const Dual o2{w2, -(w3 * (J1 * w1) - w1 * (J3 * w3)) / J2};
-  const Dual o3{w3, -(w1 * (J2 * w2) - w2 * (J1 * w1)) / J3};
-
-  const Dual dx = px - Dual{P.tx[l], 0.0}, dy = py - Dual{P.ty[l], 0.0}, dz = pz - Dual{P.tz[l], 0.0};
-  const Dual inv_rho = inverse(sqrt(dot3(dx, dy, dz, dx, dy, dz)));
-  const Dual hx = dx * inv_rho, hy = dy * inv_rho, hz = dz * inv_rho;  // p_hat
-  const Dual hv = dot3(hx, hy, hz, vx, vy, vz);
-  const Dual hdx = (vx - hx * hv) * inv_rho, hdy = (vy - hy * hv) * inv_rho, hdz = (vz - hz * hv) * inv_rho;
-  const Dual c1 = dot3(b1x, b1y, b1z, hx, hy, hz), c2 = dot3(b2x, b2y, b2z, hx, hy, hz);
-  const Dual c3 = dot3(b3x, b3y, b3z, hx, hy, hz);
-  const Dual mu_z = vz + P.lambda_z[l] * (pz - Dual{P.altitude[l], 0.0});
-  const Dual mu_yaw = (o1 * c3 - o3 * c1) + dot3(b2x, b2y, b2z, hdx, hdy, hdz) + P.lambda_yaw[l] * c2;
-  const Dual mu_pitch = (o1 * c2 - o2 * c1) - dot3(b3x, b3y, b3z, hdx, hdy, hdz) - P.lambda_pitch[l] * c3;
-  Dual mu_roll = (o1 * b3z - o3 * b1z) + P.lambda_roll[l] * b2z;
-  if constexpr (Station) mu_roll = {mu_roll.v - st.d_mu, mu_roll.d - st.d_rate};
-
-  // S in natural units and its inverse by the same substitution, for cond_1(S).
-  const double C1 = c1.v, C2 = c2.v, C3 = c3.v, s1 = R.r20, s3 = R.r22, ir = inv_rho.v;
-  const double alpha = C2 * C3 * ir, beta = (1.0 - C3 * C3) * ir;  // -S(1,0), -S(2,0)
-  const double i3 = 1.0 / s3, iD = 1.0 / (C1 * s3 - C3 * s1), i1 = 1.0 / C1;
-  // max(a, b) in arithmetic: a select feeding a product stops GCC 12 vectorising the loop. It
-  // rounds, but only decides cond against 1/epsilon; NaN and inf propagate to an unsolvable S.
-  const auto max2 = [](double a, double b) { return 0.5 * ((a + b) + std::abs(a - b)); };
-  const auto max4 = [&](double a, double b, double c, double d) { return max2(max2(a, b), max2(c, d)); };
-  const double norm_s = max4(std::abs(s3) + std::abs(alpha) + std::abs(beta), std::abs(C3) + std::abs(C2) + std::abs(s3),
-                             std::abs(C1), std::abs(C1) + std::abs(s1));
-  // Columns of S^-1: S^-1 e_j.
-  const double e0z1 = -s1 * alpha * i3 * iD, e0z3 = -s3 * alpha * i3 * iD, e0z2 = (C2 * e0z1 - beta * i3) * i1;
-  const double e1z1 = -s1 * iD, e1z3 = -s3 * iD, e1z2 = C2 * e1z1 * i1;
-  const double e3z1 = C1 * iD, e3z3 = C3 * iD, e3z2 = C2 * e3z1 * i1;
-  const double norm_inv = max4(std::abs(i3) + std::abs(e0z1) + std::abs(e0z2) + std::abs(e0z3),
-                               std::abs(e1z1) + std::abs(e1z2) + std::abs(e1z3), std::abs(i1),
-                               std::abs(e3z1) + std::abs(e3z2) + std::abs(e3z3));
-  // 0 if cond <= 1/epsilon, else NaN (cond NaN or inf too): added to each input, as a branch-free
-  // form of the solver's NaN inputs on an unsolvable S.
-  const double unsolvable = 0.0 * std::sqrt(1.0 / DBL_EPSILON - norm_s * norm_inv);
-
-  // S z = r, r = -G - k mu
-  const double r0 = -mu_z.d - P.k_z[l] * mu_z.v, r1 = -mu_yaw.d - P.k_yaw[l] * mu_yaw.v;
-  const double r2 = -mu_pitch.d - P.k_pitch[l] * mu_pitch.v, r3 = -mu_roll.d - P.k_roll[l] * mu_roll.v;
-  const double z0 = r0 * i3;
-  const double a = r1 + alpha * z0, c = r2 + beta * z0;
-  const double z1 = (C1 * r3 - s1 * a) * iD, z3 = (C3 * r3 - s3 * a) * iD;
-  const double z2 = (C2 * z1 - c) * i1;
-  return {m * z0 + unsolvable, J1 * z1 + unsolvable, J2 * z2 + unsolvable, J3 * z3 + unsolvable};
+  const law::AttractParams<double> ap{P.law_mass[l],   P.gravity[l],    P.law_j1[l],      P.law_j2[l],
+                                      P.law_j3[l],     P.tx[l],         P.ty[l],          P.tz[l],
+                                      P.altitude[l],   P.k_z[l],        P.k_yaw[l],       P.k_pitch[l],
+                                      P.k_roll[l],     P.lambda_z[l],   P.lambda_yaw[l],  P.lambda_pitch[l],
+                                      P.lambda_roll[l]};
+  return law::attract_wrench<Station>(body(x), R, ap, st);
 }
 
 [[gnu::always_inline]] inline Wrench attract(const One& x, const Rot& R, const TileParams& P, std::size_t l) {

@@ -27,6 +27,30 @@ struct Wrench {  // thrust along b3 and body torques
   S f, t1, t2, t3;
 };
 
+// A 3-vector (products and sums written out, so a loop of them vectorises across vehicles).
+template <class S>
+struct V3 {
+  S x, y, z;
+};
+template <class S>
+inline V3<S> operator+(const V3<S>& a, const V3<S>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class S>
+inline V3<S> operator-(const V3<S>& a, const V3<S>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class S>
+inline V3<S> operator-(const V3<S>& a) { return {-a.x, -a.y, -a.z}; }
+template <class S>
+inline V3<S> operator*(S k, const V3<S>& a) { return {k * a.x, k * a.y, k * a.z}; }
+template <class S>
+inline V3<S> operator/(const V3<S>& a, S k) { return {a.x / k, a.y / k, a.z / k}; }
+template <class S>
+inline S dot(const V3<S>& a, const V3<S>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class S>
+inline V3<S> cross(const V3<S>& a, const V3<S>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class S>
+inline V3<S> times(const V3<S>& a, const V3<S>& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }  // cwiseProduct
+
 // From and to the scalar path's Eigen types.
 inline Body<double> body_of(const KinematicState<double>& x) {
   return {x.p.x(), x.p.y(), x.p.z(), x.v.x(), x.v.y(), x.v.z(), x.omega.x(), x.omega.y(), x.omega.z()};
@@ -34,6 +58,7 @@ inline Body<double> body_of(const KinematicState<double>& x) {
 inline Rot<double> rot_of(const Mat3& R) {
   return {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
 }
+inline Vec3 vec_of(const V3<double>& a) { return {a.x, a.y, a.z}; }
 inline Inputs inputs_of(const Wrench<double>& u) { return {u.f, Vec3(u.t1, u.t2, u.t3)}; }
 
 }  // namespace sightline::law

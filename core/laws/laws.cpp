@@ -4,6 +4,7 @@
 #include "core/laws/pointing_task.hpp"
 #include "core/laws/vc_solver.hpp"
 #include "core/laws/vnhc.hpp"
+#include "core/laws/vnhc_attract.hpp"
 #include "core/laws/vnhc_station.hpp"
 
 #include <algorithm>
@@ -36,6 +37,12 @@ Inputs vnhc_level_generic(const KinematicState<double>& x, const LawContext& c, 
                                           Eigen::Vector4d(g.k_z, g.k_yaw, g.k_pitch, g.k_roll));
   if (cond) *cond = s.cond;
   return s.u;
+}
+
+Inputs vnhc_attract_closed_form(const KinematicState<double>& x, const LawContext& c) {
+  return law::inputs_of(law::attract_wrench<false>(law::body_of(x), law::rot_of(x.R),
+                                                   law::attract_params(c.vehicle, c.task, c.gains),
+                                                   law::StationTerms<double>{}));
 }
 
 Inputs vnhc_attract(const KinematicState<double>& x, const LawContext& c, double* cond) {
@@ -105,7 +112,7 @@ constexpr LawSpec kLawSpecs[] = {
      true, kLevelGains, level_gains, 0, solver_row<vnhc_level_generic>, nullptr, nullptr, nullptr},
     {LawKind::VnhcAttract, "vnhc-attract",
      "errors converge (configuration level), roll held level through tau1; horizontal motion free",
-     true, kAttractGains, attract_gains, 0, solver_row<vnhc_attract>, nullptr, nullptr, nullptr},
+     true, kAttractGains, attract_gains, 0, closed_form_row<vnhc_attract_closed_form>, nullptr, nullptr, nullptr},
     {LawKind::LeeSe3, "lee-se3",
      "tracks the orbit as a position reference (position regulated); b1 on the line of sight only on "
      "the orbit",

@@ -98,6 +98,9 @@ Inputs vnhc_generic(const KinematicState<double>& x, const LawContext& c, double
 // vnhc-level: the paper's (f, tau2, tau3) plus tau1 from the roll residual, in closed form.
 Inputs vnhc_level_closed_form(const KinematicState<double>& x, const LawContext& c);
 Inputs vnhc_level_generic(const KinematicState<double>& x, const LawContext& c, double* cond = nullptr);
+// vnhc-attract: the flown law in closed form (core/laws/vnhc_attract.hpp), and the same task
+// through the generic solver, its independent check.
+Inputs vnhc_attract_closed_form(const KinematicState<double>& x, const LawContext& c);
 Inputs vnhc_attract(const KinematicState<double>& x, const LawContext& c, double* cond = nullptr);
 
 // t is the time since the last reset (lee-se3's reference depends on it). z is the law's state

@@ -187,8 +187,8 @@ Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
       ++tally.ill_conditioned;
     }
     EXPECT_LE(distance, tol);
-    if (runs[i].sim.law == LawKind::Vnhc || runs[i].sim.law == LawKind::VnhcLevel) {
-      EXPECT_EQ(distance, 0.0) << "vnhc and vnhc-level round as the scalar path does";
+    if (runs[i].sim.law != LawKind::VnhcStation) {
+      EXPECT_EQ(distance, 0.0) << "a law written once rounds in a tile as in the scalar path";
     }
     // The exit's description names the monitors with the figures of the exit's sample, to 6 digits:
     // those may differ in the last digit where round-off was let grow.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "tests/core/test_support.hpp"
@@ -60,6 +61,41 @@ TEST(LevelLaw, ClosedFormEqualsTheGenericSolver) {
 
 // Under each VNHC law, d/dt mu = -k mu along the closed loop, checked by a central difference
 // of the residuals (not by the solver's own G + A u).
+// vnhc-attract flies its closed form (core/laws/vnhc_attract.hpp); the Sec. II.C solver on
+// AttractivePointingTask is its independent check: random regular states, a real vehicle's
+// inertia, random gains, both near the orbit and anywhere in the regular set.
+TEST(AttractLaw, ClosedFormEqualsTheGenericSolver) {
+  std::mt19937 rng(11);
+  std::mt19937_64 rng64(12);
+  std::uniform_real_distribution<double> gain(0.0, 20.0);
+  const VehicleParams crazyflie_like{0.027, 9.81, Vec3(1.4e-5, 1.4e-5, 2.2e-5)};
+  const Task far_target{Vec3(0.3, -0.2, 0.1), 1.0};
+  double worst = 0;
+  int solved = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const bool near = i % 2 == 0;
+    const KinematicState<double> x = near ? near_orbit(rng, 0.3) : to_kinematic(test::random_regular_state(rng64, far_target));
+    Gains g;
+    g.k_z = gain(rng), g.k_yaw = gain(rng), g.k_pitch = gain(rng), g.k_roll = gain(rng);
+    g.lambda_z = gain(rng), g.lambda_yaw = gain(rng), g.lambda_pitch = gain(rng), g.lambda_roll = gain(rng);
+    const LawContext c{i % 4 < 2 ? Scenario{}.vehicle : crazyflie_like, near ? Task{} : far_target, g};
+    const Inputs a = vnhc_attract_closed_form(x, c), b = vnhc_attract(x, c);
+    ASSERT_EQ(std::isfinite(a.f), std::isfinite(b.f)) << "the closed form and the solver disagree on solvability";
+    if (!std::isfinite(b.f)) continue;
+    ++solved;
+    // In natural units (f/m, tau/J): the inputs of a 27 g vehicle are 1e-5 of the paper's.
+    const Vec3 J = c.vehicle.inertia;
+    const double fa = a.f / c.vehicle.mass, fb = b.f / c.vehicle.mass;
+    const Vec3 ta = a.tau.cwiseQuotient(J), tb = b.tau.cwiseQuotient(J);
+    const double scale = 1.0 + std::abs(fa) + ta.norm();
+    worst = std::max({worst, std::abs(fa - fb) / scale, (ta - tb).norm() / scale});
+  }
+  EXPECT_GT(solved, 1900);
+  EXPECT_LT(worst, 1e-12);
+  std::printf("vnhc-attract, closed form against the solver: largest relative difference %.3g over %d states\n", worst,
+              solved);
+}
+
 TEST(LevelAndAttractLaws, ResidualsDecayAtTheirGains) {
   std::mt19937 rng(11);
   const VehicleParams vp;

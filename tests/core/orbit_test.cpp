@@ -70,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(BothLaws, OrbitRun, ::testing::Values(LawKind::Vnhc, La
 // The law makes the task manifold invariant; the motion *on* it (horizontal position, roll
 // about b1) is left to itself, and the orbit is an unstable relative equilibrium of those
 // zero dynamics. Integration error seeds the unstable mode: it grows ~20x every 2 s while
-// the pointing stays exact. This pins the finding down (see README, "What the law does not do").
+// the pointing stays exact. This pins the finding down (see docs/laws.md, "What the law does not do").
 TEST(Orbit, ZeroDynamicsAreUnstableWhileThePointingStaysExact) {
   Scenario s = builtin_scenario("orbit");
   s.sim.duration = 12.0;

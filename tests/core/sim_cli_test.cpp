@@ -373,7 +373,8 @@ TEST(CompareCli, TheRobustnessBlockFliesEachLawOnALessIdealVehicle) {
 }  // namespace
 
 // Bug: `sightline-sim --csv - | head -1` died of SIGPIPE (shell status 141, no message); the
-// README promises exit 1 for a closed pipe, with the reason.
+// README (its first session) and docs/cli.md, "Exit codes", promise exit 1 for a closed pipe,
+// with the reason.
 TEST(SimCli, AClosedPipeExitsOneWithTheReason) {
   const fs::path err = temp_dir() / "pipe_stderr", rc = temp_dir() / "pipe_rc";
   const std::string cmd = std::string("bash -c '") + SIGHTLINE_SIM_BIN + " --duration 5 -q --csv - 2>" + err.string() +

@@ -263,7 +263,7 @@ TEST(Sweep, ARowHoldsTheComparisonsFiguresAndNoNaN) {
   EXPECT_EQ(std::strtod(g[4].c_str(), nullptr), same.max_e_pt);
   EXPECT_EQ(std::strtod(g[7].c_str(), nullptr), same.rms_e_z);
   EXPECT_EQ(std::strtod(g[8].c_str(), nullptr), same.settle_time);
-  EXPECT_NEAR(same.settle_time, 3.35, 0.01) << "the README's comparison: vnhc-attract to 1e-6 in 3.35 s";
+  EXPECT_NEAR(same.settle_time, 3.35, 0.01) << "docs/cli.md's comparison: vnhc-attract to 1e-6 in 3.35 s";
   for (const auto& row : {f, g})
     for (const std::string& x : row) {
       EXPECT_EQ(x.find("nan"), std::string::npos);
