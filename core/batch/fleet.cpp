@@ -193,11 +193,8 @@ template <bool Station>
 }
 
 // --- vnhc-station (core/laws/vnhc_station.cpp) over a tile ---
-const double kTanRollLimit = std::tan(kRollLimit), kSinRollLimit = std::sin(kRollLimit);
 // Its 16 states for one vehicle: the observer's v_hat and w0..w3, the radius integral xi.
-struct Z {
-  double vhx, vhy, vhz, w0x, w0y, w0z, w1x, w1y, w1z, w2x, w2y, w2z, w3x, w3y, w3z, xi;
-};
+using Z = law::StationZ<double>;
 
 [[gnu::always_inline]] inline Z lane_z(const TileLawState& z, std::size_t l) { return {z.vhx[l], z.vhy[l], z.vhz[l], z.w0x[l], z.w0y[l], z.w0z[l], z.w1x[l], z.w1y[l], z.w1z[l], z.w2x[l], z.w2y[l], z.w2z[l], z.w3x[l], z.w3y[l], z.w3z[l], z.xi[l]}; }
 [[gnu::always_inline]] inline Z advanced_z(const TileLawState& z, const TileLawState& k, double h, std::size_t l) {
@@ -222,134 +219,25 @@ struct Z {
   z.xi[l] = v.xi;
 }
 
-// A value and its first two time derivatives (the station's AD2), in plain doubles.
-struct Jet2 {
-  double v, d, dd;
-};
-inline Jet2 operator+(Jet2 a, Jet2 b) { return {a.v + b.v, a.d + b.d, a.dd + b.dd}; }
-inline Jet2 operator-(Jet2 a, Jet2 b) { return {a.v - b.v, a.d - b.d, a.dd - b.dd}; }
-inline Jet2 operator+(double k, Jet2 a) { return {k + a.v, a.d, a.dd}; }
-inline Jet2 operator-(Jet2 a, double k) { return {a.v - k, a.d, a.dd}; }
-inline Jet2 operator*(double k, Jet2 a) { return {k * a.v, k * a.d, k * a.dd}; }
-inline Jet2 operator*(Jet2 a, Jet2 b) {
-  return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2.0 * (a.d * b.d) + a.v * b.dd};
+// vnhc-station (core/laws/vnhc_station.hpp) for lane l: its constants, its inputs, its state's rate.
+[[gnu::always_inline]] inline law::StationParams<double> station_params(const TileParams& P, std::size_t l) {
+  const law::AttractParams<double> ap{P.law_mass[l],   P.gravity[l],    P.law_j1[l],      P.law_j2[l],
+                                      P.law_j3[l],     P.tx[l],         P.ty[l],          P.tz[l],
+                                      P.altitude[l],   P.k_z[l],        P.k_yaw[l],       P.k_pitch[l],
+                                      P.k_roll[l],     P.lambda_z[l],   P.lambda_yaw[l],  P.lambda_pitch[l],
+                                      P.lambda_roll[l]};
+  return {ap,          P.observer[0][l], P.observer[1][l], P.observer[2][l], P.observer[3][l],
+          P.observer[4][l], P.kp_z[l],   P.kd_z[l],        P.k_radius1[l],   P.k_radius0[l],
+          P.k_radius_i[l],  P.k_momentum[l], P.ref_radius[l], P.direction[l]};
 }
-inline Jet2 inverse(Jet2 a) {
-  const double i = 1.0 / a.v, d = -a.d * i * i;
-  return {i, d, -(a.dd * i + 2.0 * a.d * d) * i};  // (1/a)'' from a (1/a) = 1
-}
-inline Jet2 operator/(Jet2 a, Jet2 b) { return a * inverse(b); }
-inline Jet2 sqrt(Jet2 a) {
-  const double r = std::sqrt(a.v), d = a.d / (2.0 * r);
-  return {r, d, (a.dd - 2.0 * d * d) / (2.0 * r)};
-}
-inline Jet2 pick(bool take, Jet2 a, Jet2 b) { return {take ? a.v : b.v, take ? a.d : b.d, take ? a.dd : b.dd}; }
-
-inline double clip(double v, double bound) {  // cwiseMax(-bound).cwiseMin(bound)
-  const double lo = v < -bound ? -bound : v;
-  return bound < lo ? bound : lo;
-}
-
-// station_roll_command's sigma_c and its two derivatives, then vnhc_station's solve: the inputs.
 [[gnu::always_inline]] inline Wrench station(const One& x, const Rot& R, const TileParams& P, const Z& z, std::size_t l) {
-  const double m = P.law_mass[l], g = P.gravity[l];
-  const double l0 = P.observer[0][l], l1 = P.observer[1][l], l2 = P.observer[2][l], l3 = P.observer[3][l];
-  // force_jet: the estimate and its derivatives along the observer's flow, clipped.
-  const double ex = m * (x.vx - z.vhx), ey = m * (x.vy - z.vhy), ez = m * (x.vz - z.vhz);
-  const double c2 = l2 - l1 * l0, c3 = l3 - l2 * l0 + l1 * l0 * l0;
-  const double j0x = clip(z.w0x, kForceBound[0]), j0y = clip(z.w0y, kForceBound[0]), j0z = clip(z.w0z, kForceBound[0]);
-  const double j1x = clip(z.w1x + l1 * ex, kForceBound[1]), j1y = clip(z.w1y + l1 * ey, kForceBound[1]);
-  const double j1z = clip(z.w1z + l1 * ez, kForceBound[1]);
-  const double j2x = clip(z.w2x + c2 * ex, kForceBound[2]), j2y = clip(z.w2y + c2 * ey, kForceBound[2]);
-  const double j2z = clip(z.w2z + c2 * ez, kForceBound[2]);
-  const double j3x = clip(z.w3x + c3 * ex, kForceBound[3]), j3y = clip(z.w3y + c3 * ey, kForceBound[3]);
-  const double j3z = clip(z.w3z + c3 * ez, kForceBound[3]);
-
-  // roll_command_jet: the estimated flow (thrust from the altitude row, the estimate as the force).
-  const double kp = P.kp_z[l], kd = P.kd_z[l], z0 = P.altitude[l];
-  const double b3x = R.r02, b3y = R.r12, b3z = R.r22;
-  const double b3dx = (R.r00 * x.wy + R.r01 * -x.wx) + R.r02 * 0.0;  // R (Omega x e3)
-  const double b3dy = (R.r10 * x.wy + R.r11 * -x.wx) + R.r12 * 0.0;
-  const double b3dz = R.r20 * x.wy + (R.r21 * -x.wx + R.r22 * 0.0);
-  const double nu_z = -kd * x.vz - kp * (x.pz - z0);
-  const double nu_z_dot = -kd * nu_z - kp * x.vz;
-  const double f = (m * (g + nu_z) - j0z) / b3z;
-  const double f_dot = (m * nu_z_dot - j1z - f * b3dz) / b3z;
-  const double ax = (f * b3x + j0x) / m, ay = (f * b3y + j0y) / m, az = (f * b3z + j0z) / m - g;
-  const double adx = (f_dot * b3x + f * b3dx + j1x) / m, ady = (f_dot * b3y + f * b3dy + j1y) / m;
-  const double adz = (f_dot * b3z + f * b3dz + j1z) / m;
-  const double hx = x.px - P.tx[l], hy = x.py - P.ty[l];
-  const double r_now = std::sqrt(hx * hx + hy * hy);
-  const double r_dot_now = (hx * x.vx + hy * x.vy) / r_now;
-  const double r0 = P.ref_radius[l];
-  const Jet2 p0{x.px, x.vx, ax}, p1{x.py, x.vy, ay}, p2{x.pz, x.vz, az};
-  const Jet2 v0{x.vx, ax, adx}, v1{x.vy, ay, ady}, v2{x.vz, az, adz};
-  const Jet2 w0{j0x, j1x, j2x}, w1{j0y, j1y, j2y}, w2{j0z, j1z, j2z};
-  const Jet2 wd0{j1x, j2x, j3x}, wd1{j1y, j2y, j3y}, wd2{j1z, j2z, j3z};
-  const Jet2 xi{z.xi, r_now - r0, r_dot_now};
-
-  // roll_command over the jets.
-  const Jet2 dx = p0 - P.tx[l], dy = p1 - P.ty[l], zr = p2 - P.tz[l];
-  const Jet2 r2 = dx * dx + dy * dy;
-  const Jet2 r = sqrt(r2), r3 = r2 * r;
-  const Jet2 inv_r = inverse(r);
-  const Jet2 rx = dx * inv_r, ry = dy * inv_r;
-  const Jet2 r_dot = rx * v0 + ry * v1;
-  const Jet2 v_theta = rx * v1 - ry * v0;
-  const Jet2 L = r * v_theta;
-  const Jet2 nz = (-kd) * v2 - kp * (p2 - z0);
-  const Jet2 nz_dot = (-kd) * nz - kp * v2;
-  const double inv_m = 1.0 / m;
-  const Jet2 g_eff = (g + nz) - inv_m * w2;
-  const Jet2 g_eff_dot = nz_dot - inv_m * wd2;
-  const Jet2 w_r = w0 * rx + w1 * ry, w_theta = w1 * rx - w0 * ry;
-  const Jet2 w_r_dot = wd0 * rx + wd1 * ry + w_theta * v_theta * inv_r;
-  const Jet2 r_ddot = (v_theta * v_theta - g_eff * zr) * inv_r + inv_m * w_r;
-  const double k1 = P.k_radius1[l], k0 = P.k_radius0[l], ki = P.k_radius_i[l];
-  const Jet2 r_ddot_cmd = (-k1) * r_dot - k0 * (r - r0) - ki * xi;
-  const Jet2 r_ddot_cmd_dot = (-k1) * r_ddot - k0 * r_dot - ki * (r - r0);
-  const Jet2 excess = r_ddot_cmd - inv_m * w_r;
-  Jet2 q = r3 * excess + r2 * zr * g_eff;
-  Jet2 q_dot = r2 * ((3.0 * r_dot) * excess + zr * g_eff_dot + v2 * g_eff) + r3 * (r_ddot_cmd_dot - inv_m * w_r_dot) +
-               (2.0 * r) * r_dot * zr * g_eff;
-  const bool floor = q.v < kMinMomentumSquared;
-  q = pick(floor, Jet2{kMinMomentumSquared, 0.0, 0.0}, q);
-  q_dot = pick(floor, Jet2{0.0, 0.0, 0.0}, q_dot);
-  const Jet2 sqrt_q = sqrt(q);
-  const double dir = P.direction[l];
-  const Jet2 L_d = dir * sqrt_q;
-  const Jet2 L_d_dot = (0.5 * dir) * q_dot / sqrt_q;
-  const Jet2 u_roll = (L_d_dot - P.k_momentum[l] * (L - L_d)) * inv_r - inv_m * w_theta;
-  const Jet2 cos_el = r / sqrt(r2 + zr * zr);
-  const Jet2 tan_phi = u_roll * cos_el / g_eff;
-  const bool saturated = std::abs(tan_phi.v) > kTanRollLimit;
-  const double edge = tan_phi.v < 0 ? -kSinRollLimit : kSinRollLimit;
-  const Jet2 sigma = pick(saturated, edge * cos_el, tan_phi * cos_el / sqrt(1.0 + tan_phi * tan_phi));
-
-  const double lr = P.lambda_roll[l];
-  const StationTerms st{j0x / m, j0y / m, j0z / m, sigma.d + lr * sigma.v, sigma.dd + lr * sigma.d};
-  return attract_law<true>(x, R, P, l, st);
+  const law::Body<double> b = body(x);
+  const law::StationParams<double> sp = station_params(P, l);
+  return law::station_wrench(b, R, sp, law::station_roll(b, R, sp, z));
 }
-
-// station_state_rate: the observer and the radius integral along the command u.
 [[gnu::always_inline]] inline Z station_rate(const One& x, const Rot& R, const Wrench& u, const TileParams& P,
                                              const Z& z, std::size_t l) {
-  const double m = P.law_mass[l], g = P.gravity[l];
-  const double l0 = P.observer[0][l], l1 = P.observer[1][l], l2 = P.observer[2][l], l3 = P.observer[3][l];
-  const double l4 = P.observer[4][l];
-  const double dvx = x.vx - z.vhx, dvy = x.vy - z.vhy, dvz = x.vz - z.vhz;
-  const double ex = m * dvx, ey = m * dvy, ez = m * dvz;
-  const double hx = x.px - P.tx[l], hy = x.py - P.ty[l];
-  Z d;
-  d.vhx = ((u.f * R.r02 + z.w0x) / m - 0.0) + l0 * dvx;
-  d.vhy = ((u.f * R.r12 + z.w0y) / m - 0.0) + l0 * dvy;
-  d.vhz = ((u.f * R.r22 + z.w0z) / m - g) + l0 * dvz;
-  d.w0x = z.w1x + l1 * ex, d.w0y = z.w1y + l1 * ey, d.w0z = z.w1z + l1 * ez;
-  d.w1x = z.w2x + l2 * ex, d.w1y = z.w2y + l2 * ey, d.w1z = z.w2z + l2 * ez;
-  d.w2x = z.w3x + l3 * ex, d.w2y = z.w3y + l3 * ey, d.w2z = z.w3z + l3 * ez;
-  d.w3x = l4 * ex, d.w3y = l4 * ey, d.w3z = l4 * ez;
-  d.xi = std::sqrt(hx * hx + hy * hy) - P.ref_radius[l];
-  return d;
+  return law::station_rate(body(x), R, u, station_params(P, l), z);
 }
 
 template <TileLaw Law>
@@ -809,14 +697,11 @@ void set_params(TileParams& P, std::size_t l, const Scenario& s) {
   P.k_z[l] = s.gains.k_z, P.k_yaw[l] = s.gains.k_yaw, P.k_pitch[l] = s.gains.k_pitch;
   P.k_roll[l] = s.gains.k_roll, P.lambda_roll[l] = s.gains.lambda_roll;
   P.lambda_z[l] = s.gains.lambda_z, P.lambda_yaw[l] = s.gains.lambda_yaw, P.lambda_pitch[l] = s.gains.lambda_pitch;
-  // vnhc-station's ObserverGains and RadiusLoop, computed as they compute them.
-  const double binom[5] = {5, 10, 10, 5, 1};
-  double power = 1;
-  for (int k = 0; k < 5; ++k) P.observer[std::size_t(k)][l] = binom[k] * (power *= s.gains.observer_bandwidth);
-  const double w = s.gains.radius_bandwidth;
-  P.kp_z[l] = s.gains.k_z * s.gains.lambda_z, P.kd_z[l] = s.gains.k_z + s.gains.lambda_z;
-  P.k_radius1[l] = 3 * w, P.k_radius0[l] = 3 * w * w, P.k_radius_i[l] = w * w * w;
-  P.k_momentum[l] = s.gains.momentum_rate;
+  const law::StationConstants sc = law::station_constants(s.gains);  // vnhc-station's
+  for (std::size_t k = 0; k < 5; ++k) P.observer[k][l] = sc.l[k];
+  P.kp_z[l] = sc.kp_z, P.kd_z[l] = sc.kd_z;
+  P.k_radius1[l] = sc.k1, P.k_radius0[l] = sc.k0, P.k_radius_i[l] = sc.ki;
+  P.k_momentum[l] = sc.k_momentum;
   P.k_position[l] = s.gains.k_position, P.k_velocity[l] = s.gains.k_velocity;
   P.k_attitude[l] = s.gains.k_attitude, P.k_rate[l] = s.gains.k_rate;
   const OrbitReference ref = orbit_reference_through(initial_state(s), s.task);  // as Simulation::reset

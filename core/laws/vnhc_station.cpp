@@ -6,8 +6,6 @@
 #include <fmt/format.h>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "core/laws/pointing_task.hpp"
-#include "core/laws/vc_solver.hpp"
 
 namespace sightline {
 namespace {
@@ -25,16 +23,6 @@ double value_of(double s) { return s; }
 template <class D>
 double value_of(const Eigen::AutoDiffScalar<D>& s) { return value_of(s.value()); }
 
-// Observer gains l0..l4 = C(5, k+1) lambda^(k+1).
-struct ObserverGains {
-  double l[5];
-  explicit ObserverGains(double lambda) {
-    const double binom[5] = {5, 10, 10, 5, 1};
-    double p = 1;
-    for (int k = 0; k < 5; ++k) l[k] = binom[k] * (p *= lambda);
-  }
-};
-
 // The constants of the radius loop.
 struct RadiusLoop {
   Vec3 target;
@@ -46,11 +34,9 @@ struct RadiusLoop {
 };
 
 RadiusLoop radius_loop(const LawContext& c) {
-  const Gains& g = c.gains;
-  const double w = g.radius_bandwidth;
-  return {c.task.target, c.task.altitude,  c.vehicle.mass, c.vehicle.gravity,
-          g.k_z * g.lambda_z, g.k_z + g.lambda_z, 3 * w, 3 * w * w, w * w * w, g.momentum_rate,
-          c.reference.radius, c.reference.rate < 0 ? -1.0 : 1.0};
+  const law::StationConstants k = law::station_constants(c.gains);
+  return {c.task.target, c.task.altitude, c.vehicle.mass, c.vehicle.gravity, k.kp_z, k.kd_z, k.k1, k.k0, k.ki,
+          k.k_momentum, c.reference.radius, c.reference.rate < 0 ? -1.0 : 1.0};
 }
 
 template <class S>
@@ -59,6 +45,8 @@ struct RollCommand {
   std::uint32_t limits = kLawWithinLimits;
 };
 
+// The independent check of law::station_roll (core/laws/vnhc_station.hpp): the same command by
+// Eigen's second-order AutoDiff, tests only.
 // sigma_c from the horizontal motion about the target (r, theta), the altitude loop, the
 // radius integral xi and the force estimate w (with its rate w_dot). With pointing and altitude
 // held, the reduced model is
@@ -125,7 +113,7 @@ struct ForceJet {
 };
 
 ForceJet force_jet(const KinematicState<double>& x, const LawState& z, const LawContext& c) {
-  const ObserverGains o(c.gains.observer_bandwidth);
+  const law::StationConstants o = law::station_constants(c.gains);
   const double* l = o.l;
   const Vec3 e = c.vehicle.mass * (x.v - z.segment<3>(StationState::kVelocity));
   const auto w = [&](int k) { return z.segment<3>(StationState::kForce + 3 * k); };
@@ -181,6 +169,11 @@ RollCommandJet roll_command_jet(const KinematicState<double>& x, const LawState&
   return out;
 }
 
+law::StationZ<double> station_z(const LawState& z) {
+  static_assert(kStationStateSize == 16 && StationState::kForce == 3 && StationState::kRadiusIntegral == 15);
+  return {z(0), z(1), z(2), z(3), z(4), z(5), z(6), z(7), z(8), z(9), z(10), z(11), z(12), z(13), z(14), z(15)};
+}
+
 }  // namespace
 
 Gains station_gains() {
@@ -201,22 +194,21 @@ RollCommandJet station_roll_command(const KinematicState<double>& x, const LawSt
   return roll_command_jet(x, z, c, force_jet(x, z, c));
 }
 
+// The law is written once, in core/laws/vnhc_station.hpp (namespace law), for this path and the
+// fleet's tiles; here it reads Eigen's types.
 Inputs vnhc_station(const KinematicState<double>& x, const LawState& z, const LawContext& c, double,
                     LawReport* report) {
-  const Gains& g = c.gains;
-  const RollCommandJet roll = station_roll_command(x, z, c);
-  const AttractivePointingTask task{c.task, Eigen::Vector4d(g.lambda_z, g.lambda_yaw, g.lambda_pitch, g.lambda_roll)};
-  const Vec3 estimated_acceleration = roll.force / c.vehicle.mass;
-  VcSolution<4> s = linearize_virtual_constraint(task, x, c.vehicle, &estimated_acceleration);
-  // The roll output is e3'b2 - sigma_c: its residual and rate lose sigma_c's terms.
-  s.mu(3) -= roll.sigma_dot + g.lambda_roll * roll.sigma;
-  s.G(3) -= roll.sigma_ddot + g.lambda_roll * roll.sigma_dot;
-  solve_linearized<AttractivePointingTask>(s, c.vehicle, Eigen::Vector4d(g.k_z, g.k_yaw, g.k_pitch, g.k_roll));
+  const law::Body<double> b = law::body_of(x);
+  const law::Rot<double> R = law::rot_of(x.R);
+  const law::StationParams<double> p = law::station_params(c);
+  const law::StationRoll<double> roll = law::station_roll(b, R, p, station_z(z));
   if (report) {
-    report->wind_estimate = roll.force;
-    report->limits = roll.limits;
+    report->wind_estimate = law::vec_of(roll.force);
+    report->limits = (roll.momentum_floor ? kMomentumFloor : kLawWithinLimits) |
+                     (roll.roll_saturated ? kRollSaturated : kLawWithinLimits) |
+                     (roll.estimate_clipped ? kEstimateClipped : kLawWithinLimits);
   }
-  return s.u;
+  return law::inputs_of(law::station_wrench(b, R, p, roll));
 }
 
 void station_initial_state(const KinematicState<double>& x, const LawContext&, LawState& z) {
@@ -232,17 +224,11 @@ std::string describe_station_state(const LawState& z) {
 
 void station_state_rate(const KinematicState<double>& x, const LawState& z, const Inputs& u,
                         const LawContext& c, LawState& z_dot) {
-  const ObserverGains o(c.gains.observer_bandwidth);
-  const double m = c.vehicle.mass;
-  const Vec3 v_hat = z.segment<3>(StationState::kVelocity);
-  const Vec3 e = m * (x.v - v_hat);
-  const auto w = [&](int k) { return z.segment<3>(StationState::kForce + 3 * k); };
-  z_dot.setZero();
-  z_dot.segment<3>(StationState::kVelocity) =
-      (u.f * x.R.col(2) + w(0)) / m - Vec3(0, 0, c.vehicle.gravity) + o.l[0] * (x.v - v_hat);
-  for (int k = 0; k < 3; ++k) z_dot.segment<3>(StationState::kForce + 3 * k) = w(k + 1) + o.l[k + 1] * e;
-  z_dot.segment<3>(StationState::kForce + 9) = o.l[4] * e;
-  z_dot(StationState::kRadiusIntegral) = (x.p - c.task.target).head<2>().norm() - c.reference.radius;
+  const law::Wrench<double> w{u.f, u.tau.x(), u.tau.y(), u.tau.z()};
+  const law::StationZ<double> d =
+      law::station_rate(law::body_of(x), law::rot_of(x.R), w, law::station_params(c), station_z(z));
+  z_dot << d.vhx, d.vhy, d.vhz, d.w0x, d.w0y, d.w0z, d.w1x, d.w1y, d.w1z, d.w2x, d.w2y, d.w2z, d.w3x, d.w3y, d.w3z,
+      d.xi;
 }
 
 }  // namespace sightline

@@ -1,5 +1,7 @@
 // The fleet against the scalar path: every vehicle of a random fleet, tiled or not, ends where
-// summarize_scenario's Simulation ends, with the same figures, to 1e-12 relative over 10 s.
+// summarize_scenario's Simulation ends, with the same figures, bit for bit over 10 s. Each tiled
+// law is one source for both paths (core/laws/*.hpp); the plant's derivative, the rotors and the
+// estimate are written in the lane loops of core/batch/fleet.cpp in Eigen's order of operations.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -7,7 +9,6 @@
 #include <cstdio>
 #include <utility>
 #include <random>
-#include <regex>
 #include <vector>
 
 #include "tests/core/test_support.hpp"
@@ -44,10 +45,9 @@ Scenario random_vehicle(LawKind law, std::mt19937_64& rng) {
     apply_vehicle_preset(s, "crazyflie");
     s.actuators.time_constant = u(rng) < 0.5 ? 0.0 : 0.01 + 0.07 * u(rng);
     s.actuators.speed_max = 2000 + 1000 * u(rng);
-    // vnhc-station saturates the Crazyflie's rotors for 95-99 % of these runs (its yaw and roll
-    // torques), where a change of 1 ulp moves the end by up to 100 %: nothing to compare. The
-    // other four laws test the tiles' rotors; vnhc-station's fly its ideal ones.
-    if (law == LawKind::VnhcStation) apply_vehicle_preset(s, "paper");
+    // vnhc-station saturates the Crazyflie's rotors in most of these runs (its yaw and roll
+    // torques), where a change of 1 ulp moves the end by up to 100 %: only bit-for-bit equality
+    // can be asked there, and it is.
   }
   OrbitPlacement o;
   o.radius = 0.5 + u(rng);
@@ -109,23 +109,15 @@ FleetOptions two_threads() {
 
 struct Tally {
   int tiled = 0, exited = 0, stayed = 0;
-  int ill_conditioned = 0;  // vehicles held to their own round-off sensitivity, not 1e-12
   int rotors = 0, lagging = 0, saturated = 0;  // vehicles on rotors, with motor lag, that saturated
   int noisy = 0, delayed = 0;                  // vehicles whose law sees noise, a delayed state
   double worst = 0;         // the largest relative state difference seen
 };
 
-constexpr double kMatch = 1e-12;
-
 // Under the sanitizers the tiles are neither cloned for AVX2 nor fast (the full fleet takes
 // 400 s under ASan, beside the GUI tests): there a fifth of it checks memory and the same
 // arithmetic; the Release build flies all of it.
 constexpr int kPerLaw = test::kUnderSanitizer ? 14 : 70;
-
-std::string without_numbers(const std::string& s) {
-  static const std::regex number(R"([-+]?[0-9]+(\.[0-9]*)?(e[-+]?[0-9]+)?)");
-  return std::regex_replace(s, number, "#");
-}
 
 // The summary figures compared (the settle time is a sample's time: compared apart).
 std::vector<std::pair<double, double>> figures(const RunSummary& g, const RunSummary& w) {
@@ -134,35 +126,6 @@ std::vector<std::pair<double, double>> figures(const RunSummary& g, const RunSum
           {g.min_radius, w.min_radius},   {g.max_radius, w.max_radius}, {g.peak_thrust, w.peak_thrust},
           {g.peak_torque, w.peak_torque}, {g.saturated_time, w.saturated_time}};
 }
-double figures_distance(const RunSummary& g, const RunSummary& w) {
-  double d = 0;
-  for (const auto& [a, b] : figures(g, w)) d = std::max(d, relative(a, b));
-  return d;
-}
-
-// How far the scalar path moves from its own end when a setting changes by one ulp: the radius
-// of the start (one rounding of the state) or dt (a rounding in every step). A trajectory that
-// grazes the edge of the regular set amplifies round-off by 1e4 and more over 10 s, so a fleet
-// whose arithmetic differs from the scalar path's in order (vnhc-attract: a closed-form solve
-// where the scalar path differentiates with AutoDiff and inverts A) can be 1e-12 apart from it
-// only by the same chance as the scalar path from itself.
-double round_off_sensitivity(const Scenario& s, const RunSummary& summary, const State& end) {
-  double worst = 0;
-  for (int k = 0; k < 2; ++k) {
-    Scenario p = s;
-    if (k == 0) {
-      OrbitPlacement& o = std::get<OrbitPlacement>(p.initial);
-      o.radius = std::nextafter(o.radius, 2 * o.radius);
-    } else {
-      p.sim.dt = std::nextafter(p.sim.dt, 1.0);
-    }
-    State other;
-    const RunSummary moved = summarize_scenario(p, RunOptions{}, &other);
-    worst = std::max({worst, state_distance(end, other), figures_distance(summary, moved)});
-  }
-  return worst;
-}
-
 Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
   const std::vector<FleetResult> fleet = fly_fleet(runs, two_threads());
   Tally tally;
@@ -180,28 +143,10 @@ Tally expect_fleet_matches_scalar(const std::vector<Scenario>& runs) {
     EXPECT_EQ(g.exit_flags, want.exit_flags);
     const double distance = state_distance(got.final_state, end);
     tally.worst = std::max(tally.worst, distance);
-    // 1e-12; or, where round-off alone moves the scalar path further, within 10x of that.
-    double tol = kMatch;
-    if (std::max(distance, figures_distance(g, want)) > kMatch) {
-      tol = std::max(kMatch, 10 * round_off_sensitivity(runs[i], want, end));
-      ++tally.ill_conditioned;
-    }
-    EXPECT_LE(distance, tol);
-    if (runs[i].sim.law != LawKind::VnhcStation) {
-      EXPECT_EQ(distance, 0.0) << "a law written once rounds in a tile as in the scalar path";
-    }
-    // The exit's description names the monitors with the figures of the exit's sample, to 6 digits:
-    // those may differ in the last digit where round-off was let grow.
-    if (tol == kMatch)
-      EXPECT_EQ(g.left_because, want.left_because);
-    else
-      EXPECT_EQ(without_numbers(g.left_because), without_numbers(want.left_because));
-    for (const auto& [a, b] : figures(g, want)) EXPECT_LE(relative(a, b), tol) << a << " vs " << b;
-    // The settle time is a sample's time: equal, or both never.
-    EXPECT_EQ(std::isinf(g.settle_time), std::isinf(want.settle_time));
-    if (!std::isinf(want.settle_time)) {
-      EXPECT_NEAR(g.settle_time, want.settle_time, 1.5 * runs[i].sim.dt);
-    }
+    EXPECT_EQ(distance, 0.0) << "a tile rounds as the scalar path does";
+    EXPECT_EQ(g.left_because, want.left_because);
+    for (const auto& [a, b] : figures(g, want)) EXPECT_EQ(a, b);
+    EXPECT_EQ(g.settle_time, want.settle_time);  // equal, or both never (infinite)
     tally.tiled += got.tiled;
     tally.rotors += runs[i].actuators.model == ActuatorModel::Rotors;
     tally.lagging += runs[i].actuators.model == ActuatorModel::Rotors && runs[i].actuators.time_constant > 0;
@@ -241,12 +186,9 @@ TEST(Fleet, TiledLawsMatchTheScalarPathIncludingVehiclesThatExit) {
   EXPECT_GE(t.saturated, at_least(10));
   EXPECT_GE(t.noisy, at_least(30));
   EXPECT_GE(t.delayed, at_least(30));
-  // Most vehicles are not so sensitive: the test is mostly one of 1e-12. (A relative error of 1e-9
-  // in one gain of the attract tile, which vnhc-station's shares, fails 144 vehicles' checks.)
-  EXPECT_LE(t.ill_conditioned, int(runs.size()) * 30 / 100);
   std::printf("fleet vs scalar: %d exited, %d stayed, %d on rotors (%d lagging, %d saturated), %d noisy, %d delayed, "
-              "largest relative difference %.3g; %d past 1e-12, each within 10x of its own round-off sensitivity\n",
-              t.exited, t.stayed, t.rotors, t.lagging, t.saturated, t.noisy, t.delayed, t.worst, t.ill_conditioned);
+              "largest relative difference %.3g\n",
+              t.exited, t.stayed, t.rotors, t.lagging, t.saturated, t.noisy, t.delayed, t.worst);
 }
 
 TEST(Fleet, EveryOtherLawFliesTheScalarPathAndSaysWhy) {

@@ -7,8 +7,11 @@
 #include <cstdio>
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "core/laws/lee_se3.hpp"
+#include "core/laws/pointing_task.hpp"
+#include "core/laws/vc_solver.hpp"
 #include "core/run/simulation.hpp"
 #include "core/laws/vnhc_station.hpp"
 #include "tests/core/test_support.hpp"
@@ -216,6 +219,52 @@ TEST(VnhcStation, TheRollCommandsDerivativesAreExactAlongTheEstimatedFlow) {
   EXPECT_LE(fine.accel, coarse.accel / 5);
   EXPECT_LE(fine.rate, 1e-5);  // |sigma_c'| reaches 0.13 1/s here
   EXPECT_LE(fine.accel, 5e-5);  // |sigma_c''| reaches 0.4 1/s^2
+}
+
+// The flown law (core/laws/vnhc_station.hpp: Jet2 roll command, vnhc-attract's closed form)
+// against its independent construction: the roll command by Eigen's second-order AutoDiff
+// (station_roll_command) and the Sec. II.C solver on AttractivePointingTask with the estimate in
+// the drift. Along flights in the README's wind and in a wind too strong to hold (clipping,
+// saturation and the momentum floor all reached), at every 50 ms.
+TEST(VnhcStation, TheFlownLawEqualsTheSolverWithTheAutoDiffRollCommand) {
+  double worst_input = 0;
+  int checked = 0;
+  std::uint32_t limits_seen = 0;
+  for (const auto& [scenario, wind, seconds] : {std::tuple{wind_yaml(), 0.0, 10.0}, std::tuple{std::string("orbit"), 7.0, 3.0}}) {
+    Scenario sc = station_in(scenario);
+    if (wind > 0) sc.disturbance.wind = Vec3(wind, 0, 0);
+    Simulation sim(sc);
+    const LawContext c{sc.vehicle, sc.task, sc.gains, orbit_reference_through(initial_state(sc), sc.task)};
+    const Gains& g = sc.gains;
+    for (int i = 0; i < int(seconds / 0.05); ++i) {
+      for (int k = 0; k < 50; ++k) ASSERT_TRUE(sim.step());
+      const KinematicState<double> x = to_kinematic(sim.state());
+      LawReport report;
+      const Inputs flown = vnhc_station(x, sim.law_state(), c, 0.0, &report);
+      const RollCommandJet roll = station_roll_command(x, sim.law_state(), c);
+      const AttractivePointingTask task{c.task, Eigen::Vector4d(g.lambda_z, g.lambda_yaw, g.lambda_pitch, g.lambda_roll)};
+      const Vec3 a_est = roll.force / c.vehicle.mass;
+      VcSolution<4> s = linearize_virtual_constraint(task, x, c.vehicle, &a_est);
+      s.mu(3) -= roll.sigma_dot + g.lambda_roll * roll.sigma;
+      s.G(3) -= roll.sigma_ddot + g.lambda_roll * roll.sigma_dot;
+      solve_linearized<AttractivePointingTask>(s, c.vehicle, Eigen::Vector4d(g.k_z, g.k_yaw, g.k_pitch, g.k_roll));
+      EXPECT_EQ(report.limits, roll.limits) << "t = " << sim.time();
+      EXPECT_EQ(report.wind_estimate, roll.force);
+      limits_seen |= roll.limits;
+      // In natural units (f/m, tau/J).
+      const Vec3 J = c.vehicle.inertia;
+      const Vec3 ta = flown.tau.cwiseQuotient(J), tb = s.u.tau.cwiseQuotient(J);
+      const double fa = flown.f / c.vehicle.mass, fb = s.u.f / c.vehicle.mass;
+      worst_input = std::max({worst_input, std::abs(fa - fb) / (1 + std::abs(fb)), (ta - tb).norm() / (1 + tb.norm())});
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 260);
+  EXPECT_NE(limits_seen & kEstimateClipped, 0u);
+  EXPECT_NE(limits_seen & (kRollSaturated | kMomentumFloor), 0u);
+  std::printf("vnhc-station, the flown law against the solver and AutoDiff: largest relative difference %.3g over %d states\n",
+              worst_input, checked);
+  EXPECT_LT(worst_input, 1e-12);
 }
 
 TEST(VnhcStation, AWindTooStrongToHoldIsSaid) {
