@@ -12,6 +12,8 @@
 
 #include "core/vehicle/actuators.hpp"
 #include "core/vehicle/estimate.hpp"
+#include "core/vehicle/plant.hpp"
+#include "core/vehicle/rotor_allocation.hpp"
 #include "core/laws/lee_se3.hpp"
 #include "core/laws/vnhc.hpp"
 #include "core/laws/vnhc_attract.hpp"
@@ -114,12 +116,10 @@ struct TileTrig {
 };
 
 // One vehicle's values inside a loop body (scalar replacement keeps them in registers).
-struct One {
-  double px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz;
-};
-using Rot = law::Rot<double>;
-using Wrench = law::Wrench<double>;
-[[gnu::always_inline]] inline law::Body<double> body(const One& s) {
+using One = plant::Rigid<double>;  // p, v, q, Omega: the 13 components
+using Rot = kin::Rot<double>;
+using Wrench = kin::Wrench<double>;
+[[gnu::always_inline]] inline kin::Body<double> body(const One& s) {
   return {s.px, s.py, s.pz, s.vx, s.vy, s.vz, s.wx, s.wy, s.wz};
 }
 
@@ -134,27 +134,13 @@ using Wrench = law::Wrench<double>;
           x.qy[l] + h * k.qy[l], x.qz[l] + h * k.qz[l], x.wx[l] + h * k.wx[l], x.wy[l] + h * k.wy[l],
           x.wz[l] + h * k.wz[l]};
 }
-inline void put(TileState& x, std::size_t l, const One& s) {
+[[gnu::always_inline]] inline void put(TileState& x, std::size_t l, const One& s) {
   x.px[l] = s.px, x.py[l] = s.py, x.pz[l] = s.pz, x.vx[l] = s.vx, x.vy[l] = s.vy, x.vz[l] = s.vz;
   x.qw[l] = s.qw, x.qx[l] = s.qx, x.qy[l] = s.qy, x.qz[l] = s.qz, x.wx[l] = s.wx, x.wy[l] = s.wy, x.wz[l] = s.wz;
 }
 
-// Eigen's squaredNorm of (x, y, z, w) in two-wide packets: (x^2 + z^2) + (y^2 + w^2).
-inline double quat_squared_norm(const One& s) {
-  return (s.qx * s.qx + s.qz * s.qz) + (s.qy * s.qy + s.qw * s.qw);
-}
-
-// R of the normalised quaternion (Quaternion::normalized().toRotationMatrix()).
-[[gnu::always_inline]] inline Rot rotation(const One& s) {
-  const double n = std::sqrt(quat_squared_norm(s));
-  const double qw = s.qw / n, qx = s.qx / n, qy = s.qy / n, qz = s.qz / n;
-  const double tx = 2.0 * qx, ty = 2.0 * qy, tz = 2.0 * qz;
-  const double twx = tx * qw, twy = ty * qw, twz = tz * qw;
-  const double txx = tx * qx, txy = ty * qx, txz = tz * qx;
-  const double tyy = ty * qy, tyz = tz * qy, tzz = tz * qz;
-  return {1.0 - (tyy + tzz), txy - twz, txz + twy, txy + twz, 1.0 - (txx + tzz),
-          tyz - twx,         txz - twy, tyz + twx, 1.0 - (txx + tyy)};
-}
+using plant::quat_squared_norm;
+using plant::rotation;
 
 // vnhc and vnhc-level (core/laws/vnhc.hpp) for lane l.
 template <bool Level>
@@ -165,7 +151,7 @@ template <bool Level>
   return law::vnhc_wrench<Level>(body(x), R, vp);
 }
 
-using V3 = law::V3<double>;
+using V3 = kin::V3<double>;
 
 // lee_se3 (core/laws/lee_se3.hpp) for lane l, whose reference angle's cos and sin are c, s.
 [[gnu::always_inline]] inline Wrench lee(const One& x, const Rot& R, const TileParams& P, std::size_t l, double c, double s) {
@@ -231,7 +217,7 @@ using Z = law::StationZ<double>;
           P.k_radius_i[l],  P.k_momentum[l], P.ref_radius[l], P.direction[l]};
 }
 [[gnu::always_inline]] inline Wrench station(const One& x, const Rot& R, const TileParams& P, const Z& z, std::size_t l) {
-  const law::Body<double> b = body(x);
+  const kin::Body<double> b = body(x);
   const law::StationParams<double> sp = station_params(P, l);
   return law::station_wrench(b, R, sp, law::station_roll(b, R, sp, z));
 }
@@ -251,99 +237,28 @@ template <TileLaw Law>
     return vnhc<Law == TileLaw::VnhcLevel>(x, R, P, l);
 }
 
-// plant_derivative with Disturbance::at(t) (gust_sin[l]: its sine at this stage, with Gusts).
+// plant::derivative (core/vehicle/plant.hpp) with Disturbance::at(t) (gust_sin[l]: its sine at
+// this stage, with Gusts), into lane l of d.
 template <bool Gusts>
-[[gnu::always_inline]] inline void derivative(const One& x, const Rot& R, const Wrench& u, const TileParams& P, const Lane& gust_sin,
-                       std::size_t l, TileDerivative& d) {
-  const double m = P.mass[l];
+[[gnu::always_inline]] inline void derivative(const One& x, const Rot& R, const Wrench& u, const TileParams& P,
+                                              const Lane& gust_sin, std::size_t l, TileDerivative& d) {
   double fx = P.wind_x[l], fy = P.wind_y[l], fz = P.wind_z[l];
   if constexpr (Gusts) {
     fx = P.wind_x[l] + P.gust_x[l] * gust_sin[l];
     fy = P.wind_y[l] + P.gust_y[l] * gust_sin[l];
     fz = P.wind_z[l] + P.gust_z[l] * gust_sin[l];
   }
-  const double fm = u.f / m;
-  d.px[l] = x.vx, d.py[l] = x.vy, d.pz[l] = x.vz;
-  d.vx[l] = (R.r02 * fm - 0.0) + fx / m;
-  d.vy[l] = (R.r12 * fm - 0.0) + fy / m;
-  d.vz[l] = (R.r22 * fm - P.gravity[l]) + fz / m;
-  // q' = q (x) (0, Omega) / 2, with the stage's quaternion as it is (not normalised), summed in
-  // the order of Eigen's two-wide quaternion product (Geometry_SIMD.h) with its zero terms.
-  const double w = x.qw, a = x.qx, b = x.qy, c = x.qz;
-  const double o1 = x.wx, o2 = x.wy, o3 = x.wz;
-  d.qw[l] = 0.5 * (-(b * o2) - (c * o3 + a * o1));
-  d.qx[l] = 0.5 * ((w * o1 + b * o3) - c * o2);
-  d.qy[l] = 0.5 * (w * o2 + (c * o1 - a * o3));
-  d.qz[l] = 0.5 * ((w * o3 - b * o1) + a * o2);
-  // J Omega' = tau - Omega x J Omega
-  const double J1 = P.j1[l], J2 = P.j2[l], J3 = P.j3[l];
-  const double h1 = J1 * o1, h2 = J2 * o2, h3 = J3 * o3;
-  d.wx[l] = (u.t1 - (o2 * h3 - o3 * h2)) / J1;
-  d.wy[l] = (u.t2 - (o3 * h1 - o1 * h3)) / J2;
-  d.wz[l] = (u.t3 - (o1 * h2 - o2 * h1)) / J3;
+  const plant::Airframe<double> frame{P.mass[l], P.gravity[l], P.j1[l], P.j2[l], P.j3[l]};
+  put(d, l, plant::derivative(x, R, u, fx, fy, fz, frame));
 }
 
-// Four values, one per rotor, in plain doubles (an array indexed in a loop would reach the
-// vectoriser as memory, and its selects as control flow).
-struct Q4 {
-  double a, b, c, d;
-};
-inline Q4 operator+(const Q4& x, const Q4& y) { return {x.a + y.a, x.b + y.b, x.c + y.c, x.d + y.d}; }
-inline Q4 operator*(double k, const Q4& x) { return {x.a * k, x.b * k, x.c * k, x.d * k}; }  // Eigen's vector * scalar
-inline double pick(bool take, double a, double b) { return take ? a : b; }
-inline double max_of(const Q4& x) {  // Eigen's maxCoeff (exact for numbers, whatever the order)
-  const double p = pick(x.a < x.b, x.b, x.a), q = pick(x.c < x.d, x.d, x.c);
-  return pick(p < q, q, p);
-}
-inline double min_of(const Q4& x) {
-  const double p = pick(x.b < x.a, x.b, x.a), q = pick(x.d < x.c, x.d, x.c);
-  return pick(q < p, q, p);
-}
+using Q4 = plant::Q4<double>;
 inline Q4 lane4(const std::array<Lane, 4>& v, std::size_t l) { return {v[0][l], v[1][l], v[2][l], v[3][l]}; }
-
-// RotorSet::allocate, in selects: the tilt torques first (scaled down to fit the thrust range),
-// then the share s of the yaw torque that still fits, then the collective thrust clamped.
-struct Allocation {
-  Q4 thrust;
-  bool saturated;
-};
-[[gnu::always_inline]] inline Allocation allocate(const Wrench& u, const TileRotorParams& P, std::size_t l) {
-  const double range = P.t_max[l] - P.t_min[l];
-  const Q4 u1 = lane4(P.unmix1, l), u2 = lane4(P.unmix2, l), u3 = lane4(P.unmix3, l);
-  Q4 tilt = {u1.a * u.t1 + u2.a * u.t2, u1.b * u.t1 + u2.b * u.t2, u1.c * u.t1 + u2.c * u.t2, u1.d * u.t1 + u2.d * u.t2};
-  const double spread = max_of(tilt) - min_of(tilt);
-  const bool tilt_saturated = spread > range;
-  const Q4 shrunk = (range / spread) * tilt;
-  tilt = {pick(tilt_saturated, shrunk.a, tilt.a), pick(tilt_saturated, shrunk.b, tilt.b),
-          pick(tilt_saturated, shrunk.c, tilt.c), pick(tilt_saturated, shrunk.d, tilt.d)};
-  const Q4 yaw = {u3.a * u.t3, u3.b * u.t3, u3.c * u.t3, u3.d * u.t3};
-  // s = min over the pairs with yaw_i > yaw_j of (range - (tilt_i - tilt_j)) / (yaw_i - yaw_j),
-  // in RotorSet's order of pairs (i, then j).
-  double s = 1.0;
-  const auto fit = [&](double yi, double yj, double ti, double tj) {
-    const double dy = yi - yj, share = (range - (ti - tj)) / dy;
-    s = pick((dy > 0) & (share < s), share, s);
-  };
-  fit(yaw.a, yaw.b, tilt.a, tilt.b), fit(yaw.a, yaw.c, tilt.a, tilt.c), fit(yaw.a, yaw.d, tilt.a, tilt.d);
-  fit(yaw.b, yaw.a, tilt.b, tilt.a), fit(yaw.b, yaw.c, tilt.b, tilt.c), fit(yaw.b, yaw.d, tilt.b, tilt.d);
-  fit(yaw.c, yaw.a, tilt.c, tilt.a), fit(yaw.c, yaw.b, tilt.c, tilt.b), fit(yaw.c, yaw.d, tilt.c, tilt.d);
-  fit(yaw.d, yaw.a, tilt.d, tilt.a), fit(yaw.d, yaw.b, tilt.d, tilt.b), fit(yaw.d, yaw.c, tilt.d, tilt.c);
-  const bool yaw_saturated = s < 1.0;
-  s = pick(s < 0.0, 0.0, s);
-  const Q4 torques = tilt + s * yaw;
-  const double lo = P.t_min[l] - min_of(torques), hi = P.t_max[l] - max_of(torques);
-  const double wanted = 0.25 * u.f;
-  const double collective = pick(wanted < lo, lo, pick(wanted > hi, hi, wanted));
-  const Q4 all{collective, collective, collective, collective};
-  return {torques + all, bool(tilt_saturated | yaw_saturated | (wanted < lo) | (wanted > hi))};
-}
-
-// RotorSet::wrench: [f; tau] = mix T, summed as Eigen's 4 x 4 product does.
-[[gnu::always_inline]] inline Wrench rotor_wrench(const Q4& t, const TileRotorParams& P, std::size_t l) {
-  const auto row = [&](int r) {
-    return ((P.mix[r][0][l] * t.a + P.mix[r][1][l] * t.b) + P.mix[r][2][l] * t.c) + P.mix[r][3][l] * t.d;
-  };
-  return {row(0), row(1), row(2), row(3)};
+// Lane l's rotors (core/vehicle/rotor_allocation.hpp).
+[[gnu::always_inline]] inline plant::Rotors<double> rotors_of(const TileRotorParams& P, std::size_t l) {
+  const auto row = [&](int r) { return Q4{P.mix[r][0][l], P.mix[r][1][l], P.mix[r][2][l], P.mix[r][3][l]}; };
+  return {row(0), row(1), row(2), row(3), lane4(P.unmix1, l), lane4(P.unmix2, l), lane4(P.unmix3, l),
+          P.t_min[l], P.t_max[l], P.k_thrust[l], P.rate[l]};
 }
 
 // What the airframe feels of command u at a stage whose rotor speeds are `speed` (Lagging), and
@@ -354,16 +269,10 @@ template <TileRotors Rotors>
   if constexpr (Rotors == TileRotors::Ideal) {
     return u;
   } else if constexpr (Rotors == TileRotors::Rotors) {
-    return rotor_wrench(allocate(u, P, l).thrust, P, l);
+    const plant::Rotors<double> r = rotors_of(P, l);
+    return plant::rotor_wrench(plant::allocate(u, r).thrust, r);
   } else {
-    const Q4 t = allocate(u, P, l).thrust;
-    const double k = P.k_thrust[l], rate = P.rate[l];
-    const auto rate_of = [&](double thrust, double w) {  // speeds_of, then the lag
-      return rate * (std::sqrt(pick(thrust < 0.0, 0.0, thrust) / k) - w);
-    };
-    w_dot = {rate_of(t.a, speed.a), rate_of(t.b, speed.b), rate_of(t.c, speed.c), rate_of(t.d, speed.d)};
-    const Q4 felt{k * (speed.a * speed.a), k * (speed.b * speed.b), k * (speed.c * speed.c), k * (speed.d * speed.d)};
-    return rotor_wrench(felt, P, l);
+    return plant::lagging_wrench(u, rotors_of(P, l), speed, w_dot);
   }
 }
 
@@ -470,7 +379,7 @@ SIGHTLINE_IVDEP
       u = law<Law>(seen.x, seen.R, T.P, T.trig, l);
     }
     T.u_now.f[l] = u.f, T.u_now.t1[l] = u.t1, T.u_now.t2[l] = u.t2, T.u_now.t3[l] = u.t3;
-    if constexpr (Rotors != TileRotors::Ideal) T.saturated[l] = allocate(u, T.rotors, l).saturated ? 1.0 : 0.0;
+    if constexpr (Rotors != TileRotors::Ideal) T.saturated[l] = plant::allocate(u, rotors_of(T.rotors, l)).saturated ? 1.0 : 0.0;
     // evaluate_metrics
     const double dx = x.px - T.P.tx[l], dy = x.py - T.P.ty[l], dz = x.pz - T.P.tz[l];
     const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -714,14 +623,17 @@ void set_params(TileParams& P, std::size_t l, const Scenario& s) {
 }
 
 void set_rotors(TileRotorParams& P, std::size_t l, const Scenario& s) {
-  const RotorSet r(s.actuators);
-  for (int row = 0; row < 4; ++row)
-    for (int i = 0; i < 4; ++i) P.mix[row][i][l] = r.mix()(row, i);
-  for (int i = 0; i < 4; ++i)
-    P.unmix1[i][l] = r.unmix()(i, 1), P.unmix2[i][l] = r.unmix()(i, 2), P.unmix3[i][l] = r.unmix()(i, 3);
-  P.t_min[l] = min_rotor_thrust(s.actuators), P.t_max[l] = max_rotor_thrust(s.actuators);
-  P.k_thrust[l] = s.actuators.k_thrust;
-  P.rate[l] = r.lagging() ? 1.0 / s.actuators.time_constant : 0.0;
+  const plant::Rotors<double> r = RotorSet(s.actuators).plain();
+  const plant::Q4<double>* rows[4] = {&r.mix0, &r.mix1, &r.mix2, &r.mix3};
+  for (std::size_t row = 0; row < 4; ++row) {
+    P.mix[row][0][l] = rows[row]->a, P.mix[row][1][l] = rows[row]->b;
+    P.mix[row][2][l] = rows[row]->c, P.mix[row][3][l] = rows[row]->d;
+  }
+  const auto put4 = [&](std::array<Lane, 4>& to, const plant::Q4<double>& q) {
+    to[0][l] = q.a, to[1][l] = q.b, to[2][l] = q.c, to[3][l] = q.d;
+  };
+  put4(P.unmix1, r.unmix1), put4(P.unmix2, r.unmix2), put4(P.unmix3, r.unmix3);
+  P.t_min[l] = r.t_min, P.t_max[l] = r.t_max, P.k_thrust[l] = r.k_thrust, P.rate[l] = r.rate;
 }
 
 TileSeen tile_seen(const Scenario& s) {
@@ -759,8 +671,7 @@ void draw_seen(Tile& T, std::span<const EstimateModel> est, std::span<const Dela
 }
 
 TileRotors tile_rotors(const Scenario& s) {
-  const RotorSet r(s.actuators);
-  return r.ideal() ? TileRotors::Ideal : r.lagging() ? TileRotors::Lagging : TileRotors::Rotors;
+  return is_ideal(s.actuators) ? TileRotors::Ideal : is_lagging(s.actuators) ? TileRotors::Lagging : TileRotors::Rotors;
 }
 
 // Flies the vehicles `lanes` (indices into runs, at most L, sharing law, rotor kind, dt, duration,

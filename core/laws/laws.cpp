@@ -13,7 +13,7 @@ namespace sightline {
 
 // The closed forms are written once, in core/laws/vnhc.hpp, for this path and the fleet's tiles.
 Inputs vnhc_closed_form(const KinematicState<double>& x, const LawContext& c) {
-  return law::inputs_of(law::vnhc_wrench<false>(law::body_of(x), law::rot_of(x.R),
+  return kin::inputs_of(law::vnhc_wrench<false>(kin::body_of(x), kin::rot_of(x.R),
                                                 law::vnhc_params(c.vehicle, c.task, c.gains)));
 }
 
@@ -26,7 +26,7 @@ Inputs vnhc_generic(const KinematicState<double>& x, const LawContext& c, double
 }
 
 Inputs vnhc_level_closed_form(const KinematicState<double>& x, const LawContext& c) {
-  return law::inputs_of(law::vnhc_wrench<true>(law::body_of(x), law::rot_of(x.R),
+  return kin::inputs_of(law::vnhc_wrench<true>(kin::body_of(x), kin::rot_of(x.R),
                                                law::vnhc_params(c.vehicle, c.task, c.gains)));
 }
 
@@ -40,7 +40,7 @@ Inputs vnhc_level_generic(const KinematicState<double>& x, const LawContext& c, 
 }
 
 Inputs vnhc_attract_closed_form(const KinematicState<double>& x, const LawContext& c) {
-  return law::inputs_of(law::attract_wrench<false>(law::body_of(x), law::rot_of(x.R),
+  return kin::inputs_of(law::attract_wrench<false>(kin::body_of(x), kin::rot_of(x.R),
                                                    law::attract_params(c.vehicle, c.task, c.gains),
                                                    law::StationTerms<double>{}));
 }

@@ -32,11 +32,11 @@ Inputs lee_se3(const KinematicState<double>& x, const VehicleParams& vp, const T
                                  task.target.x(), task.target.y(), task.target.z(), task.altitude,  g.k_position,
                                  g.k_velocity,    g.k_attitude,   g.k_rate,       ref.radius,     ref.rate};
   law::LeeDesired<double> d;
-  const Inputs u = law::inputs_of(law::lee_wrench(law::body_of(x), law::rot_of(x.R), p, std::cos(th), std::sin(th),
+  const Inputs u = kin::inputs_of(law::lee_wrench(kin::body_of(x), kin::rot_of(x.R), p, std::cos(th), std::sin(th),
                                                   desired ? &d : nullptr));
   if (desired) {
-    desired->R.col(0) = law::vec_of(d.b1d), desired->R.col(1) = law::vec_of(d.b2d), desired->R.col(2) = law::vec_of(d.b3d);
-    desired->omega = law::vec_of(d.wd), desired->omega_dot = law::vec_of(d.wd_dot);
+    desired->R.col(0) = kin::vec_of(d.b1d), desired->R.col(1) = kin::vec_of(d.b2d), desired->R.col(2) = kin::vec_of(d.b3d);
+    desired->omega = kin::vec_of(d.wd), desired->omega_dot = kin::vec_of(d.wd_dot);
   }
   return u;
 }

@@ -13,7 +13,7 @@
 // the line-of-sight depression, so b3d is normal to l and b1 lands exactly on the target.
 #pragma once
 
-#include "core/laws/law_values.hpp"
+#include "core/vehicle/values.hpp"
 #include "core/vehicle/model.hpp"
 
 namespace sightline {
@@ -39,6 +39,8 @@ Inputs lee_se3(const KinematicState<double>& x, const VehicleParams& vp, const T
                AttitudeReference* desired = nullptr);
 
 namespace law {
+
+using kin::Body, kin::Rot, kin::V3, kin::Wrench;
 
 // The law itself, written once for the scalar path (lee_se3 above) and the fleet's tiles
 // (core/batch/fleet.cpp): what it believes of the vehicle, the task, the gains and the orbit.

@@ -22,9 +22,11 @@
 // Setting mu_roll' = -k_roll mu_roll gives tau1 (s3 != 0 on the regular set).
 #pragma once
 
-#include "core/laws/law_values.hpp"
+#include "core/vehicle/values.hpp"
 
 namespace sightline::law {
+
+using kin::Body, kin::Rot, kin::V3, kin::Wrench;
 
 // What the law believes of the vehicle (law_vehicle()), the task and the gains.
 template <class S>

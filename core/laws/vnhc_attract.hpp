@@ -18,9 +18,11 @@
 
 #include <cfloat>
 
-#include "core/laws/law_values.hpp"
+#include "core/vehicle/values.hpp"
 
 namespace sightline::law {
+
+using kin::Body, kin::Rot, kin::V3, kin::Wrench;
 
 // A value and its derivative along the drift (the vector field with zero inputs): forward-mode
 // differentiation with one tangent, in plain scalars so a loop of them vectorises.

@@ -198,17 +198,17 @@ RollCommandJet station_roll_command(const KinematicState<double>& x, const LawSt
 // fleet's tiles; here it reads Eigen's types.
 Inputs vnhc_station(const KinematicState<double>& x, const LawState& z, const LawContext& c, double,
                     LawReport* report) {
-  const law::Body<double> b = law::body_of(x);
-  const law::Rot<double> R = law::rot_of(x.R);
+  const kin::Body<double> b = kin::body_of(x);
+  const kin::Rot<double> R = kin::rot_of(x.R);
   const law::StationParams<double> p = law::station_params(c);
   const law::StationRoll<double> roll = law::station_roll(b, R, p, station_z(z));
   if (report) {
-    report->wind_estimate = law::vec_of(roll.force);
+    report->wind_estimate = kin::vec_of(roll.force);
     report->limits = (roll.momentum_floor ? kMomentumFloor : kLawWithinLimits) |
                      (roll.roll_saturated ? kRollSaturated : kLawWithinLimits) |
                      (roll.estimate_clipped ? kEstimateClipped : kLawWithinLimits);
   }
-  return law::inputs_of(law::station_wrench(b, R, p, roll));
+  return kin::inputs_of(law::station_wrench(b, R, p, roll));
 }
 
 void station_initial_state(const KinematicState<double>& x, const LawContext&, LawState& z) {
@@ -224,9 +224,9 @@ std::string describe_station_state(const LawState& z) {
 
 void station_state_rate(const KinematicState<double>& x, const LawState& z, const Inputs& u,
                         const LawContext& c, LawState& z_dot) {
-  const law::Wrench<double> w{u.f, u.tau.x(), u.tau.y(), u.tau.z()};
+  const kin::Wrench<double> w{u.f, u.tau.x(), u.tau.y(), u.tau.z()};
   const law::StationZ<double> d =
-      law::station_rate(law::body_of(x), law::rot_of(x.R), w, law::station_params(c), station_z(z));
+      law::station_rate(kin::body_of(x), kin::rot_of(x.R), w, law::station_params(c), station_z(z));
   z_dot << d.vhx, d.vhy, d.vhz, d.w0x, d.w0y, d.w0z, d.w1x, d.w1y, d.w1z, d.w2x, d.w2y, d.w2z, d.w3x, d.w3y, d.w3z,
       d.xi;
 }

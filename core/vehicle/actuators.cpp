@@ -58,48 +58,30 @@ RotorSet::RotorSet(const Actuators& a) : a_(a), t_min_(min_rotor_thrust(a)), t_m
     mix_.col(i) << 1.0, ry, -rx, (i % 2 == 0 ? c : -c);
   }
   unmix_ = mix_.inverse();
+  const auto row = [&](int r) { return plant::Q4<double>{mix_(r, 0), mix_(r, 1), mix_(r, 2), mix_(r, 3)}; };
+  const auto col = [&](int c) { return plant::Q4<double>{unmix_(0, c), unmix_(1, c), unmix_(2, c), unmix_(3, c)}; };
+  plain_ = {row(0), row(1), row(2), row(3), col(1), col(2), col(3), t_min_, t_max_, a.k_thrust,
+            a.time_constant > 0 ? 1.0 / a.time_constant : 0.0};
 }
 
-Inputs RotorSet::wrench(const Vec4& thrust) const {
-  const Vec4 w = mix_ * thrust;
-  return {w(0), w.tail<3>()};
-}
+namespace {
+plant::Q4<double> q4(const Vec4& v) { return {v(0), v(1), v(2), v(3)}; }
+Vec4 vec4(const plant::Q4<double>& q) { return {q.a, q.b, q.c, q.d}; }
+}  // namespace
+
+Inputs RotorSet::wrench(const Vec4& thrust) const { return kin::inputs_of(plant::rotor_wrench(q4(thrust), plain_)); }
 
 Vec4 RotorSet::exact_thrusts(const Inputs& u) const {
   return unmix_ * Vec4(u.f, u.tau.x(), u.tau.y(), u.tau.z());
 }
 
 RotorSet::Allocation RotorSet::allocate(const Inputs& u) const {
-  // The layouts are symmetric: a thrust added to every rotor changes f alone (unmix_'s first
-  // column is 1/4 each), so the torques can be fitted first and the collective after.
-  const double range = t_max_ - t_min_;
-  bool saturated = false;
-  Vec4 tilt = unmix_.col(1) * u.tau.x() + unmix_.col(2) * u.tau.y();
-  const double spread = tilt.maxCoeff() - tilt.minCoeff();
-  if (spread > range) {
-    tilt *= range / spread;
-    saturated = true;
-  }
-  const Vec4 yaw = unmix_.col(3) * u.tau.z();
-  double s = 1.0;  // the largest share of the yaw torque whose spread still fits
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j)
-      if (const double dy = yaw(i) - yaw(j); dy > 0) s = std::min(s, (range - (tilt(i) - tilt(j))) / dy);
-  if (s < 1.0) {
-    s = std::max(s, 0.0);
-    saturated = true;
-  }
-  const Vec4 torques = tilt + s * yaw;
-  const double lo = t_min_ - torques.minCoeff(), hi = t_max_ - torques.maxCoeff();
-  double collective = 0.25 * u.f;
-  if (collective < lo) {
-    collective = lo;
-    saturated = true;
-  } else if (collective > hi) {
-    collective = hi;
-    saturated = true;
-  }
-  return {torques + Vec4::Constant(collective), saturated};
+  const plant::Allocation<double> a =
+      plant::allocate(kin::Wrench<double>{u.f, u.tau.x(), u.tau.y(), u.tau.z()}, plain_);
+  return {vec4(a.thrust), a.saturated};
 }
+
+Vec4 RotorSet::speeds_of(const Vec4& thrust) const { return vec4(plant::speeds_of(q4(thrust), a_.k_thrust)); }
+Vec4 RotorSet::thrusts_of(const Vec4& speed) const { return vec4(plant::thrusts_of(q4(speed), a_.k_thrust)); }
 
 }  // namespace sightline

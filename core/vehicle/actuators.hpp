@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "core/vehicle/rotor_allocation.hpp"
 #include "core/vehicle/types.hpp"
 
 namespace sightline {
@@ -45,6 +46,10 @@ std::optional<RotorLayout> parse_layout(const std::string& s);
 const char* actuator_model_name(ActuatorModel m);  // "ideal", "rotors"
 std::optional<ActuatorModel> parse_actuator_model(const std::string& s);
 
+// Whether the airframe feels the command itself, and whether its motors lag it.
+inline bool is_ideal(const Actuators& a) { return a.model == ActuatorModel::Ideal; }
+inline bool is_lagging(const Actuators& a) { return !is_ideal(a) && a.time_constant > 0; }
+
 // The mixing matrix of one set of rotors and its allocation. Precomputed once per setting, so a
 // step spends a few dozen flops on it.
 class RotorSet {
@@ -52,8 +57,8 @@ class RotorSet {
   explicit RotorSet(const Actuators& a = {});
 
   const Actuators& settings() const { return a_; }
-  bool ideal() const { return a_.model == ActuatorModel::Ideal; }
-  bool lagging() const { return !ideal() && a_.time_constant > 0; }
+  bool ideal() const { return is_ideal(a_); }
+  bool lagging() const { return is_lagging(a_); }
 
   // (f, tau) of four rotor thrusts.
   Inputs wrench(const Vec4& thrust) const;
@@ -70,17 +75,21 @@ class RotorSet {
   };
   Allocation allocate(const Inputs& u) const;
 
-  double speed_of(double thrust) const { return std::sqrt(std::max(thrust, 0.0) / a_.k_thrust); }
-  Vec4 speeds_of(const Vec4& thrust) const { return (thrust.cwiseMax(0.0) / a_.k_thrust).cwiseSqrt(); }
-  Vec4 thrusts_of(const Vec4& speed) const { return a_.k_thrust * speed.cwiseAbs2(); }
+  double speed_of(double thrust) const { return plant::speed_of(thrust, a_.k_thrust); }
+  Vec4 speeds_of(const Vec4& thrust) const;
+  Vec4 thrusts_of(const Vec4& speed) const;
   const Eigen::Matrix4d& mix() const { return mix_; }      // [f; tau] = mix() T
   const Eigen::Matrix4d& unmix() const { return unmix_; }  // its inverse
+  // The same rotors for core/vehicle/rotor_allocation.hpp, which every method above calls (the
+  // fleet's lanes call it too).
+  const plant::Rotors<double>& plain() const { return plain_; }
 
  private:
   Actuators a_;
   Eigen::Matrix4d mix_;    // [f; tau] = mix_ T
   Eigen::Matrix4d unmix_;  // its inverse
   double t_min_, t_max_;
+  plant::Rotors<double> plain_;
 };
 
 }  // namespace sightline

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "core/vehicle/model.hpp"
+#include "core/vehicle/plant.hpp"
 
 namespace sightline {
 
@@ -21,12 +22,28 @@ struct Derivative {
   Vec3 omega;
 };
 
-inline Derivative plant_derivative(const State& x, const KinematicState<double>& k, const Inputs& u,
+// The 13 components of x, for core/vehicle/plant.hpp.
+inline plant::Rigid<double> rigid_of(const State& x) {
+  return {x.p.x(),   x.p.y(),   x.p.z(),   x.v.x(),     x.v.y(),     x.v.z(),    x.q.w(),
+          x.q.x(),   x.q.y(),   x.q.z(),   x.omega.x(), x.omega.y(), x.omega.z()};
+}
+
+// R of x's normalised quaternion (plant::rotation: the fleet's lanes compute the same).
+inline Mat3 rotation_of(const plant::Rigid<double>& r) {
+  const kin::Rot<double> R = plant::rotation(r);
+  Mat3 m;
+  m << R.r00, R.r01, R.r02, R.r10, R.r11, R.r12, R.r20, R.r21, R.r22;
+  return m;
+}
+
+// plant::derivative (core/vehicle/plant.hpp), the one source of the vector field, in Eigen's types.
+inline Derivative plant_derivative(const plant::Rigid<double>& x, const KinematicState<double>& k, const Inputs& u,
                                    const Vec3& force, const VehicleParams& vp) {
-  const Quat qd = x.q * Quat(0.0, x.omega.x(), x.omega.y(), x.omega.z());  // q' = q (x) (0, Omega) / 2
-  return {x.v, linear_acceleration<double>(k.R.col(2), u.f, vp) + force / vp.mass,
-          0.5 * Eigen::Vector4d(qd.w(), qd.x(), qd.y(), qd.z()),
-          angular_acceleration<double>(x.omega, u.tau, vp)};
+  const plant::Airframe<double> frame{vp.mass, vp.gravity, vp.inertia.x(), vp.inertia.y(), vp.inertia.z()};
+  const plant::Rigid<double> d = plant::derivative(x, kin::rot_of(k.R), kin::Wrench<double>{u.f, u.tau.x(), u.tau.y(), u.tau.z()},
+                                                   force.x(), force.y(), force.z(), frame);
+  return {Vec3(d.px, d.py, d.pz), Vec3(d.vx, d.vy, d.vz), Eigen::Vector4d(d.qw, d.qx, d.qy, d.qz),
+          Vec3(d.wx, d.wy, d.wz)};
 }
 
 inline State advance(const State& x, const Derivative& d, double h) {
@@ -59,8 +76,9 @@ bool rk4_step(State& x, Eigen::Matrix<double, N, 1>& z, Eigen::Matrix<double, M,
   using Z = Eigen::Matrix<double, N, 1>;
   using W = Eigen::Matrix<double, M, 1>;
   const auto stage = [&](const State& xs, const Z& zs, const W& ws, double ts, Z& z_dot, W& w_dot) {
-    const KinematicState<double> k{xs.p, xs.v, xs.q.normalized().toRotationMatrix(), xs.omega};
-    return detail::plant_derivative(xs, k, deliver(law(k, zs, ts, z_dot), ws, w_dot), force(ts), vp);
+    const plant::Rigid<double> r = detail::rigid_of(xs);
+    const KinematicState<double> k{xs.p, xs.v, detail::rotation_of(r), xs.omega};
+    return detail::plant_derivative(r, k, deliver(law(k, zs, ts, z_dot), ws, w_dot), force(ts), vp);
   };
   const double h = 0.5 * dt;
   Z z1, z2, z3, z4;

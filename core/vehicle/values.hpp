@@ -1,16 +1,15 @@
-// The small value types a law is written over: one vehicle's kinematic state as its laws read
-// it, the rotation, and the wrench a law asks for. Plain members of one scalar type S, so that
-// the same law function runs in the scalar path (S = double, from Eigen's types) and inside the
-// fleet's lane loops (S = double per lane, which GCC vectorises across vehicles), and every lane
-// rounds exactly as the scalar path does. Always-inlined helpers: the lane loops vectorise only
-// when no call is left in them.
+// The small value types the laws and the plant are written over: one vehicle's kinematic state
+// as its laws read it, the rotation, a 3-vector and the wrench a law asks for. Plain members of
+// one scalar type S, so that the same function runs in the scalar path (S = double, from Eigen's
+// types) and inside the fleet's lane loops (S = double per lane, which GCC vectorises across
+// vehicles), and every lane rounds exactly as the scalar path does.
 #pragma once
 
 #include <cmath>
 
 #include "core/vehicle/model.hpp"
 
-namespace sightline::law {
+namespace sightline::kin {
 
 template <class S>
 struct Body {  // p, v (world frame) and Omega (body frame)
@@ -61,4 +60,4 @@ inline Rot<double> rot_of(const Mat3& R) {
 inline Vec3 vec_of(const V3<double>& a) { return {a.x, a.y, a.z}; }
 inline Inputs inputs_of(const Wrench<double>& u) { return {u.f, Vec3(u.t1, u.t2, u.t3)}; }
 
-}  // namespace sightline::law
+}  // namespace sightline::kin
