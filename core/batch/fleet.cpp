@@ -327,24 +327,12 @@ template <TileSeen S>
   static_assert(S != TileSeen::Truth, "the truth is (y, R) itself: no copy (an aggregate copy stops vectorising)");
   if constexpr (S == TileSeen::Noisy) {
     const TileKinematic& e = T.error;
-    // (R E)(i, j) as Eigen's 3 x 3 product sums it: rows 0 and 1 in a packet, left to right; row 2
-    // on its own, the last two terms first.
-    const auto row01 = [&](double a0, double a1, double a2, const Lane& b0, const Lane& b1, const Lane& b2) {
-      return (a0 * b0[l] + a1 * b1[l]) + a2 * b2[l];
-    };
-    const auto row2 = [&](double a0, double a1, double a2, const Lane& b0, const Lane& b1, const Lane& b2) {
-      return a0 * b0[l] + (a1 * b1[l] + a2 * b2[l]);
-    };
     Seen s;  // member by member: an aggregate copy would keep the loop from vectorising
     s.x.px = y.px + e.px[l], s.x.py = y.py + e.py[l], s.x.pz = y.pz + e.pz[l];
     s.x.vx = y.vx + e.vx[l], s.x.vy = y.vy + e.vy[l], s.x.vz = y.vz + e.vz[l];
     s.x.qw = y.qw, s.x.qx = y.qx, s.x.qy = y.qy, s.x.qz = y.qz;
     s.x.wx = y.wx + e.wx[l], s.x.wy = y.wy + e.wy[l], s.x.wz = y.wz + e.wz[l];
-    s.R = {row01(R.r00, R.r01, R.r02, e.r00, e.r10, e.r20), row01(R.r00, R.r01, R.r02, e.r01, e.r11, e.r21),
-           row01(R.r00, R.r01, R.r02, e.r02, e.r12, e.r22), row01(R.r10, R.r11, R.r12, e.r00, e.r10, e.r20),
-           row01(R.r10, R.r11, R.r12, e.r01, e.r11, e.r21), row01(R.r10, R.r11, R.r12, e.r02, e.r12, e.r22),
-           row2(R.r20, R.r21, R.r22, e.r00, e.r10, e.r20),  row2(R.r20, R.r21, R.r22, e.r01, e.r11, e.r21),
-           row2(R.r20, R.r21, R.r22, e.r02, e.r12, e.r22)};
+    s.R = kin::times(R, Rot{e.r00[l], e.r01[l], e.r02[l], e.r10[l], e.r11[l], e.r12[l], e.r20[l], e.r21[l], e.r22[l]});
     return s;
   } else {
     const TileKinematic& k = T.seen[std::size_t(point)];
@@ -663,7 +651,7 @@ void draw_seen(Tile& T, std::span<const EstimateModel> est, std::span<const Dela
       } else {
         for (int i = 0; i < 3; ++i) {
           KinematicState<double> k = to_kinematic(delay[l].at(0.5 * i));
-          if (est[l].noisy()) k = {k.p + e.p, k.v + e.v, k.R * E, k.omega + e.omega};
+          if (est[l].noisy()) k = {k.p + e.p, k.v + e.v, kin::times(k.R, E), k.omega + e.omega};
           store_kinematic(T.seen[std::size_t(i)], l, k.p, k.v, k.R, k.omega);
         }
       }

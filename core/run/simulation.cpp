@@ -45,7 +45,7 @@ void Simulation::draw_estimate() {
 KinematicState<double> Simulation::seen_at(const KinematicState<double>& k, double fraction) const {
   const KinematicState<double>& x = delay_.delay() > 0 ? delayed_[std::lround(2 * fraction)] : k;
   if (!scenario_.estimate.noisy()) return x;
-  return {x.p + error_.p, x.v + error_.v, x.R * error_R_, x.omega + error_.omega};
+  return {x.p + error_.p, x.v + error_.v, kin::times(x.R, error_R_), x.omega + error_.omega};
 }
 
 std::uint64_t Simulation::total_steps() const {

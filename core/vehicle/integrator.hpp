@@ -29,12 +29,7 @@ inline plant::Rigid<double> rigid_of(const State& x) {
 }
 
 // R of x's normalised quaternion (plant::rotation: the fleet's lanes compute the same).
-inline Mat3 rotation_of(const plant::Rigid<double>& r) {
-  const kin::Rot<double> R = plant::rotation(r);
-  Mat3 m;
-  m << R.r00, R.r01, R.r02, R.r10, R.r11, R.r12, R.r20, R.r21, R.r22;
-  return m;
-}
+inline Mat3 rotation_of(const plant::Rigid<double>& r) { return kin::mat_of(plant::rotation(r)); }
 
 // plant::derivative (core/vehicle/plant.hpp), the one source of the vector field, in Eigen's types.
 inline Derivative plant_derivative(const plant::Rigid<double>& x, const KinematicState<double>& k, const Inputs& u,

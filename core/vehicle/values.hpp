@@ -50,6 +50,20 @@ inline V3<S> cross(const V3<S>& a, const V3<S>& b) {
 template <class S>
 inline V3<S> times(const V3<S>& a, const V3<S>& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }  // cwiseProduct
 
+// R E, summed as Eigen's 3 x 3 product sums it: rows 0 and 1 in a packet, left to right; row 2
+// on its own, the last two terms first (what the law sees of a rotation through an attitude
+// error E: the scalar path's seen_at and the fleet's noisy lanes).
+template <class S>
+[[gnu::always_inline]] inline Rot<S> times(const Rot<S>& R, const Rot<S>& E) {
+  const auto row01 = [](S a0, S a1, S a2, S b0, S b1, S b2) { return (a0 * b0 + a1 * b1) + a2 * b2; };
+  const auto row2 = [](S a0, S a1, S a2, S b0, S b1, S b2) { return a0 * b0 + (a1 * b1 + a2 * b2); };
+  return {row01(R.r00, R.r01, R.r02, E.r00, E.r10, E.r20), row01(R.r00, R.r01, R.r02, E.r01, E.r11, E.r21),
+          row01(R.r00, R.r01, R.r02, E.r02, E.r12, E.r22), row01(R.r10, R.r11, R.r12, E.r00, E.r10, E.r20),
+          row01(R.r10, R.r11, R.r12, E.r01, E.r11, E.r21), row01(R.r10, R.r11, R.r12, E.r02, E.r12, E.r22),
+          row2(R.r20, R.r21, R.r22, E.r00, E.r10, E.r20),  row2(R.r20, R.r21, R.r22, E.r01, E.r11, E.r21),
+          row2(R.r20, R.r21, R.r22, E.r02, E.r12, E.r22)};
+}
+
 // From and to the scalar path's Eigen types.
 inline Body<double> body_of(const KinematicState<double>& x) {
   return {x.p.x(), x.p.y(), x.p.z(), x.v.x(), x.v.y(), x.v.z(), x.omega.x(), x.omega.y(), x.omega.z()};
@@ -57,6 +71,13 @@ inline Body<double> body_of(const KinematicState<double>& x) {
 inline Rot<double> rot_of(const Mat3& R) {
   return {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
 }
+inline Mat3 mat_of(const Rot<double>& R) {
+  Mat3 m;
+  m << R.r00, R.r01, R.r02, R.r10, R.r11, R.r12, R.r20, R.r21, R.r22;
+  return m;
+}
+// R E of two Eigen rotations, through times() above.
+inline Mat3 times(const Mat3& R, const Mat3& E) { return mat_of(times(rot_of(R), rot_of(E))); }
 inline Vec3 vec_of(const V3<double>& a) { return {a.x, a.y, a.z}; }
 inline Inputs inputs_of(const Wrench<double>& u) { return {u.f, Vec3(u.t1, u.t2, u.t3)}; }
 
