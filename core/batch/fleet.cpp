@@ -15,6 +15,7 @@
 #include "core/vehicle/plant.hpp"
 #include "core/vehicle/rotor_allocation.hpp"
 #include "core/laws/lee_se3.hpp"
+#include "core/laws/metrics.hpp"
 #include "core/laws/vnhc.hpp"
 #include "core/laws/vnhc_attract.hpp"
 #include "core/run/simulation.hpp"
@@ -368,23 +369,13 @@ SIGHTLINE_IVDEP
     }
     T.u_now.f[l] = u.f, T.u_now.t1[l] = u.t1, T.u_now.t2[l] = u.t2, T.u_now.t3[l] = u.t3;
     if constexpr (Rotors != TileRotors::Ideal) T.saturated[l] = plant::allocate(u, rotors_of(T.rotors, l)).saturated ? 1.0 : 0.0;
-    // evaluate_metrics
-    const double dx = x.px - T.P.tx[l], dy = x.py - T.P.ty[l], dz = x.pz - T.P.tz[l];
-    const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double v2 = R.r01 * x.vx + R.r11 * x.vy + R.r21 * x.vz;
-    const double v3 = R.r02 * x.vx + R.r12 * x.vy + R.r22 * x.vz;
-    const double ex = R.r00 + dx / rho, ey = R.r10 + dy / rho, ez = R.r20 + dz / rho;
+    // evaluate_metrics (core/laws/metrics.hpp)
+    const law::PointingMetrics<double> pm =
+        law::pointing_metrics(body(x), R, T.P.tx[l], T.P.ty[l], T.P.tz[l], T.P.altitude[l]);
     TileMetrics& m = T.m;
-    m.mu_z[l] = x.vz, m.mu_yaw[l] = x.wz + v2 / rho, m.mu_pitch[l] = x.wy - v3 / rho;
-    m.e_pt[l] = std::sqrt(ex * ex + ey * ey + ez * ez);
-    m.e_z[l] = std::abs(x.pz - T.P.altitude[l]);
-    m.rho[l] = rho, m.s3[l] = R.r22;
-    const double inv_rho = 1.0 / rho, inv_s3 = 1.0 / R.r22;
-    // std::max(a, 1.0) is (a < 1.0 ? 1.0 : a), NaN kept. GCC 12 vectorises such a select when
-    // it is stored, not when it is multiplied: the product has a loop of its own.
-    const double a = std::abs(R.r22) + inv_rho, b = std::abs(inv_s3) * (1.0 + inv_rho);
-    m.norm_a[l] = a < 1.0 ? 1.0 : a;
-    m.norm_inv[l] = b < 1.0 ? 1.0 : b;
+    m.mu_z[l] = pm.mu_z, m.mu_yaw[l] = pm.mu_yaw, m.mu_pitch[l] = pm.mu_pitch;
+    m.e_pt[l] = pm.e_pt, m.e_z[l] = pm.e_z, m.rho[l] = pm.rho, m.s3[l] = pm.s3;
+    m.norm_a[l] = pm.norm_a, m.norm_inv[l] = pm.norm_inv;
   }
   for (std::size_t l = 0; l < T.lanes; ++l) T.m.cond[l] = T.m.norm_a[l] * T.m.norm_inv[l];
 }

@@ -4,30 +4,13 @@
 
 #include <fmt/format.h>
 
-#include "core/laws/pointing_task.hpp"
 
 namespace sightline {
 
 Metrics evaluate_metrics(const KinematicState<double>& x, const VehicleParams&, const Task& task) {
-  Metrics m;
-  const Vec3 mu = PointingAltitudeTask{task}.residuals(x);
-  m.mu_z = mu(0);
-  m.mu_yaw = mu(1);
-  m.mu_pitch = mu(2);
-  const Vec3 d = x.p - task.target;
-  m.rho = d.norm();
-  m.e_pt = (x.R.col(0) + d / m.rho).norm();
-  m.e_z = std::abs(x.p.z() - task.altitude);
-  m.s3 = x.R(2, 2);
-  // A(x) in closed form with its columns in the inputs' natural units (f/m, tau2/J2, tau3/J3),
-  // so the figure does not depend on the vehicle's units (DESIGN.md Sec. 2a):
-  //   rows mu_z, mu_yaw, mu_pitch; columns f, tau2, tau3
-  //   A = [[s3, 0, 0], [0, 0, 1], [-1/rho, 1, 0]],  A^-1 = [[1/s3, 0, 0], [1/(s3 rho), 0, 1], [0, 1, 0]]
-  const double inv_rho = 1.0 / m.rho, inv_s3 = 1.0 / m.s3;
-  const double norm_a = std::max(std::abs(m.s3) + inv_rho, 1.0);
-  const double norm_inv = std::max(std::abs(inv_s3) * (1.0 + inv_rho), 1.0);
-  m.cond = norm_a * norm_inv;
-  return m;
+  const law::PointingMetrics<double> p = law::pointing_metrics(kin::body_of(x), kin::rot_of(x.R), task.target.x(),
+                                                               task.target.y(), task.target.z(), task.altitude);
+  return {p.e_pt, p.e_z, p.mu_z, p.mu_yaw, p.mu_pitch, p.rho, p.s3, p.norm_a * p.norm_inv};
 }
 
 std::uint32_t regularity_flags(const Metrics& m, const RegularityLimits& lim) {

@@ -10,8 +10,33 @@
 #include <cmath>
 
 #include "core/vehicle/model.hpp"
+#include "core/vehicle/values.hpp"
 
 namespace sightline {
+
+// PointingAltitudeTask's residuals in plain scalars, with the quantities they are made of: the
+// one source the closed forms (core/laws/vnhc.hpp) and the metrics (core/laws/metrics.hpp) read,
+// in the scalar path and the fleet's lanes. PointingAltitudeTask below, differentiated by the
+// generic solver, is their independent check.
+template <class S>
+struct PointingResiduals {
+  S dx, dy, dz, rho;  // p - p*, |p - p*|
+  S v1, v2, v3;       // b_i'v
+  S mu_z, mu_yaw, mu_pitch;
+};
+template <class S>
+[[gnu::always_inline]] inline PointingResiduals<S> pointing_residuals(const kin::Body<S>& x, const kin::Rot<S>& R, S tx,
+                                                                      S ty, S tz) {
+  using std::sqrt;
+  PointingResiduals<S> r;
+  r.dx = x.px - tx, r.dy = x.py - ty, r.dz = x.pz - tz;
+  r.rho = sqrt(r.dx * r.dx + r.dy * r.dy + r.dz * r.dz);
+  r.v1 = R.r00 * x.vx + R.r10 * x.vy + R.r20 * x.vz;
+  r.v2 = R.r01 * x.vx + R.r11 * x.vy + R.r21 * x.vz;
+  r.v3 = R.r02 * x.vx + R.r12 * x.vy + R.r22 * x.vz;
+  r.mu_z = x.vz, r.mu_yaw = x.wz + r.v2 / r.rho, r.mu_pitch = x.wy - r.v3 / r.rho;
+  return r;
+}
 
 // The inputs a virtual-constraint task may solve for; the others are held at zero.
 enum class InputChannel { Thrust, Tau1, Tau2, Tau3 };

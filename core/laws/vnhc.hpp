@@ -22,6 +22,7 @@
 // Setting mu_roll' = -k_roll mu_roll gives tau1 (s3 != 0 on the regular set).
 #pragma once
 
+#include "core/laws/pointing_task.hpp"
 #include "core/vehicle/values.hpp"
 
 namespace sightline::law {
@@ -45,20 +46,15 @@ inline VnhcParams<double> vnhc_params(const VehicleParams& vp, const Task& task,
 // Level: vnhc-level (tau1 from the roll residual); otherwise the paper's tau1 = 0.
 template <bool Level, class S>
 [[gnu::always_inline]] inline Wrench<S> vnhc_wrench(const Body<S>& x, const Rot<S>& R, const VnhcParams<S>& P) {
-  using std::sqrt;
   const S m = P.mass, g = P.gravity;
   const S J1 = P.j1, J2 = P.j2, J3 = P.j3;
-  const S dx = x.px - P.tx, dy = x.py - P.ty, dz = x.pz - P.tz;
-  const S rho = sqrt(dx * dx + dy * dy + dz * dz);
-  const S inv_rho = S(1) / rho;  // one division, reused below
-  const S rho_dot_over_rho2 = (dx * x.vx + dy * x.vy + dz * x.vz) * inv_rho * inv_rho * inv_rho;  // rho'/rho^2
-  const S v1 = R.r00 * x.vx + R.r10 * x.vy + R.r20 * x.vz;
-  const S v2 = R.r01 * x.vx + R.r11 * x.vy + R.r21 * x.vz;
-  const S v3 = R.r02 * x.vx + R.r12 * x.vy + R.r22 * x.vz;
+  const PointingResiduals<S> pr = pointing_residuals(x, R, P.tx, P.ty, P.tz);
+  const S inv_rho = S(1) / pr.rho;  // one division, reused below
+  const S rho_dot_over_rho2 = (pr.dx * x.vx + pr.dy * x.vy + pr.dz * x.vz) * inv_rho * inv_rho * inv_rho;  // rho'/rho^2
+  const S v1 = pr.v1, v2 = pr.v2, v3 = pr.v3;
   const S s2 = R.r21, s3 = R.r22;
   const S w1 = x.wx, w2 = x.wy, w3 = x.wz;
-  // The residuals of PointingAltitudeTask (core/laws/pointing_task.hpp), term for term.
-  const S mu_z = x.vz, mu_yaw = w3 + v2 / rho, mu_pitch = w2 - v3 / rho;
+  const S mu_z = pr.mu_z, mu_yaw = pr.mu_yaw, mu_pitch = pr.mu_pitch;
   Wrench<S> u;
   u.f = m * (g - P.k_z * mu_z) / s3;
   u.t1 = S(0);
