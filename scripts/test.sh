@@ -80,7 +80,7 @@ check_leftovers() {
   fi
 }
 
-trap 'summary; [ -n "${load_pid:-}" ] && kill "$load_pid" 2>/dev/null; [ -n "${bg_pid:-}" ] && kill -CONT -- -"$bg_pid" 2>/dev/null && kill -- -"$bg_pid" 2>/dev/null; true' EXIT
+trap 'summary; [ -n "${load_pid:-}" ] && kill "$load_pid" 2>/dev/null; [ -n "${bg_pid:-}" ] && signal_session CONT "$bg_pid" && signal_session TERM "$bg_pid"; true' EXIT
 
 # --- 1. Release ---------------------------------------------------------------------------------
 stage "Release build"
@@ -116,9 +116,23 @@ background_builds() {
     ninja -C "$fuzz" -j "$jobs" fuzz_scenario_yaml fuzz_command_cdr make_command_seeds; } >"$logs_dir/build-fuzz.log" 2>&1 || return 3
   echo "libFuzzer build: $(( $(date +%s) - t )) s" >>"$logs_dir/background.times"; touch "$logs_dir/fuzz.built"
 }
-# The background builds stopped and continued (SIGSTOP/SIGCONT to their process group).
-bg_pause() { [ -z "${bg_pid:-}" ] || kill -STOP -- -"$bg_pid" 2>/dev/null || true; }
-bg_resume() { [ -z "${bg_pid:-}" ] || kill -CONT -- -"$bg_pid" 2>/dev/null || true; }
+# The background builds stopped and continued: SIGSTOP/SIGCONT to every process of their session.
+# Not to their process group: ninja starts each compiler in a process group of its own, so a
+# group's SIGSTOP left two compilers running through the timing tests (CI failed dds.e2e_storm:
+# its generators sent a third of their rate).
+# signal_session SIG SID: SIG to every process whose session id is SID (/proc/PID/stat's sixth
+# field; no procps needed).
+signal_session() {
+  local sig=$1 sid=$2 f stat
+  for f in /proc/[0-9]*/stat; do
+    read -r stat <"$f" 2>/dev/null || continue
+    set -- ${stat##*) }  # after the command name: state ppid pgrp session ...
+    [ "${4:-}" = "$sid" ] && kill -"$sig" "${f//[^0-9]/}" 2>/dev/null
+  done
+  return 0
+}
+bg_pause() { [ -z "${bg_pid:-}" ] || signal_session STOP "$bg_pid"; }
+bg_resume() { [ -z "${bg_pid:-}" ] || signal_session CONT "$bg_pid"; }
 # wait_built NAME LOG: the background chain got NAME built, or it failed (its log is shown).
 wait_built() {
   local t=$(date +%s)
@@ -132,7 +146,8 @@ wait_built() {
 }
 if [ "$quick" = 0 ] && [ "${SIGHTLINE_SKIP_SANITIZERS:-0}" != 1 ]; then
   rm -f "$logs_dir"/*.built
-  # setsid: the chain is its own process group, so the EXIT trap stops it whole.
+  # setsid: the chain is a session of its own (its pid the session id), so bg_pause and the EXIT
+  # trap reach every process of it, the compilers ninja puts in groups of their own included.
   export -f background_builds
   export root jobs logs_dir fuzz tsan_targets
   setsid chrt --idle 0 bash -c background_builds &
