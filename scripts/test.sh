@@ -80,7 +80,7 @@ check_leftovers() {
   fi
 }
 
-trap 'summary; [ -n "${load_pid:-}" ] && kill "$load_pid" 2>/dev/null; [ -n "${bg_pid:-}" ] && signal_session CONT "$bg_pid" && signal_session TERM "$bg_pid"; true' EXIT
+trap 'summary; [ -n "${load_pid:-}" ] && kill "$load_pid" 2>/dev/null; [ -n "${bg_pid:-}" ] && kill -CONT -- -"$bg_pid" 2>/dev/null && kill -- -"$bg_pid" 2>/dev/null; true' EXIT
 
 # --- 1. Release ---------------------------------------------------------------------------------
 stage "Release build"
@@ -116,23 +116,19 @@ background_builds() {
     ninja -C "$fuzz" -j "$jobs" fuzz_scenario_yaml fuzz_command_cdr make_command_seeds; } >"$logs_dir/build-fuzz.log" 2>&1 || return 3
   echo "libFuzzer build: $(( $(date +%s) - t )) s" >>"$logs_dir/background.times"; touch "$logs_dir/fuzz.built"
 }
-# The background builds stopped and continued: SIGSTOP/SIGCONT to every process of their session.
-# Not to their process group: ninja starts each compiler in a process group of its own, so a
-# group's SIGSTOP left two compilers running through the timing tests (CI failed dds.e2e_storm:
-# its generators sent a third of their rate).
-# signal_session SIG SID: SIG to every process whose session id is SID (/proc/PID/stat's sixth
-# field; no procps needed).
-signal_session() {
-  local sig=$1 sid=$2 f stat
-  for f in /proc/[0-9]*/stat; do
-    read -r stat <"$f" 2>/dev/null || continue
-    set -- ${stat##*) }  # after the command name: state ppid pgrp session ...
-    [ "${4:-}" = "$sid" ] && kill -"$sig" "${f//[^0-9]/}" 2>/dev/null
-  done
-  return 0
+# Label timing measures step lateness against its own quiet value: this kernel does not preempt
+# its own memory work (PREEMPT_NONE), so a compiler even at SCHED_IDLE delays a SCHED_FIFO sim by
+# milliseconds. Its tests run where no build runs: after the Release build when there are no
+# background builds, else at the end. (Stopping the builds for them did not work: ninja starts
+# each compiler in a process group of its own, out of reach of the group's SIGSTOP, and CI failed
+# dds.e2e_storm with two compilers running through it.)
+timing_loaded() {  # the timing tests three more times, one core kept busy
+  bash -c 'while :; do :; done' &
+  load_pid=$!
+  (cd "$root/build" && ctest --output-on-failure -L "e2e|docs" -L timing --repeat until-fail:3 --timeout 300)
+  kill "$load_pid"; wait "$load_pid" 2>/dev/null || true
+  load_pid=""
 }
-bg_pause() { [ -z "${bg_pid:-}" ] || signal_session STOP "$bg_pid"; }
-bg_resume() { [ -z "${bg_pid:-}" ] || signal_session CONT "$bg_pid"; }
 # wait_built NAME LOG: the background chain got NAME built, or it failed (its log is shown).
 wait_built() {
   local t=$(date +%s)
@@ -146,8 +142,7 @@ wait_built() {
 }
 if [ "$quick" = 0 ] && [ "${SIGHTLINE_SKIP_SANITIZERS:-0}" != 1 ]; then
   rm -f "$logs_dir"/*.built
-  # setsid: the chain is a session of its own (its pid the session id), so bg_pause and the EXIT
-  # trap reach every process of it, the compilers ninja puts in groups of their own included.
+  # setsid: the chain is its own process group, so the EXIT trap stops it whole.
   export -f background_builds
   export root jobs logs_dir fuzz tsan_targets
   setsid chrt --idle 0 bash -c background_builds &
@@ -158,12 +153,7 @@ stage "Release tests"
 # Twice as many tests as cores: most of them wait (the soak, two minutes, is the longest), and
 # the waits overlap (-j 4 on two cores: 154 s, -j 2: 283 s).
 (cd "$root/build" && ctest --output-on-failure -j $(( 2 * jobs )) --timeout 300 -LE timing)
-# Label timing measures step lateness against its own quiet value: this kernel does not preempt
-# its own memory work (PREEMPT_NONE), so a compiler even at SCHED_IDLE delays a SCHED_FIFO sim by
-# milliseconds. The background builds stop meanwhile.
-bg_pause
-(cd "$root/build" && ctest --output-on-failure --timeout 300 -L timing)
-bg_resume
+[ -n "${bg_pid:-}" ] || (cd "$root/build" && ctest --output-on-failure --timeout 300 -L timing)
 check_leftovers "the Release tests"
 stage_done "Release tests"
 [ "$quick" = 1 ] && exit 0
@@ -175,11 +165,9 @@ stage "e2e and docs, three more passes, one core kept busy"
 bash -c 'while :; do :; done' &
 load_pid=$!
 (cd "$root/build" && ctest --output-on-failure -j "$jobs" -L "e2e|docs" -LE timing --repeat until-fail:3 --timeout 300)
-bg_pause
-(cd "$root/build" && ctest --output-on-failure -L "e2e|docs" -L timing --repeat until-fail:3 --timeout 300)
-bg_resume
 kill "$load_pid"; wait "$load_pid" 2>/dev/null || true
 load_pid=""
+[ -n "${bg_pid:-}" ] || timing_loaded
 check_leftovers "the loaded passes"
 stage_done "e2e and docs under load (x3)"
 
@@ -255,4 +243,11 @@ rm -rf "$scratch"
 [ "$fuzz_failed" = 0 ] || exit 1
 check_leftovers "the fuzzers"
 stage_done "libFuzzer (2 x ${seconds} s, side by side)"
+
+# --- 6. label timing, with no build running ----------------------------------------------------------
+stage "timing tests, alone, then three passes with one core kept busy"
+(cd "$root/build" && ctest --output-on-failure --timeout 300 -L timing)
+timing_loaded
+check_leftovers "the timing tests"
+stage_done "timing tests (1 + 3 loaded)"
 echo "== all test passes green"
