@@ -49,7 +49,15 @@ summary() {
 # test or script of this checkout, other than this script, its background builds and their
 # children: a test or script that started it did not stop it.
 own_tree() {  # PID -> 0 if it is this script, a background build, or a descendant of either
-  local p=$1 ppid
+  local p=$1 ppid stat
+  # The background builds are a session of their own (setsid, its id bg_pid): any process of it
+  # is theirs, whatever became of its parent (CI twice saw the ASan tree's build.sh, running,
+  # reported here by the walk below).
+  if [ -n "${bg_pid:-}" ] && read -r stat <"/proc/$p/stat" 2>/dev/null; then
+    set -- ${stat##*) }  # after the command name: state ppid pgrp session ...
+    [ "${4:-}" = "$bg_pid" ] && return 0
+    p=${stat%% *}
+  fi
   while [ "$p" -gt 1 ]; do
     [ "$p" = "$$" ] && return 0
     [ -n "${bg_pid:-}" ] && [ "$p" = "$bg_pid" ] && return 0
