@@ -153,7 +153,6 @@ struct StationRoll {
   Jet2<S> sigma;
   V3<S> force;                 // the force estimate the law reads (clipped)
   bool estimate_clipped;       // that estimate at its bound (a wind beyond it)
-  bool jet_clipped;            // it or one of its derivatives clipped (start-up peaking, by design)
   bool momentum_floor;         // L_d^2 at its floor
   bool roll_saturated;         // |phi_c| at kRollLimit
 };
@@ -180,8 +179,6 @@ template <class S>
   const S j2x = clip(q2x, b2), j2y = clip(q2y, b2), j2z = clip(q2z, b2);
   const S j3x = clip(q3x, b3), j3y = clip(q3y, b3), j3z = clip(q3z, b3);
   const bool estimate_clipped = j0x != q0x || j0y != q0y || j0z != q0z;
-  const bool any_clipped = estimate_clipped || j1x != q1x || j1y != q1y || j1z != q1z || j2x != q2x || j2y != q2y ||
-                           j2z != q2z || j3x != q3x || j3y != q3y || j3z != q3z;
 
   // The estimated flow's acceleration and its rate.
   const S kp = P.kp_z, kd = P.kd_z, z0 = P.inner.altitude;
@@ -244,7 +241,7 @@ template <class S>
   const bool saturated = abs(tan_phi.v) > S(std::tan(kRollLimit));
   const S edge = tan_phi.v < S(0) ? S(-std::sin(kRollLimit)) : S(std::sin(kRollLimit));
   const J sigma = pick(saturated, edge * cos_el, tan_phi * cos_el / sqrt(S(1) + tan_phi * tan_phi));
-  return {sigma, V3<S>{j0x, j0y, j0z}, estimate_clipped, any_clipped, floor, saturated};
+  return {sigma, V3<S>{j0x, j0y, j0z}, estimate_clipped, floor, saturated};
 }
 
 // The inputs: vnhc-attract's four outputs with the roll output e3'b2 - sigma_c, the estimate
